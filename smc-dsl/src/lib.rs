@@ -1,0 +1,4 @@
+//! The smc compiler.
+#![deny(missing_docs)]
+
+pub mod sym;
