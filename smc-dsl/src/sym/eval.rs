@@ -1,0 +1,67 @@
+//! Evaluation in f64 and over intervals: one loop over the topologically ordered nodes.
+
+use super::arena::Arena;
+use super::hash::FxMap;
+use super::node::{Id, Op};
+use super::{ops, SymError};
+use solvers::interval::Interval;
+
+impl Arena {
+    /// Evaluates `e` in f64. `env` gives each symbol's value; an unbound symbol is
+    /// [`SymError::Unbound`]. Domain errors are not errors: `ln(-1)` gives NaN, as the generated
+    /// code would.
+    pub fn eval(&self, e: Id, env: &dyn Fn(Id) -> Option<f64>) -> Result<f64, SymError> {
+        self.eval_with(e, |id| env(id), |op, a, b| ops::eval(op, a, b), 0.0)
+    }
+
+    /// An interval enclosing every value `e` takes when each symbol ranges over the interval
+    /// `env` gives it (operator enclosures from [`ops::eval_interval`]; `x^2` is the tight
+    /// square, not `x*x`).
+    pub fn eval_interval(
+        &self,
+        e: Id,
+        env: &dyn Fn(Id) -> Option<Interval>,
+    ) -> Result<Interval, SymError> {
+        self.eval_with(
+            e,
+            |id| env(id),
+            |op, a, b| ops::eval_interval(op, a, b),
+            Interval::ENTIRE,
+        )
+    }
+
+    fn eval_with<V: Copy>(
+        &self,
+        e: Id,
+        env: impl Fn(Id) -> Option<V>,
+        apply: impl Fn(Op, V, V) -> V,
+        filler: V,
+    ) -> Result<V, SymError> {
+        self.check_expr(e)?;
+        let order = self.reachable(&[e]);
+        let mut slot: FxMap<Id, usize> = FxMap::default();
+        slot.reserve(order.len());
+        let mut vals: Vec<V> = Vec::with_capacity(order.len());
+        for (i, &id) in order.iter().enumerate() {
+            let node = self.node(id);
+            let v = match node.op {
+                Op::Sym(_) => env(id).ok_or_else(|| {
+                    SymError::Unbound(self.sym_name(id).unwrap_or("?").to_owned())
+                })?,
+                Op::Poison => return Err(self.size_error()),
+                op => {
+                    let arg = |k: usize| {
+                        node.children()
+                            .get(k)
+                            .and_then(|c| slot.get(c))
+                            .map_or(filler, |&j| vals[j])
+                    };
+                    apply(op, arg(0), arg(1))
+                }
+            };
+            slot.insert(id, i);
+            vals.push(v);
+        }
+        Ok(vals[vals.len() - 1])
+    }
+}
