@@ -1,0 +1,361 @@
+//! Worst phase-crossover magnitude over a parameter box, all parameters varying jointly.
+//!
+//! Problem: γ = sup { |G(jω; p)| : p ∈ P, ω > 0, Im G(jω; p) = 0, Re G(jω; p) < 0 }, the leftmost
+//! crossing of the negative real axis over the box (Theorem 9.1's γ). Vertices are not enough: the
+//! crossing frequency itself moves with p, and magnitudes need not be monotone in p.
+//!
+//! Guarantee: branch-and-bound over cells `P' × Ω'` (parameter sub-box × frequency band), best
+//! first. Each cell is bounded with interval arithmetic ([`crate::interval`], outward rounding):
+//! - a band `Ω' ⊂ [0, ω_hi]`: enclose `G(jΩ'; P')`; if `Im` excludes 0 there is no crossing, if
+//!   `Re ≥ 0` none on the negative axis, otherwise `−inf Re` bounds every crossing magnitude there, and so does
+//!   `Π sup|Nᵢ(jω)| / inf|Dᵢ(jω)|` (the smaller is used);
+//! - the tail `ω ≥ ω_hi`, with `z = 1/ω ∈ [0, 1/ω_hi]`: every factor is `z^{dD−dN} |Ñ(jz)|/|D̃(jz)|`
+//!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞.
+//!
+//! The union of cells covers all ω ≥ 0 and all of P, so `upper` (the largest bound of any cell not
+//! discarded, or the best value found) is a certified upper bound on γ; `lower` is the magnitude of
+//! an actual crossing at the returned parameters, found by bisection at cell midpoints, so
+//! `lower ≤ γ ≤ upper`. This is sound as long as `ParamFamily::build` is monotone under inclusion
+//! for intervals (true for any expression made of [`Scalar`] operations).
+use super::complex::Complex;
+use super::response::phase_crossovers;
+use super::scalar::Scalar;
+use super::tf::Tf;
+use super::FreqError;
+use crate::interval::Interval;
+use std::collections::BinaryHeap;
+
+/// A transfer function depending on parameters, written once for any [`Scalar`] so it can be
+/// evaluated at a point (`f64`) and enclosed over a box ([`Interval`]).
+pub trait ParamFamily {
+    /// Number of parameters.
+    fn dim(&self) -> usize;
+    /// The transfer function at parameters `p` (`p.len() == dim()`).
+    fn build<T: Scalar>(&self, p: &[T]) -> Tf<T>;
+}
+
+/// Knobs of [`worst_crossover`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorstCaseOptions {
+    /// Frequency band scanned in detail `(ω_lo, ω_hi)`; below and above are covered by one low band
+    /// `[0, ω_lo]` and the tail, so this affects speed, never soundness.
+    pub omega_range: (f64, f64),
+    /// Stop when `upper − lower ≤ max(abs_tol, rel_tol·lower)`.
+    pub rel_tol: f64,
+    /// Absolute gap tolerance.
+    pub abs_tol: f64,
+    /// Maximal number of cells bounded (work budget).
+    pub max_cells: usize,
+    /// Scan density (points per decade) for the point crossover searches.
+    pub per_decade: usize,
+}
+
+impl Default for WorstCaseOptions {
+    fn default() -> Self {
+        WorstCaseOptions {
+            omega_range: (1e-2, 1e4),
+            rel_tol: 1e-3,
+            abs_tol: 1e-12,
+            max_cells: 200_000,
+            per_decade: 200,
+        }
+    }
+}
+
+/// How the search ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WorstCaseStatus {
+    /// The gap met the tolerance.
+    Converged,
+    /// The cell budget ran out; `upper` is still a valid (looser) bound.
+    CellBudget,
+}
+
+/// A parameter point with its worst crossing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstPoint {
+    /// Parameters.
+    pub params: Vec<f64>,
+    /// Crossing frequency.
+    pub w: f64,
+    /// Crossing magnitude `|G(jω; p)|` with `Re G < 0`.
+    pub mag: f64,
+}
+
+/// Result of [`worst_crossover`]: `lower ≤ γ ≤ upper`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstCase {
+    /// Best crossing found (None: no negative-axis crossing seen at any evaluated point).
+    pub best: Option<WorstPoint>,
+    /// Magnitude of `best` (0 when none): a lower bound on γ.
+    pub lower: f64,
+    /// Certified upper bound on γ (0 proves there is no negative-axis crossing anywhere).
+    pub upper: f64,
+    /// Largest crossing magnitude over the box vertices alone (what a vertex test would report).
+    pub vertex_value: f64,
+    /// Cells bounded.
+    pub cells: usize,
+    /// Termination reason.
+    pub status: WorstCaseStatus,
+}
+
+#[derive(Clone, Debug)]
+enum Band {
+    /// `ω ∈ w`.
+    Omega(Interval),
+    /// `ω = 1/z`, `z ∈ z` (z = 0 is ω = ∞).
+    Tail(Interval),
+}
+
+#[derive(Clone, Debug)]
+struct Cell {
+    p: Vec<Interval>,
+    band: Band,
+    ub: f64,
+}
+
+impl PartialEq for Cell {
+    fn eq(&self, o: &Self) -> bool {
+        self.ub.total_cmp(&o.ub).is_eq()
+    }
+}
+impl Eq for Cell {}
+impl PartialOrd for Cell {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Cell {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.ub.total_cmp(&o.ub)
+    }
+}
+
+/// Upper bound of `|G|` on a factor at `ω = 1/z`: `z^{dD−dN}·mag Ñ(jz)/mig D̃(jz)`.
+fn tail_bound(tf: &Tf<Interval>, z: Interval) -> f64 {
+    let mut b = Interval::point(1.0);
+    for f in &tf.factors {
+        let (nr, dr) = (f.num.reversed(), f.den.reversed());
+        let n = nr.eval_jw(z);
+        let d = dr.eval_jw(z);
+        let mag = (Interval::point(n.re.mag()).sqr() + Interval::point(n.im.mag()).sqr()).sqrt();
+        let mig = (Interval::point(d.re.mig()).sqr() + Interval::point(d.im.mig()).sqr()).sqrt();
+        let k = f.den.degree() as i32 - f.num.degree() as i32;
+        let zk = z.powi(k);
+        b = b * Interval::point(mag.hi) * Interval::point(zk.hi) / Interval::point(mig.lo);
+    }
+    if b.hi.is_nan() {
+        f64::INFINITY
+    } else {
+        b.hi.max(0.0)
+    }
+}
+
+/// Bound a cell: `None` when it provably holds no negative-axis crossing.
+fn bound<F: ParamFamily>(fam: &F, p: &[Interval], band: &Band) -> Option<f64> {
+    let tf = fam.build::<Interval>(p);
+    match band {
+        Band::Omega(w) => {
+            let g: Complex<Interval> = tf.eval_jw(*w);
+            if g.im.lo > 0.0 || g.im.hi < 0.0 || g.re.lo >= 0.0 {
+                return None;
+            }
+            // At a crossing |G| = −Re G; the modulus bound Π mag|Nᵢ|/mig|Dᵢ| avoids the
+            // cancellation inside Re(N·conj D) and is often tighter.
+            let mut m = Interval::point(1.0);
+            for f in &tf.factors {
+                let (n, d) = (f.num.eval_jw(*w), f.den.eval_jw(*w));
+                let mag = (n.re.sqr() + n.im.sqr()).sqrt();
+                let mig = (d.re.sqr() + d.im.sqr()).sqrt();
+                m = m * Interval::point(mag.hi) / Interval::point(mig.lo);
+            }
+            let mb = if m.hi.is_nan() { f64::INFINITY } else { m.hi };
+            Some((-g.re.lo).min(mb))
+        }
+        Band::Tail(z) => {
+            let b = tail_bound(&tf, *z);
+            (b > 0.0).then_some(b)
+        }
+    }
+}
+
+/// Best crossing of the point family at `p` within `[a, b]` (a > 0).
+fn point_crossing<F: ParamFamily>(
+    fam: &F,
+    p: &[f64],
+    a: f64,
+    b: f64,
+    per_decade: usize,
+) -> Option<WorstPoint> {
+    let tf: Tf<f64> = fam.build::<f64>(p);
+    let c = phase_crossovers(&tf, a, b, per_decade).ok()?;
+    c.into_iter()
+        .filter(|c| c.mag.is_finite())
+        .max_by(|x, y| x.mag.total_cmp(&y.mag))
+        .map(|c| WorstPoint {
+            params: p.to_vec(),
+            w: c.w,
+            mag: c.mag,
+        })
+}
+
+fn better(best: &mut Option<WorstPoint>, cand: Option<WorstPoint>) {
+    if let Some(c) = cand {
+        if best.as_ref().is_none_or(|b| c.mag > b.mag) {
+            *best = Some(c);
+        }
+    }
+}
+
+/// Certified worst (largest) phase-crossover magnitude over the box `pbox`, all parameters
+/// varying jointly; see the module documentation for the guarantee.
+pub fn worst_crossover<F: ParamFamily>(
+    fam: &F,
+    pbox: &[Interval],
+    opts: &WorstCaseOptions,
+) -> Result<WorstCase, FreqError> {
+    let d = fam.dim();
+    if pbox.len() != d || pbox.iter().any(|i| !i.is_finite()) {
+        return Err(FreqError::BadBox {
+            got: pbox.len(),
+            want: d,
+        });
+    }
+    let (wlo, whi) = opts.omega_range;
+    if !(wlo > 0.0 && whi > wlo && whi.is_finite()) {
+        return Err(FreqError::BadRange(wlo, whi));
+    }
+    if !(opts.rel_tol >= 0.0 && opts.abs_tol >= 0.0) || opts.max_cells == 0 {
+        return Err(FreqError::BadOptions(
+            "tolerances must be >= 0 and max_cells > 0",
+        ));
+    }
+    // Initial lower bound: centre and vertices (all 2^d when d ≤ 10).
+    let mut best: Option<WorstPoint> = None;
+    let centre: Vec<f64> = pbox.iter().map(|i| i.mid()).collect();
+    better(
+        &mut best,
+        point_crossing(fam, &centre, wlo, whi, opts.per_decade),
+    );
+    let mut vertex_value: f64 = 0.0;
+    if d <= 10 {
+        for m in 0..(1usize << d) {
+            let v: Vec<f64> = (0..d)
+                .map(|i| {
+                    if m >> i & 1 == 1 {
+                        pbox[i].hi
+                    } else {
+                        pbox[i].lo
+                    }
+                })
+                .collect();
+            let c = point_crossing(fam, &v, wlo, whi, opts.per_decade);
+            if let Some(c) = &c {
+                vertex_value = vertex_value.max(c.mag);
+            }
+            better(&mut best, c);
+        }
+    }
+    let lower = |b: &Option<WorstPoint>| b.as_ref().map_or(0.0, |b| b.mag);
+    let z_hi = (Interval::point(1.0) / Interval::point(whi)).hi;
+    let init = [
+        Band::Omega(Interval::new(0.0, wlo)),
+        Band::Omega(Interval::new(wlo, whi)),
+        Band::Tail(Interval::new(0.0, z_hi)),
+    ];
+    let mut heap = BinaryHeap::new();
+    let mut cells = 0usize;
+    for band in init {
+        cells += 1;
+        if let Some(ub) = bound(fam, pbox, &band) {
+            heap.push(Cell {
+                p: pbox.to_vec(),
+                band,
+                ub,
+            });
+        }
+    }
+    let widths: Vec<f64> = pbox.iter().map(|i| i.hi - i.lo).collect();
+    let log_span = (whi / wlo).ln();
+    let mut status = WorstCaseStatus::Converged;
+    while let Some(cell) = heap.pop() {
+        let lb = lower(&best);
+        if cell.ub <= lb + opts.abs_tol.max(opts.rel_tol * lb) {
+            heap.push(cell);
+            break;
+        }
+        if cells >= opts.max_cells {
+            heap.push(cell);
+            status = WorstCaseStatus::CellBudget;
+            break;
+        }
+        // Lower bound from the cell's centre parameters, inside its band.
+        let pm: Vec<f64> = cell.p.iter().map(|i| i.mid()).collect();
+        if let Band::Omega(w) = &cell.band {
+            if w.lo > 0.0 {
+                better(&mut best, point_crossing(fam, &pm, w.lo, w.hi, 8));
+            }
+        }
+        // Split the widest dimension (parameters relative to the box, frequency relative to the band).
+        let mut k = usize::MAX;
+        let mut wmax = match &cell.band {
+            Band::Omega(w) if w.lo > 0.0 => (w.hi / w.lo).ln() / log_span,
+            Band::Omega(w) => w.width() / wlo,
+            Band::Tail(z) => z.width() / z_hi,
+        };
+        for (i, iv) in cell.p.iter().enumerate() {
+            if widths[i] > 0.0 {
+                let r = (iv.hi - iv.lo) / widths[i];
+                if r > wmax {
+                    wmax = r;
+                    k = i;
+                }
+            }
+        }
+        let children: Vec<(Vec<Interval>, Band)> = if k == usize::MAX {
+            let (a, b) = match &cell.band {
+                Band::Omega(w) if w.lo > 0.0 => {
+                    let m = (w.lo * w.hi).sqrt().clamp(w.lo, w.hi);
+                    (
+                        Band::Omega(Interval::new(w.lo, m)),
+                        Band::Omega(Interval::new(m, w.hi)),
+                    )
+                }
+                Band::Omega(w) => {
+                    let (a, b) = w.split();
+                    (Band::Omega(a), Band::Omega(b))
+                }
+                Band::Tail(z) => {
+                    let (a, b) = z.split();
+                    (Band::Tail(a), Band::Tail(b))
+                }
+            };
+            vec![(cell.p.clone(), a), (cell.p.clone(), b)]
+        } else {
+            let (a, b) = cell.p[k].split();
+            let mut pa = cell.p.clone();
+            let mut pb = cell.p.clone();
+            pa[k] = a;
+            pb[k] = b;
+            vec![(pa, cell.band.clone()), (pb, cell.band.clone())]
+        };
+        for (p, band) in children {
+            cells += 1;
+            if let Some(ub) = bound(fam, &p, &band) {
+                if ub > lower(&best) {
+                    heap.push(Cell { p, band, ub });
+                }
+            }
+        }
+    }
+    let lb = lower(&best);
+    let upper = heap.iter().map(|c| c.ub).fold(lb, f64::max);
+    Ok(WorstCase {
+        lower: lb,
+        best,
+        upper,
+        vertex_value,
+        cells,
+        status,
+    })
+}
