@@ -1,4 +1,32 @@
 //! `no_std`, allocation-free blocks that generated sliding-mode controllers call.
+//!
+//! Everything numeric is generic over [`Real`] (implemented for `f32` and `f64`), so the code
+//! generator can emit one law and instantiate it in either precision. The `f32` implementation
+//! never calls a double-precision routine: on a Cortex-M4F the FPU is single precision only, and
+//! `libm`'s `sinf`/`expf`/`logf`/`fmaf` compute in `f64` internally, which would fall into
+//! software floating point (see [`f32_math`]).
+//!
+//! Modules, one per concept:
+//! - [`switching`]: sign, saturation (6.6), Zinober's fractional interpolation (6.3), the new
+//!   fractional interpolation (6.7) with δ1 from (6.9), and their equivalent gains (6.5), (6.8).
+//! - [`vector`]: the unit vector (3.17) and its smoothed form (3.34) over `[T; N]`.
+//! - [`filter`]: first-order low-pass filters discretised exactly (ZOH) for a sample time.
+//! - [`integrator`]: discrete integrators for integral sliding surfaces.
+//! - [`sim`]: an allocation-free fixed-step closed-loop simulator (RK4 sub-steps, ZOH control,
+//!   seeded noise, saturation) and online metrics.
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
+
+mod error;
+pub mod f32_math;
+pub mod filter;
+pub mod integrator;
+mod real;
+pub mod report;
+pub mod sim;
+pub mod switching;
+pub mod vector;
+
+pub use error::ParamError;
+pub use real::Real;

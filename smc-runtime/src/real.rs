@@ -1,0 +1,259 @@
+//! The scalar trait the runtime and the generated controllers are generic over.
+//!
+//! We define our own trait instead of using `num-traits` so that the crate depends only on
+//! `core` + `libm`, and so that the `f32` methods are guaranteed to be pure single precision
+//! (see [`crate::f32_math`]). `f64` forwards to `libm`.
+
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A real scalar: `f32` or `f64`.
+///
+/// Conventions every implementation follows:
+/// - [`Real::signum`] is the mathematical sign with `signum(0) = 0` (and `signum(NaN) = 0`), unlike
+///   `f64::signum`, which returns `±1` at `±0`: a switching law must be defined at σ = 0.
+/// - [`Real::min`]/[`Real::max`] return the other operand when one is NaN (IEEE `minNum`/`maxNum`).
+/// - [`Real::mul_add`] is `self * a + b`, *not* fused, in both precisions: `libm::fmaf` computes in
+///   `f64` on the Cortex-M4F, and `libm::fma` is a software routine (or a run-time CPU-feature
+///   dispatch) on most hosts, either of which would make the "hint" far slower than two flops.
+pub trait Real:
+    Copy
+    + PartialOrd
+    + PartialEq
+    + Debug
+    + Default
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + 'static
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// 2.
+    const TWO: Self;
+    /// 1/2.
+    const HALF: Self;
+    /// π.
+    const PI: Self;
+    /// Machine epsilon (distance from 1 to the next representable number).
+    const EPSILON: Self;
+    /// Largest finite value.
+    const MAX: Self;
+    /// Smallest positive normal value.
+    const MIN_POSITIVE: Self;
+    /// +∞.
+    const INFINITY: Self;
+
+    /// Converts from `f64` (rounding to nearest for `f32`). Code generators write constants as
+    /// `T::from_f64(0.2)`; for `f32` this is an `as` cast that the compiler folds.
+    fn from_f64(x: f64) -> Self;
+    /// Converts to `f64` (exact for both implementations).
+    fn to_f64(self) -> f64;
+    /// Absolute value (clears the sign bit).
+    fn abs(self) -> Self;
+    /// Square root (correctly rounded for both implementations); NaN for negative input.
+    fn sqrt(self) -> Self;
+    /// Sine (radians).
+    fn sin(self) -> Self;
+    /// Cosine (radians).
+    fn cos(self) -> Self;
+    /// Tangent (radians).
+    fn tan(self) -> Self;
+    /// eˣ.
+    fn exp(self) -> Self;
+    /// eˣ − 1, accurate near 0 (used for filter coefficients `1 − e^{−Ts/τ}`).
+    fn exp_m1(self) -> Self;
+    /// Natural logarithm.
+    fn ln(self) -> Self;
+    /// `self` raised to a real power.
+    fn powf(self, y: Self) -> Self;
+    /// `self` raised to an integer power (repeated squaring, exact sign for negative bases).
+    fn powi(self, n: i32) -> Self;
+    /// Minimum; returns the other operand if one is NaN.
+    fn min(self, other: Self) -> Self;
+    /// Maximum; returns the other operand if one is NaN.
+    fn max(self, other: Self) -> Self;
+    /// Sign with `signum(0) = 0`: `1` for positive, `−1` for negative, `0` for ±0 and NaN.
+    fn signum(self) -> Self;
+    /// True when neither NaN nor ±∞.
+    fn is_finite(self) -> bool;
+    /// True when NaN.
+    fn is_nan(self) -> bool;
+    /// `self * a + b`, evaluated as two rounded operations (see the trait docs).
+    fn mul_add(self, a: Self, b: Self) -> Self;
+}
+
+/// The operations whose definition does not depend on precision.
+macro_rules! common {
+    ($t:ty) => {
+        const ZERO: Self = 0.0;
+        const ONE: Self = 1.0;
+        const TWO: Self = 2.0;
+        const HALF: Self = 0.5;
+        const EPSILON: Self = <$t>::EPSILON;
+        const MAX: Self = <$t>::MAX;
+        const MIN_POSITIVE: Self = <$t>::MIN_POSITIVE;
+        const INFINITY: Self = <$t>::INFINITY;
+
+        #[inline]
+        fn to_f64(self) -> f64 {
+            self as f64
+        }
+        #[inline]
+        fn abs(self) -> Self {
+            <$t>::abs(self)
+        }
+        #[inline]
+        fn min(self, other: Self) -> Self {
+            if self < other || other != other {
+                self
+            } else {
+                other
+            }
+        }
+        #[inline]
+        fn max(self, other: Self) -> Self {
+            if self > other || other != other {
+                self
+            } else {
+                other
+            }
+        }
+        #[inline]
+        fn signum(self) -> Self {
+            if self > 0.0 {
+                1.0
+            } else if self < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        }
+        #[inline]
+        fn is_finite(self) -> bool {
+            <$t>::is_finite(self)
+        }
+        #[inline]
+        fn is_nan(self) -> bool {
+            <$t>::is_nan(self)
+        }
+        #[inline]
+        fn powi(self, n: i32) -> Self {
+            let mut base = self;
+            let mut e = n.unsigned_abs();
+            let mut acc: Self = 1.0;
+            while e > 0 {
+                if e & 1 == 1 {
+                    acc *= base;
+                }
+                base *= base;
+                e >>= 1;
+            }
+            if n < 0 {
+                1.0 / acc
+            } else {
+                acc
+            }
+        }
+    };
+}
+
+impl Real for f64 {
+    common!(f64);
+    const PI: Self = core::f64::consts::PI;
+
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        libm::sqrt(self)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        libm::sin(self)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        libm::cos(self)
+    }
+    #[inline]
+    fn tan(self) -> Self {
+        libm::tan(self)
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        libm::exp(self)
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        libm::expm1(self)
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        libm::log(self)
+    }
+    #[inline]
+    fn powf(self, y: Self) -> Self {
+        libm::pow(self, y)
+    }
+    #[inline]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
+}
+
+impl Real for f32 {
+    common!(f32);
+    const PI: Self = core::f32::consts::PI;
+
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        crate::f32_math::sqrt(self)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        crate::f32_math::sin(self)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        crate::f32_math::cos(self)
+    }
+    #[inline]
+    fn tan(self) -> Self {
+        crate::f32_math::tan(self)
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        crate::f32_math::exp(self)
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        crate::f32_math::exp_m1(self)
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        crate::f32_math::ln(self)
+    }
+    #[inline]
+    fn powf(self, y: Self) -> Self {
+        crate::f32_math::powf(self, y)
+    }
+    #[inline]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
+}
