@@ -1,0 +1,24 @@
+//! The CARE residual and its relative size.
+
+use faer::{Mat, MatRef};
+
+/// Returns `R = AᵀX + XA − XSX + Q` and
+/// `‖R‖_F / (‖AᵀX‖_F + ‖XA‖_F + ‖XSX‖_F + ‖Q‖_F)` (0 if the denominator is 0).
+///
+/// The denominator is the size of the terms that cancel, so the ratio is a
+/// backward-error-like measure: ~ε for a backward-stable solve regardless of
+/// the scaling of the problem.
+pub(crate) fn care_residual(
+    a: MatRef<'_, f64>,
+    s: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+) -> (Mat<f64>, f64) {
+    let atx = a.transpose() * x;
+    let xa = x * a;
+    let xsx = x * s * x;
+    let r = &atx + &xa - &xsx + q;
+    let den = atx.norm_l2() + xa.norm_l2() + xsx.norm_l2() + q.norm_l2();
+    let rel = if den == 0.0 { 0.0 } else { r.norm_l2() / den };
+    (r, rel)
+}

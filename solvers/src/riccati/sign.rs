@@ -1,0 +1,118 @@
+//! Stable invariant subspace of the Hamiltonian by the matrix sign function.
+//!
+//! For `H = [[A, −S], [−Q, −Aᵀ]]` with no eigenvalue on the imaginary axis,
+//! `W = sign(H)` has `W + I` of rank `n`, its null space is the stable
+//! invariant subspace, and if that subspace is a graph `[I; X]` then
+//! `[W₁₂; W₂₂ + I] X = −[W₁₁ + I; W₂₁]` (an overdetermined, consistent
+//! system, solved here by column-pivoted QR). Newton's iteration
+//! `Z ← (Z/c + c Z⁻¹)/2` with determinant scaling `c = |det Z|^{1/2n}`
+//! (Byers 1987) converges quadratically once close; scaling is switched off
+//! when the relative step drops below 10⁻², and the iteration stops at a
+//! relative step ≤ 10⁻¹² or when the step stops shrinking below 10⁻⁶
+//! (rounding level reached). A singular or non-finite iterate, or no
+//! convergence within [`MAX_SIGN_ITERATIONS`], means the Hamiltonian has
+//! eigenvalues on (or numerically on) the imaginary axis.
+
+use faer::linalg::solvers::{DenseSolveCore, SolveLstsq};
+use faer::{Mat, MatRef};
+
+/// Iteration cap for the sign function (quadratic convergence needs ~10
+/// steps for well-separated spectra; 100 leaves room for hard cases).
+pub const MAX_SIGN_ITERATIONS: usize = 100;
+
+/// What the sign-function stage produced.
+pub(crate) enum SignOutcome {
+    /// A candidate `X` (not yet symmetrised) with the basis conditioning.
+    Basis {
+        x: Mat<f64>,
+        /// `|r_nn| / |r_11|` of the column-pivoted QR of `[W₁₂; W₂₂ + I]`.
+        rcond: f64,
+        iterations: usize,
+    },
+    /// Singular/non-finite iterate or no convergence.
+    Failed { iterations: usize },
+}
+
+/// Builds the Hamiltonian and runs the sign iteration and the extraction.
+pub(crate) fn stable_subspace(
+    a: MatRef<'_, f64>,
+    s: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> SignOutcome {
+    let n = a.nrows();
+    let m = 2 * n;
+    let mut z = Mat::<f64>::from_fn(m, m, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)],
+        (true, false) => -s[(i, j - n)],
+        (false, true) => -q[(i - n, j)],
+        (false, false) => -a[(j - n, i - n)],
+    });
+    let mut scaling = true;
+    let mut prev = f64::INFINITY;
+    let mut converged = false;
+    let mut iterations = 0;
+    while iterations < MAX_SIGN_ITERATIONS {
+        iterations += 1;
+        let lu = z.partial_piv_lu();
+        let u = lu.U();
+        let mut logdet = 0.0;
+        for i in 0..m {
+            let d = u[(i, i)].abs();
+            if d == 0.0 || !d.is_finite() {
+                return SignOutcome::Failed { iterations };
+            }
+            logdet += d.ln();
+        }
+        let zinv = lu.inverse();
+        if !zinv.is_all_finite() {
+            return SignOutcome::Failed { iterations };
+        }
+        let c = if scaling {
+            (logdet / m as f64).exp()
+        } else {
+            1.0
+        };
+        let next = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (z[(i, j)] / c + c * zinv[(i, j)]));
+        let step = (&next - &z).norm_l2();
+        let size = next.norm_l2();
+        z = next;
+        if !size.is_finite() || size == 0.0 {
+            return SignOutcome::Failed { iterations };
+        }
+        let rel = step / size;
+        if rel < 1e-2 {
+            scaling = false;
+        }
+        if rel <= 1e-12 || (rel < 1e-6 && rel >= prev) {
+            converged = true;
+            break;
+        }
+        prev = if scaling { f64::INFINITY } else { rel };
+    }
+    if !converged {
+        return SignOutcome::Failed { iterations };
+    }
+    // [W12; W22 + I] X = -[W11 + I; W21]
+    let lhs = Mat::<f64>::from_fn(m, n, |i, j| {
+        z[(i, j + n)] + if i == j + n { 1.0 } else { 0.0 }
+    });
+    let rhs = Mat::<f64>::from_fn(m, n, |i, j| -(z[(i, j)] + if i == j { 1.0 } else { 0.0 }));
+    let qr = lhs.col_piv_qr();
+    let r = qr.R();
+    let r11 = r[(0, 0)].abs();
+    let rnn = r[(n - 1, n - 1)].abs();
+    let rcond = if r11 > 0.0 { rnn / r11 } else { 0.0 };
+    if rcond == 0.0 || !rcond.is_finite() {
+        return SignOutcome::Basis {
+            x: Mat::from_fn(n, n, |_, _| f64::NAN),
+            rcond: 0.0,
+            iterations,
+        };
+    }
+    let x = qr.solve_lstsq(&rhs);
+    SignOutcome::Basis {
+        x,
+        rcond,
+        iterations,
+    }
+}
