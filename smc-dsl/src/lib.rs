@@ -1,4 +1,68 @@
-//! The smc compiler.
+//! The smc compiler: a controller description (the `controller!` body or a `.smc` file) →
+//! syntax → IR → symbolic derivation → scheme design and checks → Rust code.
+//!
+//! The proc macro, the CLI and build scripts all call this crate; the grammar is in `GRAMMAR.md`.
 #![deny(missing_docs)]
 
+pub mod codegen;
+pub mod design;
+pub mod diag;
+pub mod ir;
 pub mod sym;
+pub mod syntax;
+
+use proc_macro2::TokenStream;
+
+pub use codegen::CodegenOptions;
+pub use design::{Design, DesignReport};
+pub use ir::{Model, Scalar};
+
+/// A compiled description: the resolved model, the design with its report, and the code.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    /// The resolved model.
+    pub model: Model,
+    /// The designed controller.
+    pub design: Design,
+    /// The generated code.
+    pub code: TokenStream,
+}
+
+/// Compile a description given as tokens. All errors are collected into one `syn::Error`.
+pub fn compile(tokens: TokenStream, opts: CodegenOptions) -> syn::Result<Compiled> {
+    let desc = syntax::parse_description(tokens)?;
+    let mut model = ir::lower(&desc)?;
+    let mut diags = diag::Diagnostics::new();
+    let design = design::design(&mut model, &mut diags);
+    diags.finish()?;
+    let design = design.ok_or_else(|| model.span.error("the design failed without a diagnostic"))?;
+    let code = codegen::generate(&model, &design, opts).map_err(|e| model.scheme.span.error(e))?;
+    Ok(Compiled { model, design, code })
+}
+
+/// Compile a description given as text (a `.smc` file: the same grammar as the macro body).
+pub fn compile_str(src: &str, opts: CodegenOptions) -> syn::Result<Compiled> {
+    let tokens: TokenStream = src.parse().map_err(|e: proc_macro2::LexError| {
+        syn::Error::new(e.span(), format!("cannot tokenize the description: {e}"))
+    })?;
+    compile(tokens, opts)
+}
+
+/// The proc-macro entry: the controller, or `compile_error!`s plus a stub of the type so the
+/// user's other code does not cascade into secondary errors.
+pub fn expand(tokens: TokenStream) -> TokenStream {
+    match compile(tokens.clone(), CodegenOptions::default()) {
+        Ok(c) => c.code,
+        Err(e) => {
+            let mut out = e.to_compile_error();
+            out.extend(codegen::stub(&tokens));
+            out
+        }
+    }
+}
+
+/// Format generated tokens as a Rust file (prettyplease).
+pub fn format_code(tokens: &TokenStream) -> Result<String, syn::Error> {
+    let file: syn::File = syn::parse2(tokens.clone())?;
+    Ok(prettyplease::unparse(&file))
+}

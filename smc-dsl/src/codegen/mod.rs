@@ -1,0 +1,88 @@
+//! Code generation: a designed controller → Rust tokens (a struct with `new`, `reset`, `step`).
+//!
+//! Generated code names everything by absolute path (`::smc_runtime::…`), needs no imports, is
+//! `#![no_std]`-compatible, allocates nothing and has no panic path: no indexing, no unwrap, no
+//! division the optimiser cannot see through, non-finite results turn into a fault output.
+
+mod classic;
+pub mod report;
+mod sim;
+mod stub;
+
+use crate::design::Design;
+use crate::ir::{Model, Scalar};
+use crate::sym::emit;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+pub use stub::stub;
+
+/// Options of a code-generation run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CodegenOptions {
+    /// Override the scalar type declared in the description.
+    pub scalar: Option<Scalar>,
+}
+
+/// Generate the controller (and, when the description has `simulate:`, its simulation truth).
+pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStream, String> {
+    let scalar = opts.scalar.unwrap_or(m.scalar);
+    let mut out = match d {
+        Design::Classic(c) => classic::controller(m, c, scalar)?,
+    };
+    if let Some(spec) = &m.simulate {
+        out.extend(sim::simulation_truth(m, spec)?);
+    }
+    Ok(out)
+}
+
+/// The emit backend's scalar for the IR's.
+pub(crate) fn emit_scalar(s: Scalar) -> emit::Scalar {
+    match s {
+        Scalar::F32 => emit::Scalar::F32,
+        Scalar::F64 => emit::Scalar::F64,
+    }
+}
+
+/// The scalar type as tokens.
+pub(crate) fn scalar_ty(s: Scalar) -> TokenStream {
+    match s {
+        Scalar::F32 => quote!(f32),
+        Scalar::F64 => quote!(f64),
+    }
+}
+
+/// A typed numeric literal of the scalar type.
+pub(crate) fn lit(v: f64, s: Scalar) -> TokenStream {
+    let mag = match s {
+        Scalar::F32 => proc_macro2::Literal::f32_suffixed(v.abs() as f32),
+        Scalar::F64 => proc_macro2::Literal::f64_suffixed(v.abs()),
+    };
+    if v.is_sign_negative() && v != 0.0 {
+        quote!(-#mag)
+    } else {
+        quote!(#mag)
+    }
+}
+
+/// `let [x1, x2, …] = *x;` and the leaf mapping for the states and `t`.
+pub(crate) fn state_bindings(m: &Model) -> (TokenStream, Vec<(crate::sym::Id, TokenStream)>) {
+    let names: Vec<_> = m.states.iter().map(|s| format_ident!("{}", s.name)).collect();
+    let mut leaves: Vec<_> = m.states.iter().zip(&names).map(|(s, n)| (s.id, quote!(#n))).collect();
+    leaves.push((m.t, quote!(t)));
+    (quote!(let [#(#names),*] = *x;), leaves)
+}
+
+/// Emit `let` statements computing `outputs` from the arena, with shared subexpressions once.
+pub(crate) fn emit_block(
+    m: &Model,
+    outputs: &[(String, crate::sym::Id)],
+    scalar: Scalar,
+    leaves: &[(crate::sym::Id, TokenStream)],
+) -> Result<TokenStream, String> {
+    let block = emit::lower(&m.arena, outputs);
+    let leaf = |id: crate::sym::Id| leaves.iter().find(|(l, _)| *l == id).map(|(_, t)| t.clone());
+    emit::to_tokens(&m.arena, &block, emit_scalar(scalar), &leaf).map_err(|errs| {
+        errs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; ")
+    })
+}

@@ -1,0 +1,86 @@
+//! The simulation truth of a description (`simulate:`): the true plant with the declared
+//! disturbance and true parameter values, in f64, for `smc sim`, the examples and the tests.
+
+use super::{emit_block, lit, report::f64_tokens, state_bindings};
+use crate::ir::{Model, Scalar, SimSpec};
+use crate::sym::Id;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+/// The plant right-hand side with true parameters and the disturbance `dist` substituted.
+pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
+    let a = &mut m.arena;
+    let mut sub: Vec<(Id, Id)> = m.params.iter().zip(&spec.params).map(|(p, v)| (p.sym.id, a.num(*v))).collect();
+    sub.extend(m.uncertainties.iter().zip(dist).map(|(w, d)| (w.sym.id, *d)));
+    let mut out = Vec::new();
+    for &r in &m.plant {
+        // the disturbance itself may use parameters: substitute twice
+        let once = a.substitute(r, &sub).map_err(|e| e.to_string())?;
+        out.push(a.substitute(once, &sub).map_err(|e| e.to_string())?);
+    }
+    Ok(out)
+}
+
+/// `SIM_X0`, `SIM_T_END`, `SIM_SUBSTEPS`, `sim_plant(t, x, u)`.
+pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String> {
+    let mut m = m.clone();
+    let name = format_ident!("{}", m.name);
+    let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
+    let s = Scalar::F64;
+    let input = m.inputs.first().map(|u| (u.id, format_ident!("{}", u.name)));
+    let Some((u_id, u_name)) = input else { return Ok(TokenStream::new()) };
+    let before = true_plant(&mut m, spec, &spec.disturbance)?;
+    let (bind, mut leaves) = state_bindings(&m);
+    leaves.push((u_id, quote!(#u_name)));
+    let outs: Vec<(String, Id)> = before.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
+    let mut body = emit_block(&m, &outs, s, &leaves)?;
+    let dx: Vec<_> = (0..n).map(|i| format_ident!("dx{i}")).collect();
+    body = quote!({ #body [#(#dx),*] });
+    // surges in time order: the latest one whose time has passed is in force
+    let mut surges = spec.surges.clone();
+    surges.sort_by(|a, b| a.at.total_cmp(&b.at));
+    let mut chain = body;
+    for sg in &surges {
+        let mut dist = spec.disturbance.clone();
+        for (i, d) in &sg.disturbance {
+            dist[*i] = *d;
+        }
+        let after = true_plant(&mut m, spec, &dist)?;
+        let outs: Vec<(String, Id)> = after.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
+        let b = emit_block(&m, &outs, s, &leaves)?;
+        let at = lit(sg.at, s);
+        chain = quote!(if t >= #at { #b [#(#dx),*] } else #chain);
+    }
+    let x0 = spec.x0.iter().map(|v| f64_tokens(*v));
+    let t_end = f64_tokens(spec.t_end);
+    let sub = spec.substeps;
+    let band = match spec.band {
+        Some(b) => {
+            let b = f64_tokens(b);
+            quote!(::core::option::Option::Some(#b))
+        }
+        None => quote!(::core::option::Option::None),
+    };
+    let surge_times = surges.iter().map(|s| f64_tokens(s.at));
+    Ok(quote! {
+        #[automatically_derived]
+        impl #name {
+            /// Initial state of the simulation truth.
+            pub const SIM_X0: [f64; #n] = [#(#x0),*];
+            /// Simulated horizon in seconds.
+            pub const SIM_T_END: f64 = #t_end;
+            /// RK4 sub-steps per sample.
+            pub const SIM_SUBSTEPS: u32 = #sub;
+            /// Precision band for the reaching-time metric, if declared.
+            pub const SIM_BAND: ::core::option::Option<f64> = #band;
+            /// Times of the disturbance surges.
+            pub const SIM_SURGES: &'static [f64] = &[#(#surge_times),*];
+
+            /// The true plant ẋ = f(t, x, u) with the declared disturbance and true parameters.
+            pub fn sim_plant(t: f64, x: &[f64; #n], #u_name: f64) -> [f64; #n] {
+                #bind
+                #chain
+            }
+        }
+    })
+}

@@ -1,0 +1,194 @@
+//! Design checks as data: every condition of a theorem is one [`Check`] with its numbers.
+
+use crate::diag::SpanRange;
+use serde::Serialize;
+
+/// How a check was established.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CheckKind {
+    /// Closed form in the design constants (floating-point rounding aside).
+    Exact,
+    /// Interval arithmetic over the declared domain: sound.
+    Interval,
+    /// Evaluated at sample points only: not a proof.
+    Sampled,
+}
+
+/// What a failure means.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// A theorem hypothesis: failing it is a compile error.
+    Hard,
+    /// A recommendation or a property the thesis shows failing on purpose: a warning.
+    Soft,
+}
+
+/// One checked condition.
+#[derive(Clone, Debug, Serialize)]
+pub struct Check {
+    /// Stable identifier, e.g. `prop6.1.P1`.
+    pub id: String,
+    /// Where in the thesis, e.g. `Proposition 6.1 (6.9)`.
+    pub reference: String,
+    /// The condition in words, as `lhs ≥ rhs`.
+    pub statement: String,
+    /// Left side.
+    pub lhs: f64,
+    /// Right side.
+    pub rhs: f64,
+    /// `lhs − rhs` (positive or zero is a pass unless the statement says otherwise).
+    pub margin: f64,
+    /// Verdict.
+    pub pass: bool,
+    /// How it was established.
+    pub kind: CheckKind,
+    /// Whether a failure stops compilation.
+    pub severity: Severity,
+    /// The construct the check is about.
+    #[serde(skip)]
+    pub span: SpanRange,
+}
+
+/// Relative rounding slack for conditions that hold with equality in exact arithmetic.
+pub const ROUNDING_SLACK: f64 = 1e-12;
+
+impl Check {
+    /// A `lhs ≥ rhs` condition (pass when the margin is non-negative up to rounding slack).
+    #[allow(clippy::too_many_arguments)]
+    pub fn at_least(
+        id: &str,
+        reference: &str,
+        statement: &str,
+        lhs: f64,
+        rhs: f64,
+        kind: CheckKind,
+        severity: Severity,
+        span: SpanRange,
+    ) -> Check {
+        let margin = lhs - rhs;
+        let slack = ROUNDING_SLACK * lhs.abs().max(rhs.abs()).max(1.0);
+        let pass = margin.is_finite() && margin >= -slack;
+        Check {
+            id: id.into(),
+            reference: reference.into(),
+            statement: statement.into(),
+            lhs,
+            rhs,
+            margin,
+            pass,
+            kind,
+            severity,
+            span,
+        }
+    }
+    /// A strict `lhs > rhs` condition.
+    #[allow(clippy::too_many_arguments)]
+    pub fn greater(
+        id: &str,
+        reference: &str,
+        statement: &str,
+        lhs: f64,
+        rhs: f64,
+        kind: CheckKind,
+        severity: Severity,
+        span: SpanRange,
+    ) -> Check {
+        let mut c = Check::at_least(id, reference, statement, lhs, rhs, kind, severity, span);
+        c.pass = c.margin.is_finite() && c.margin > 0.0;
+        c
+    }
+    /// An equality `lhs = rhs` up to a relative tolerance; the margin is `−|lhs − rhs|`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn equal(
+        id: &str,
+        reference: &str,
+        statement: &str,
+        lhs: f64,
+        rhs: f64,
+        rel_tol: f64,
+        kind: CheckKind,
+        severity: Severity,
+        span: SpanRange,
+    ) -> Check {
+        let diff = (lhs - rhs).abs();
+        let pass = diff.is_finite() && diff <= rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
+        Check {
+            id: id.into(),
+            reference: reference.into(),
+            statement: statement.into(),
+            lhs,
+            rhs,
+            margin: -diff,
+            pass,
+            kind,
+            severity,
+            span,
+        }
+    }
+    /// The verdict as a word.
+    pub fn verdict(&self) -> &'static str {
+        match (self.pass, self.severity) {
+            (true, _) => "pass",
+            (false, Severity::Hard) => "FAIL",
+            (false, Severity::Soft) => "warn",
+        }
+    }
+}
+
+/// A named derived quantity (e.g. δ1, a precision bound) reported beside the checks.
+#[derive(Clone, Debug, Serialize)]
+pub struct Derived {
+    /// Name, e.g. `delta1`.
+    pub name: String,
+    /// Value.
+    pub value: f64,
+    /// Where it comes from.
+    pub reference: String,
+}
+
+/// The design report of one controller.
+#[derive(Clone, Debug, Serialize)]
+pub struct DesignReport {
+    /// Controller type name.
+    pub name: String,
+    /// Thesis chapter of the scheme.
+    pub chapter: u32,
+    /// Scheme name.
+    pub scheme: String,
+    /// Every checked condition.
+    pub checks: Vec<Check>,
+    /// Derived quantities.
+    pub derived: Vec<Derived>,
+    /// The derived control law, readable (σ, u_c …).
+    pub laws: Vec<(String, String)>,
+}
+
+impl DesignReport {
+    /// The hard checks that failed.
+    pub fn hard_failures(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| !c.pass && c.severity == Severity::Hard)
+    }
+    /// A plain-text table of the checks.
+    pub fn table(&self) -> String {
+        let mut s = format!("design report: {} (chapter {}, scheme {})\n", self.name, self.chapter, self.scheme);
+        for c in &self.checks {
+            s.push_str(&format!(
+                "  [{:4}] {:<22} {:<30} lhs={:<12.6} rhs={:<12.6} margin={:<12.4e} {:?}\n         {}\n",
+                c.verdict(),
+                c.id,
+                c.reference,
+                c.lhs,
+                c.rhs,
+                c.margin,
+                c.kind,
+                c.statement
+            ));
+        }
+        for d in &self.derived {
+            s.push_str(&format!("  {} = {} ({})\n", d.name, d.value, d.reference));
+        }
+        s
+    }
+}

@@ -1,0 +1,375 @@
+//! Classic sliding-mode control for chain-of-integrator plants (thesis (6.1)–(6.2), (2.1)–(2.3)).
+//!
+//! σ̇ is derived symbolically along the plant, split as σ̇ = θ + ρ(u + c·η) (2.3), and the
+//! compensation u_c = −θ/ρ cancels the nominal part; u = u_c − k·s(σ) with a switching function s.
+
+use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::hurwitz::routh;
+use super::options::Options;
+use super::smoothing::{parse_switching, smoothing_checks, Switching};
+use crate::diag::{Diagnostics, SpanRange};
+use crate::ir::Model;
+use crate::sym::{Arena, Id};
+use solvers::interval::Interval;
+
+/// The designed classic controller: expressions in states and `t` (parameters folded to their
+/// nominal values), the switching function and the report.
+#[derive(Clone, Debug)]
+pub struct ClassicDesign {
+    /// σ(x, t).
+    pub sigma: Id,
+    /// u_c(x, t) = −θ/ρ.
+    pub u_c: Id,
+    /// The switching gain k (constant or in x, t).
+    pub gain: Id,
+    /// The switching function.
+    pub switching: Switching,
+    /// Design report.
+    pub report: DesignReport,
+}
+
+/// Pieces shared by the schemes that start from σ̇ = θ + ρ(u + η) (2.3).
+#[derive(Clone, Debug)]
+pub struct SurfaceDynamics {
+    /// σ in states and `t`.
+    pub sigma: Id,
+    /// θ: σ̇ with u = 0, η = 0.
+    pub theta: Id,
+    /// ρ = ∂σ̇/∂u.
+    pub rho: Id,
+    /// ∂σ̇/∂η_j / ρ for each uncertainty (must be constant: matched uncertainty).
+    pub eta_gain: Vec<f64>,
+    /// ∂σ/∂e_i for linear surfaces (None when σ is nonlinear in e).
+    pub linear_coeffs: Option<Vec<f64>>,
+}
+
+fn sym_err(diags: &mut Diagnostics, at: SpanRange, what: &str, e: impl std::fmt::Display) {
+    diags.error(at, format!("{what}: {e}"));
+}
+
+/// Derive σ(x, t), θ and ρ for a chain-of-integrator plant with one input.
+pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<SurfaceDynamics> {
+    let n = m.states.len();
+    if m.inputs.len() != 1 {
+        diags.error(m.span, format!("this scheme is single-input; found {} inputs", m.inputs.len()));
+        return None;
+    }
+    let u = m.inputs[0].id;
+    // chain of integrators: dot(x_i) = x_{i+1}
+    for i in 0..n.saturating_sub(1) {
+        if m.plant[i] != m.states[i + 1].id {
+            let (a, b) = (&m.states[i].name, &m.states[i + 1].name);
+            diags.error(
+                m.plant_span,
+                format!(
+                    "the plant is not a chain of integrators (thesis (2.1)/(6.1)): `dot({a})` must be `{b}`, found `{}`",
+                    m.arena.display(m.plant[i])
+                ),
+            );
+            return None;
+        }
+    }
+    let Some(surface) = m.surface.clone() else {
+        diags.error(m.span, "missing `surface: sigma = …` (or `surface: hurwitz [c1, …]`)");
+        return None;
+    };
+    let Some(reference) = m.reference.clone() else {
+        diags.error(m.span, "missing `reference: { x1 = f(t) }`: the trajectory to track");
+        return None;
+    };
+    let a = &mut m.arena;
+    // ∂σ/∂e_n must be a nonzero constant (thesis §2.2 B)
+    let den = match a.diff(surface.in_errors, m.errors[n - 1].id) {
+        Ok(d) => d,
+        Err(e) => {
+            sym_err(diags, surface.span, "cannot differentiate the surface", e);
+            return None;
+        }
+    };
+    match a.as_const(den) {
+        Some(c) if c != 0.0 && c.is_finite() => {}
+        Some(_) => {
+            diags.error(
+                surface.span,
+                format!(
+                    "∂σ/∂e{n} = 0: the surface must contain e{n} (the highest error) with a nonzero constant coefficient, \
+                     otherwise σ̇ does not contain u (thesis §2.2 B)"
+                ),
+            );
+            return None;
+        }
+        None => {
+            diags.error(
+                surface.span,
+                format!(
+                    "∂σ/∂e{n} = {} is not constant; the thesis requires D_en σ to be a nonzero constant (§2.2 B) — make σ linear in e{n}",
+                    a.display(den)
+                ),
+            );
+            return None;
+        }
+    }
+    let linear_coeffs = linear_coefficients(a, surface.in_errors, &m.errors.iter().map(|e| e.id).collect::<Vec<_>>());
+    // σ(x, t): e_i = x_i − x_id(t)
+    let mut subst = Vec::new();
+    for i in 0..n {
+        let e = a.sub(m.states[i].id, reference.signals[i]);
+        subst.push((m.errors[i].id, e));
+    }
+    let sigma = a.substitute(surface.in_errors, &subst).ok()?;
+    // σ̇ = Σ ∂σ/∂x_i · ẋ_i + ∂σ/∂t
+    let mut sdot = match a.diff(sigma, m.t) {
+        Ok(d) => d,
+        Err(e) => {
+            sym_err(diags, surface.span, "cannot differentiate σ in t", e);
+            return None;
+        }
+    };
+    for i in 0..n {
+        let d = a.diff(sigma, m.states[i].id).ok()?;
+        let term = a.mul(d, m.plant[i]);
+        sdot = a.add(sdot, term);
+    }
+    // parameters at their nominal values
+    let psub: Vec<(Id, Id)> = m.params.iter().map(|p| (p.sym.id, a.num(p.nominal))).collect();
+    let sdot = a.substitute(sdot, &psub).ok()?;
+    let sigma = a.substitute(sigma, &psub).ok()?;
+    let rho = a.diff(sdot, u).ok()?;
+    if a.depends_on(rho, u) {
+        diags.error(
+            m.plant_span,
+            format!(
+                "the plant is not affine in `{}`: ∂σ̇/∂{} = {} still depends on it; write the plant as f(x, t) + b(x, t)·u",
+                m.inputs[0].name,
+                m.inputs[0].name,
+                a.display(rho)
+            ),
+        );
+        return None;
+    }
+    let zero = a.num(0.0);
+    let mut zero_sub = vec![(u, zero)];
+    zero_sub.extend(m.uncertainties.iter().map(|w| (w.sym.id, zero)));
+    let theta = a.substitute(sdot, &zero_sub).ok()?;
+    let mut eta_gain = Vec::new();
+    for w in &m.uncertainties {
+        let d = a.diff(sdot, w.sym.id).ok()?;
+        let ratio = a.div(d, rho);
+        let ratio = a.simplify(ratio).map(|r| r.0).unwrap_or(ratio);
+        match a.as_const(ratio) {
+            Some(c) => eta_gain.push(c),
+            None => {
+                diags.error(
+                    m.plant_span,
+                    format!(
+                        "uncertainty `{}` is not matched: it must enter as b(x, t)·(u + c·{}) with a constant c (thesis (2.1)); here ∂σ̇/∂{} / ρ = {}",
+                        w.sym.name,
+                        w.sym.name,
+                        w.sym.name,
+                        a.display(ratio)
+                    ),
+                );
+                return None;
+            }
+        }
+    }
+    let theta = a.simplify(theta).map(|r| r.0).unwrap_or(theta);
+    let rho = a.simplify(rho).map(|r| r.0).unwrap_or(rho);
+    let sigma = a.simplify(sigma).map(|r| r.0).unwrap_or(sigma);
+    Some(SurfaceDynamics { sigma, theta, rho, eta_gain, linear_coeffs })
+}
+
+/// Coefficients of σ in e_1…e_n when σ is linear in the errors with constant coefficients.
+fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f64>> {
+    let mut cs = Vec::new();
+    for &e in errors {
+        let d = a.diff(sigma, e).ok()?;
+        cs.push(a.as_const(d)?);
+    }
+    Some(cs)
+}
+
+/// The bound β on the worst |c_j·η_j| summed, over the domain (interval arithmetic when the bounds
+/// depend on the state). Returns (β, kind).
+pub fn uncertainty_bound(m: &Model, dynamics: &SurfaceDynamics, diags: &mut Diagnostics) -> Option<(f64, CheckKind)> {
+    let mut beta = 0.0;
+    let mut kind = CheckKind::Exact;
+    for (w, c) in m.uncertainties.iter().zip(&dynamics.eta_gain) {
+        let Some((b, span)) = w.bound else {
+            diags.error(w.sym.span, format!("uncertainty `{}` needs a bound `|{}| <= value`", w.sym.name, w.sym.name));
+            return None;
+        };
+        let value = match m.arena.as_const(b) {
+            Some(v) => v,
+            None => {
+                kind = CheckKind::Interval;
+                let iv = match eval_over_domain(m, b) {
+                    Ok(iv) => iv,
+                    Err(msg) => {
+                        diags.error(span, msg);
+                        return None;
+                    }
+                };
+                iv.hi
+            }
+        };
+        beta += c.abs() * value;
+    }
+    Some((beta, kind))
+}
+
+/// Interval enclosure of an expression over the declared domain and parameter intervals.
+pub fn eval_over_domain(m: &Model, e: Id) -> Result<Interval, String> {
+    let env = |s: Id| -> Option<Interval> {
+        if let Some((_, iv)) = m.domain.iter().find(|(d, _)| *d == s) {
+            return Some(*iv);
+        }
+        m.params.iter().find(|p| p.sym.id == s).map(|p| p.interval)
+    };
+    match m.arena.eval_interval(e, &env) {
+        Ok(iv) if iv.is_finite() => Ok(iv),
+        Ok(_) => Err(format!(
+            "`{}` is unbounded over the declared domain; declare `domain: {{ x1 in [lo, hi], … }}` bounding every state it uses",
+            m.arena.display(e)
+        )),
+        Err(err) => Err(format!(
+            "`{}` depends on names without a domain ({err}); declare `domain: {{ x1 in [lo, hi], … }}`",
+            m.arena.display(e)
+        )),
+    }
+}
+
+/// Design the classic scheme: `scheme: classic { k: …, switching: … }` or `eps: …` for k = β + ε.
+pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicDesign> {
+    let scheme = m.scheme.clone();
+    let opts = Options::new(&scheme.options, scheme.span, "scheme `classic`");
+    let switching = parse_switching(opts.get("switching"), scheme.span, diags);
+    let k_given = opts.optional_positive("k", diags);
+    let eps_given = opts.optional_positive("eps", diags);
+    opts.finish(diags);
+    let dynamics = surface_dynamics(m, diags)?;
+    let (switching, sw_span) = switching?;
+    let (beta, beta_kind) = uncertainty_bound(m, &dynamics, diags)?;
+    let k = match (k_given, eps_given) {
+        (Some(k), None) => k,
+        (None, Some(eps)) => beta + eps,
+        (Some(_), Some(_)) => {
+            diags.error(opts.span_of("eps"), "give either `k` or `eps` (k = β + ε), not both");
+            return None;
+        }
+        (None, None) => {
+            diags.error(scheme.span, "scheme `classic` needs the switching gain: `k: value`, or `eps: value` for k = β + ε (6.2)");
+            return None;
+        }
+    };
+    let mut checks = Vec::new();
+    let mut derived = Vec::new();
+    let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
+    match &dynamics.linear_coeffs {
+        Some(cs) => {
+            let cn = cs[cs.len() - 1];
+            let poly: Vec<f64> = cs[..cs.len() - 1].iter().map(|c| c / cn).collect();
+            let r = routh(&poly);
+            checks.push(Check::greater(
+                "surface.hurwitz",
+                "§6.2.1 / (2.1): Hurwitz surface",
+                "λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)",
+                r.min_first_column,
+                0.0,
+                CheckKind::Exact,
+                Severity::Hard,
+                surface_span,
+            ));
+        }
+        None => checks.push(Check {
+            id: "surface.hurwitz".into(),
+            reference: "§6.2.1".into(),
+            statement: "σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit".into(),
+            lhs: f64::NAN,
+            rhs: 0.0,
+            margin: f64::NAN,
+            pass: false,
+            kind: CheckKind::Sampled,
+            severity: Severity::Soft,
+            span: surface_span,
+        }),
+    }
+    // ρ ≠ 0
+    let (rho_min, rho_kind) = match m.arena.as_const(dynamics.rho) {
+        Some(r) => (r.abs(), CheckKind::Exact),
+        None => match eval_over_domain(m, dynamics.rho) {
+            Ok(iv) => (iv.mig(), CheckKind::Interval),
+            Err(msg) => {
+                diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
+                return None;
+            }
+        },
+    };
+    checks.push(Check::greater(
+        "control.rho",
+        "(2.3): ρ = (D_en σ)·b ≠ 0",
+        "|ρ|_min > 0: the input acts on σ̇ everywhere in the domain",
+        rho_min,
+        0.0,
+        rho_kind,
+        Severity::Hard,
+        m.plant_span,
+    ));
+    checks.push(Check::greater(
+        "reaching.gain",
+        "(6.2), Assumption 6.1: k = β + ε, ε > 0",
+        "switching gain k exceeds the uncertainty bound β (σσ̇ ≤ −ε|σ|·|ρ| outside the boundary layer)",
+        k,
+        beta,
+        beta_kind,
+        Severity::Hard,
+        scheme.span,
+    ));
+    derived.push(Derived { name: "k".into(), value: k, reference: "(6.2)".into() });
+    derived.push(Derived { name: "beta".into(), value: beta, reference: "Assumption 6.1".into() });
+    derived.push(Derived { name: "eps".into(), value: k - beta, reference: "(6.2): ε = k − β".into() });
+    smoothing_checks(&switching, k, beta, sw_span, &mut checks, &mut derived);
+    for p in &m.params {
+        let in_plant = m.plant.iter().any(|&r| m.arena.depends_on(r, p.sym.id));
+        if p.interval.lo < p.interval.hi && in_plant {
+            checks.push(Check {
+                id: format!("params.{}", p.sym.name),
+                reference: "(6.2): u_c from the nominal model".into(),
+                statement: format!(
+                    "`{}` ∈ [{}, {}] is folded to its nominal {}; the classic scheme's checks do not cover the interval",
+                    p.sym.name, p.interval.lo, p.interval.hi, p.nominal
+                ),
+                lhs: p.interval.hi - p.interval.lo,
+                rhs: 0.0,
+                margin: f64::NAN,
+                pass: false,
+                kind: CheckKind::Exact,
+                severity: Severity::Soft,
+                span: p.sym.span,
+            });
+        }
+    }
+    let u_c = {
+        let a = &mut m.arena;
+        let q = a.div(dynamics.theta, dynamics.rho);
+        let n = a.neg(q);
+        a.simplify(n).map(|r| r.0).unwrap_or(n)
+    };
+    let gain = m.arena.num(k);
+    let laws = vec![
+        ("sigma".to_string(), m.arena.display(dynamics.sigma)),
+        ("theta".to_string(), m.arena.display(dynamics.theta)),
+        ("rho".to_string(), m.arena.display(dynamics.rho)),
+        ("u_c".to_string(), m.arena.display(u_c)),
+        ("u_s".to_string(), format!("-{k}*{}(sigma)", switching.name())),
+    ];
+    let report = DesignReport {
+        name: m.name.clone(),
+        chapter: 6,
+        scheme: format!("classic/{}", switching.name()),
+        checks,
+        derived,
+        laws,
+    };
+    Some(ClassicDesign { sigma: dynamics.sigma, u_c, gain, switching, report })
+}

@@ -1,0 +1,75 @@
+//! Hurwitz test of a real polynomial by the Routh array.
+
+/// Result of the Routh test of `λ^m + a_{m-1}λ^{m-1} + … + a_0`.
+#[derive(Clone, Debug)]
+pub struct RouthResult {
+    /// Whether every root has negative real part.
+    pub hurwitz: bool,
+    /// The smallest entry of the first column (positive iff Hurwitz, for a monic polynomial).
+    pub min_first_column: f64,
+}
+
+/// Routh test. `coeffs` are `[a_0, a_1, …, a_{m-1}]` of the monic polynomial
+/// `λ^m + a_{m-1}λ^{m-1} + … + a_0` (ascending order, leading 1 implied).
+///
+/// A zero in the first column means a root on or to the right of the imaginary axis (or a
+/// degenerate case); it is reported as not Hurwitz, which is the safe verdict.
+pub fn routh(coeffs: &[f64]) -> RouthResult {
+    let m = coeffs.len();
+    if m == 0 {
+        // σ = e_1 alone: the sliding dynamics has order zero, trivially stable.
+        return RouthResult { hurwitz: true, min_first_column: f64::INFINITY };
+    }
+    // descending coefficients p[0] = 1, p[1] = a_{m-1}, …, p[m] = a_0
+    let mut p = vec![1.0];
+    p.extend(coeffs.iter().rev().copied());
+    let row0: Vec<f64> = p.iter().step_by(2).copied().collect();
+    let row1: Vec<f64> = p.iter().skip(1).step_by(2).copied().collect();
+    let mut rows = vec![row0, row1];
+    let mut first = vec![1.0, rows[1][0]];
+    for _ in 2..=m {
+        let (a, b) = (&rows[rows.len() - 2], &rows[rows.len() - 1]);
+        if b[0] == 0.0 || !b[0].is_finite() {
+            return RouthResult { hurwitz: false, min_first_column: 0.0f64.min(b[0]) };
+        }
+        let mut next = Vec::new();
+        for j in 0..a.len().saturating_sub(1) {
+            let a1 = a.get(j + 1).copied().unwrap_or(0.0);
+            let b1 = b.get(j + 1).copied().unwrap_or(0.0);
+            next.push((b[0] * a1 - a[0] * b1) / b[0]);
+        }
+        if next.is_empty() {
+            next.push(0.0);
+        }
+        first.push(next[0]);
+        rows.push(next);
+    }
+    let min = first.iter().copied().fold(f64::INFINITY, f64::min);
+    RouthResult { hurwitz: min > 0.0 && min.is_finite(), min_first_column: min }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::routh;
+
+    #[test]
+    fn first_order() {
+        assert!(routh(&[5.0]).hurwitz);
+        assert!(!routh(&[-5.0]).hurwitz);
+        assert!(!routh(&[0.0]).hurwitz);
+    }
+
+    #[test]
+    fn second_and_third_order() {
+        // (λ+1)(λ+2) = λ² + 3λ + 2
+        assert!(routh(&[2.0, 3.0]).hurwitz);
+        // λ² − λ + 2 has roots with positive real part
+        assert!(!routh(&[2.0, -1.0]).hurwitz);
+        // (λ+1)³ = λ³ + 3λ² + 3λ + 1
+        assert!(routh(&[1.0, 3.0, 3.0]).hurwitz);
+        // λ³ + λ² + λ + 2: a1 a2 = 1 < a0 = 2 → unstable
+        assert!(!routh(&[2.0, 1.0, 1.0]).hurwitz);
+        // λ³ + λ² + 4λ + 4 has roots ±2j: on the axis → not Hurwitz
+        assert!(!routh(&[4.0, 4.0, 1.0]).hurwitz);
+    }
+}

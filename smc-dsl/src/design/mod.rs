@@ -1,0 +1,56 @@
+//! Scheme design: from the IR to a designed controller with its checked conditions.
+
+pub mod checks;
+pub mod classic;
+pub mod hurwitz;
+pub mod options;
+pub mod smoothing;
+
+use crate::diag::Diagnostics;
+use crate::ir::Model;
+pub use checks::{Check, CheckKind, DesignReport, Severity};
+
+/// The schemes the toolkit knows.
+pub const SCHEMES: &[&str] = &["classic"];
+
+/// A designed controller of any scheme.
+#[derive(Clone, Debug)]
+pub enum Design {
+    /// Classic SMC with a switching function (chapter 6).
+    Classic(classic::ClassicDesign),
+}
+
+impl Design {
+    /// The design report.
+    pub fn report(&self) -> &DesignReport {
+        match self {
+            Design::Classic(d) => &d.report,
+        }
+    }
+}
+
+/// Design the scheme the model names. Hard check failures are errors at the construct's span.
+pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
+    let d = match m.scheme.name.as_str() {
+        "classic" => classic::design_classic(m, diags).map(Design::Classic),
+        "" => None,
+        other => {
+            diags.error(m.scheme.span, format!("unknown scheme `{other}`; expected one of: {}", SCHEMES.join(", ")));
+            None
+        }
+    }?;
+    if let Err(e) = m.arena.check() {
+        diags.error(m.span, format!("deriving the control law: {e}"));
+        return None;
+    }
+    for c in d.report().hard_failures() {
+        diags.error(
+            c.span,
+            format!(
+                "design condition `{}` ({}) violated: {} — lhs = {}, rhs = {}, margin = {:.6e}",
+                c.id, c.reference, c.statement, c.lhs, c.rhs, c.margin
+            ),
+        );
+    }
+    Some(d)
+}

@@ -1,0 +1,257 @@
+//! Switching functions and their design checks (thesis chapter 6).
+//!
+//! `sign`, `sat` (6.6), Zinober's fractional interpolation (6.3) and the new fractional
+//! interpolation (6.7) with δ1 from (6.9). Proposition 6.1's properties P1–P3 are checked for the
+//! new one; for Zinober's the precision bound βδ/ε of §6.4 case 1 is reported.
+
+use super::checks::{Check, CheckKind, Derived, Severity};
+use super::options::Options;
+use crate::diag::{Diagnostics, SpanRange};
+use crate::ir::{OptionValue, SchemeOption};
+
+/// A switching function with its constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Switching {
+    /// sign(σ), sign(0) = 0.
+    Sign,
+    /// sat(σ, α) (6.6).
+    Sat {
+        /// Boundary layer α.
+        alpha: f64,
+    },
+    /// σ/(|σ| + δ) (6.3).
+    Zinober {
+        /// δ.
+        delta: f64,
+        /// The precision target α the user wants (for the precision-bound check), if given.
+        alpha: Option<f64>,
+    },
+    /// (|σ| + δ1)σ/(|σ| + δ)² (6.7).
+    NewFractional {
+        /// δ.
+        delta: f64,
+        /// δ1 (6.9).
+        delta1: f64,
+        /// Precision bound α.
+        alpha: f64,
+    },
+}
+
+impl Switching {
+    /// Name as in the DSL.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Switching::Sign => "sign",
+            Switching::Sat { .. } => "sat",
+            Switching::Zinober { .. } => "zinober",
+            Switching::NewFractional { .. } => "new_fractional",
+        }
+    }
+
+    /// f64 value of the (unit-gain) switching function, the reference the generated code and the
+    /// runtime are tested against.
+    pub fn eval(&self, s: f64) -> f64 {
+        match *self {
+            Switching::Sign => {
+                if s > 0.0 {
+                    1.0
+                } else if s < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
+            Switching::Sat { alpha } => (s / alpha).clamp(-1.0, 1.0),
+            Switching::Zinober { delta, .. } => s / (s.abs() + delta),
+            Switching::NewFractional { delta, delta1, .. } => (s.abs() + delta1) * s / ((s.abs() + delta) * (s.abs() + delta)),
+        }
+    }
+}
+
+/// The names `switching:` accepts.
+pub const SWITCHING_NAMES: &[&str] = &["sign", "sat", "zinober", "new_fractional"];
+
+/// Parse the `switching:` option.
+pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Diagnostics) -> Option<(Switching, SpanRange)> {
+    let Some(opt) = opt else { return Some((Switching::Sign, at)) };
+    let (name, inner): (&str, &[SchemeOption]) = match &opt.value {
+        OptionValue::Name(n) => (n.as_str(), &[]),
+        OptionValue::Block(n, inner) => (n.as_str(), inner.as_slice()),
+        _ => {
+            diags.error(opt.span, format!("`switching` takes one of {}", SWITCHING_NAMES.join(", ")));
+            return None;
+        }
+    };
+    let o = Options::new(inner, opt.span, &format!("switching function `{name}`"));
+    let sw = match name {
+        "sign" => Some(Switching::Sign),
+        "sat" => o.positive("alpha", diags).map(|alpha| Switching::Sat { alpha }),
+        "zinober" => {
+            let delta = o.positive("delta", diags);
+            let alpha = o.optional_positive("alpha", diags);
+            delta.map(|delta| Switching::Zinober { delta, alpha })
+        }
+        "new_fractional" => {
+            let delta = o.positive("delta", diags);
+            let alpha = o.positive("alpha", diags);
+            let given = o.optional_positive("delta1", diags);
+            match (delta, alpha) {
+                (Some(delta), Some(alpha)) => {
+                    let required = 2.0 * delta + delta * delta / alpha;
+                    let delta1 = given.unwrap_or(required);
+                    if let Some(g) = given {
+                        let rel = (g - required).abs() / required;
+                        if rel > 1e-9 {
+                            let span = o.span_of("delta1");
+                            diags.error(
+                                span,
+                                format!(
+                                    "inconsistent delta1 = {g}: Proposition 6.1 (6.9) requires delta1 = 2*delta + delta^2/alpha = {required} \
+                                     for delta = {delta}, alpha = {alpha}; remove `delta1` to have it derived"
+                                ),
+                            );
+                            return None;
+                        }
+                    }
+                    Some(Switching::NewFractional { delta, delta1, alpha })
+                }
+                _ => None,
+            }
+        }
+        other => {
+            diags.error(
+                opt.span,
+                format!("unknown switching function `{other}`; expected one of {}", SWITCHING_NAMES.join(", ")),
+            );
+            None
+        }
+    };
+    o.finish(diags);
+    sw.map(|s| (s, opt.span))
+}
+
+/// Checks and derived quantities of a switching function with gain `k` against a bound `beta`.
+pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, checks: &mut Vec<Check>, derived: &mut Vec<Derived>) {
+    match *sw {
+        Switching::Sign => {}
+        Switching::Sat { alpha } => {
+            checks.push(Check::at_least(
+                "sat.outside_gain",
+                "(6.6)",
+                "the equivalent gain of k·sat(σ, α) outside |σ| ≥ α equals k ≥ β: |σ| ≤ α is reached",
+                k,
+                beta,
+                CheckKind::Exact,
+                Severity::Hard,
+                span,
+            ));
+            derived.push(Derived { name: "precision_bound".into(), value: alpha, reference: "(6.6): |σ| ≤ α".into() });
+        }
+        Switching::Zinober { delta, alpha } => {
+            let eps = k - beta;
+            let bound = if eps > 0.0 { beta * delta / eps } else { f64::INFINITY };
+            derived.push(Derived {
+                name: "zinober_precision_bound".into(),
+                value: bound,
+                reference: "§6.4 case 1: |σ| → βδ/ε".into(),
+            });
+            if let Some(alpha) = alpha {
+                checks.push(Check::at_least(
+                    "zinober.precision",
+                    "§6.4 case 1, (6.5)",
+                    "Zinober's precision bound βδ/ε is within the target α (α ≥ βδ/ε)",
+                    alpha,
+                    bound,
+                    CheckKind::Exact,
+                    Severity::Soft,
+                    span,
+                ));
+            }
+        }
+        Switching::NewFractional { delta, delta1, alpha } => {
+            checks.push(Check::at_least(
+                "prop6.1.P1",
+                "Proposition 6.1 P1",
+                "k3 = k·g(σ) ≥ k for |σ| ≥ α, equivalently α(δ1 − 2δ) ≥ δ²",
+                alpha * (delta1 - 2.0 * delta),
+                delta * delta,
+                CheckKind::Exact,
+                Severity::Hard,
+                span,
+            ));
+            let (left, right) = one_sided_slopes(sw, k);
+            let expected = -k * delta1 / (delta * delta);
+            checks.push(Check::equal(
+                "prop6.1.P2",
+                "Proposition 6.1 P2 (6.11)–(6.13)",
+                "u_s is C¹ at σ = 0: left slope = right slope = −kδ1/δ² (one-sided difference quotients at ±1e-7·δ)",
+                left,
+                right,
+                1e-5,
+                CheckKind::Sampled,
+                Severity::Hard,
+                span,
+            ));
+            checks.push(Check::equal(
+                "prop6.1.P2.slope",
+                "Proposition 6.1 (6.13)",
+                "the slope at σ = 0 equals −kδ1/δ²",
+                0.5 * (left + right),
+                expected,
+                1e-5,
+                CheckKind::Sampled,
+                Severity::Hard,
+                span,
+            ));
+            // P3: g(σ) = (σ² + δ1σ)/(σ² + 2δσ + δ²) for σ > 0: numerator and denominator are monic
+            // quadratics, so lim g = 1 whatever δ, δ1 — the ratio of leading coefficients.
+            checks.push(Check::equal(
+                "prop6.1.P3",
+                "Proposition 6.1 P3",
+                "k3 → k as |σ| → ∞ (leading-coefficient ratio of g(σ) = 1)",
+                1.0,
+                1.0,
+                0.0,
+                CheckKind::Exact,
+                Severity::Hard,
+                span,
+            ));
+            checks.push(Check::equal(
+                "eq6.9",
+                "(6.9)",
+                "δ1 = 2δ + δ²/α",
+                delta1,
+                2.0 * delta + delta * delta / alpha,
+                1e-9,
+                CheckKind::Exact,
+                Severity::Hard,
+                span,
+            ));
+            checks.push(Check::at_least(
+                "reaching.outside_alpha",
+                "Proposition 6.1 P1, Assumption 6.1",
+                "outside |σ| ≥ α the equivalent gain k3 ≥ k ≥ β: |σ| ≤ α is reached",
+                k,
+                beta,
+                CheckKind::Exact,
+                Severity::Hard,
+                span,
+            ));
+            derived.push(Derived { name: "delta1".into(), value: delta1, reference: "(6.9)".into() });
+            derived.push(Derived { name: "slope_at_zero".into(), value: expected, reference: "(6.13): −kδ1/δ²".into() });
+            derived.push(Derived { name: "precision_bound".into(), value: alpha, reference: "Proposition 6.1: |σ| ≤ α".into() });
+        }
+    }
+}
+
+/// One-sided difference quotients of −k·s(σ) at σ = 0 with step 1e-7·δ.
+fn one_sided_slopes(sw: &Switching, k: f64) -> (f64, f64) {
+    let delta = match *sw {
+        Switching::NewFractional { delta, .. } | Switching::Zinober { delta, .. } => delta,
+        Switching::Sat { alpha } => alpha,
+        Switching::Sign => 1.0,
+    };
+    let h = 1e-7 * delta;
+    let u = |s: f64| -k * sw.eval(s);
+    ((u(0.0) - u(-h)) / h, (u(h) - u(0.0)) / h)
+}

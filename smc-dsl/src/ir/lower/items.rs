@@ -1,0 +1,389 @@
+//! Lowering of the individual entries.
+
+use super::*;
+
+
+impl Cx {
+    pub(super) fn lower_params(&mut self, decls: Option<&Vec<ast::ParamDecl>>) -> Vec<Param> {
+        let mut out = Vec::new();
+        for d in decls.into_iter().flatten() {
+            let n = d.name.to_string();
+            let ctx = format!("parameter `{n}`");
+            let nominal = d.nominal.as_ref().and_then(|e| self.constant(e, &ctx));
+            let mut interval = match &d.interval {
+                Some((lo, hi)) => {
+                    let l = self.constant(lo, &ctx);
+                    let h = self.constant(hi, &ctx);
+                    match (l, h) {
+                        (Some(l), Some(h)) if l <= h => Some(Interval::new(l, h)),
+                        (Some(l), Some(h)) => {
+                            self.diags.error(lo.span.to(hi.span), format!("interval of `{n}` is empty: [{l}, {h}]; write `[lo, hi]` with lo <= hi"));
+                            None
+                        }
+                        _ => None,
+                    }
+                }
+                None => None,
+            };
+            if let (Some(tol), Some(nom)) = (&d.tolerance, nominal) {
+                let (expr, pct) = match &tol.kind {
+                    ExprKind::Percent(inner) => (inner.as_ref(), true),
+                    _ => (tol, false),
+                };
+                if let Some(v) = self.constant(expr, &ctx) {
+                    let half = if pct { nom.abs() * v / 100.0 } else { v };
+                    if !(half >= 0.0) {
+                        self.diags.error(tol.span, format!("tolerance of `{n}` must be non-negative, found {v}"));
+                    } else if interval.is_some() {
+                        self.diags.error(tol.span, format!("`{n}` has both `+-` and `in [..]`; give one of them"));
+                    } else {
+                        interval = Some(Interval::new(nom - half, nom + half));
+                    }
+                }
+            } else if let (Some(tol), None) = (&d.tolerance, nominal) {
+                self.diags.error(tol.span, format!("`+-` needs a nominal value: write `{n} = value +- tolerance`"));
+            }
+            let nominal = match (nominal, interval) {
+                (Some(v), _) => v,
+                (None, Some(i)) => 0.5 * (i.lo + i.hi),
+                (None, None) => 0.0,
+            };
+            let interval = interval.unwrap_or(Interval::point(nominal));
+            if !(interval.lo <= nominal && nominal <= interval.hi) {
+                let span = d.nominal.as_ref().map_or(d.span, |e| e.span);
+                self.diags.error(
+                    span,
+                    format!(
+                        "parameter `{n}` = {nominal} is outside its interval [{}, {}]; move the value into the interval or widen it",
+                        interval.lo, interval.hi
+                    ),
+                );
+            }
+            let span = SpanRange::single(d.name.span());
+            let id = self.declare_one(&n, NameKind::Param, span);
+            self.param_values.push((id, nominal));
+            out.push(Param { sym: Symbol { name: n, id, span }, nominal, interval });
+        }
+        out
+    }
+
+    pub(super) fn lower_bounds(&mut self, decls: Option<&Vec<ast::BoundDecl>>, mut us: Vec<Uncertainty>) -> Vec<Uncertainty> {
+        for b in decls.into_iter().flatten() {
+            let n = b.name.to_string();
+            let Some(idx) = us.iter().position(|u| u.sym.name == n) else { continue };
+            let allowed = [NameKind::State, NameKind::Time, NameKind::Param];
+            let Some(id) = self.expr(&b.bound, &allowed, &format!("the bound on `{n}`")) else { continue };
+            let params = self.param_values.clone();
+            if let Ok(v) = self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
+                if !(v > 0.0) {
+                    let what = if b.derivative { format!("|dot({n})|") } else { format!("|{n}|") };
+                    self.diags.error(b.bound.span, format!("the bound on {what} must be positive, found {v}; a bound is a number > 0"));
+                    continue;
+                }
+            }
+            let slot = if b.derivative { &mut us[idx].rate_bound } else { &mut us[idx].bound };
+            if slot.is_some() {
+                self.diags.error(b.span, format!("`{n}` already has this bound; give each bound once"));
+            }
+            *slot = Some((id, b.bound.span));
+        }
+        us
+    }
+
+    pub(super) fn lower_plant(
+        &mut self,
+        plant: Option<(&Vec<ast::Equation>, SpanRange)>,
+        states: &[Symbol],
+        whole: SpanRange,
+    ) -> (Vec<Id>, SpanRange) {
+        let zero = self.arena.num(0.0);
+        let mut rhs: Vec<Option<Id>> = vec![None; states.len()];
+        let Some((eqs, span)) = plant else {
+            self.diags.error(whole, "missing `plant: { dot(x1) = …, … }`: one equation per state");
+            return (vec![zero; states.len()], whole);
+        };
+        let allowed = [NameKind::State, NameKind::Input, NameKind::Param, NameKind::Uncertainty, NameKind::Time];
+        for eq in eqs {
+            let n = eq.name.to_string();
+            let Some(idx) = states.iter().position(|s| s.name == n) else {
+                self.diags.error(eq.span, format!("`{n}` is not a state; the plant gives `dot(state) = …` for each of: {}", names_of(states)));
+                continue;
+            };
+            if !eq.is_derivative {
+                self.diags.error(eq.span, format!("write `dot({n}) = …`: plant equations give the time derivative of a state"));
+                continue;
+            }
+            if rhs[idx].is_some() {
+                self.diags.error(eq.span, format!("duplicate equation for `dot({n})`; give each state one equation"));
+                continue;
+            }
+            rhs[idx] = Some(self.expr(&eq.rhs, &allowed, "the plant").unwrap_or(zero));
+        }
+        for (i, r) in rhs.iter().enumerate() {
+            if r.is_none() {
+                self.diags.error(span, format!("the plant has no equation for `dot({})`; add `dot({}) = …`", states[i].name, states[i].name));
+            }
+        }
+        (rhs.into_iter().map(|r| r.unwrap_or(zero)).collect(), span)
+    }
+
+    pub(super) fn lower_reference(
+        &mut self,
+        r: &ast::ReferenceDecl,
+        span: SpanRange,
+        states: &[Symbol],
+        syms: Vec<Symbol>,
+    ) -> Option<Reference> {
+        let eqs = match r {
+            ast::ReferenceDecl::Explicit(eqs) => eqs,
+            ast::ReferenceDecl::Model { .. } => {
+                self.diags.error(span, "reference models `model { … }` are not supported yet; give the reference explicitly in `t`, e.g. `reference: { x1 = sin(t) }`");
+                return None;
+            }
+        };
+        let mut given: Vec<Option<Id>> = vec![None; states.len()];
+        for eq in eqs {
+            let n = eq.name.to_string();
+            let idx = states.iter().position(|s| s.name == n || format!("{}d", s.name) == n);
+            let Some(idx) = idx else {
+                self.diags.error(eq.span, format!("`{n}` is not a state; the reference gives `state = f(t)` for states {}", names_of(states)));
+                continue;
+            };
+            if eq.is_derivative {
+                self.diags.error(eq.span, "an explicit reference is written `x1 = f(t)`; `dot(…)` belongs in `reference: model { … }`");
+                continue;
+            }
+            given[idx] = self.expr(&eq.rhs, &[NameKind::Time, NameKind::Param], "the reference");
+        }
+        let t = self.names.get("t").map(|e| e.id)?;
+        let mut signals = Vec::new();
+        for i in 0..states.len() {
+            let s = match (given[i], i) {
+                (Some(g), _) => g,
+                (None, 0) => {
+                    self.diags.error(span, format!("the reference needs `{} = f(t)`", states[0].name));
+                    return None;
+                }
+                (None, _) => match self.arena.diff(signals[i - 1], t) {
+                    Ok(d) => d,
+                    Err(e) => {
+                        self.diags.error(span, format!("cannot differentiate the reference of `{}`: {e}", states[i - 1].name));
+                        return None;
+                    }
+                },
+            };
+            signals.push(s);
+        }
+        Some(Reference { syms, signals, span })
+    }
+
+    pub(super) fn lower_surface(&mut self, s: &ast::SurfaceDecl, span: SpanRange, errors: &[Symbol]) -> Option<Surface> {
+        match s {
+            ast::SurfaceDecl::Expr(e) => {
+                let id = self.expr(e, &[NameKind::Error, NameKind::Time, NameKind::Param], "the surface")?;
+                Some(Surface { in_errors: id, span: e.span })
+            }
+            ast::SurfaceDecl::Hurwitz(cs, lspan) => {
+                if cs.len() + 1 != errors.len() {
+                    self.diags.error(
+                        *lspan,
+                        format!("`hurwitz` needs n-1 = {} coefficients [c1, …] for {} states, found {}", errors.len().saturating_sub(1), errors.len(), cs.len()),
+                    );
+                    return None;
+                }
+                let mut sigma = errors.last().map(|e| e.id)?;
+                for (c, e) in cs.iter().zip(errors) {
+                    let v = self.constant(c, "a surface coefficient")?;
+                    let k = self.arena.num(v);
+                    let term = self.arena.mul(k, e.id);
+                    sigma = self.arena.add(sigma, term);
+                }
+                Some(Surface { in_errors: sigma, span })
+            }
+        }
+    }
+
+    pub(super) fn lower_opts(&mut self, opts: &[ast::Opt]) -> Vec<SchemeOption> {
+        let mut out: Vec<SchemeOption> = Vec::new();
+        for o in opts {
+            let key = o.key.to_string();
+            if out.iter().any(|p| p.key == key) {
+                self.diags.error(o.span, format!("duplicate option `{key}`; give each option once"));
+                continue;
+            }
+            let value = match &o.value {
+                OptValue::Block(n, inner) => OptionValue::Block(n.to_string(), self.lower_opts(inner)),
+                OptValue::Bare(inner) => OptionValue::Block(String::new(), self.lower_opts(inner)),
+                OptValue::Expr(e) => match self.option_expr(e) {
+                    Some(v) => v,
+                    None => continue,
+                },
+            };
+            out.push(SchemeOption { key, value, span: o.span });
+        }
+        out
+    }
+
+    fn option_expr(&mut self, e: &ast::Expr) -> Option<OptionValue> {
+        if let ExprKind::Var(i) = &e.kind {
+            let n = i.to_string();
+            if n != "pi" && self.names.get(&n).is_none() {
+                return Some(OptionValue::Name(n));
+            }
+        }
+        if let ExprKind::List(items) = &e.kind {
+            let mut v = Vec::new();
+            for it in items {
+                v.push(self.constant(it, "a list entry")?);
+            }
+            return Some(OptionValue::List(v));
+        }
+        let id = self.expr(e, ALL_KINDS, "a scheme option")?;
+        let params = self.param_values.clone();
+        match self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
+            Ok(v) if v.is_finite() => Some(OptionValue::Num(v)),
+            Ok(v) => {
+                self.diags.error(e.span, format!("option evaluates to {v}; it must be finite"));
+                None
+            }
+            Err(_) => Some(OptionValue::Expr(id)),
+        }
+    }
+
+    pub(super) fn lower_domain(&mut self, decls: Option<&Vec<ast::ParamDecl>>) -> Vec<(Id, Interval)> {
+        let mut out = Vec::new();
+        for d in decls.into_iter().flatten() {
+            let n = d.name.to_string();
+            let Some(entry) = self.names.get(&n).copied().filter(|e| matches!(e.kind, NameKind::State | NameKind::Time)) else {
+                self.diags.error(d.span, format!("`{n}` is not a state or `t`; a domain bounds states: `x1 in [lo, hi]`"));
+                continue;
+            };
+            let Some((lo, hi)) = &d.interval else {
+                self.diags.error(d.span, format!("write `{n} in [lo, hi]`"));
+                continue;
+            };
+            let (Some(l), Some(h)) = (self.constant(lo, "a domain bound"), self.constant(hi, "a domain bound")) else { continue };
+            if l > h {
+                self.diags.error(lo.span.to(hi.span), format!("domain of `{n}` is empty: [{l}, {h}]"));
+                continue;
+            }
+            out.push((entry.id, Interval::new(l, h)));
+        }
+        out
+    }
+
+    pub(super) fn lower_simulate(
+        &mut self,
+        opts: &[ast::Opt],
+        states: &[Symbol],
+        params: &[Param],
+        us: &[Uncertainty],
+    ) -> SimSpec {
+        let mut spec = SimSpec {
+            x0: vec![0.0; states.len()],
+            t_end: 10.0,
+            substeps: 10,
+            params: params.iter().map(|p| p.nominal).collect(),
+            disturbance: us.iter().map(|_| self.arena.num(0.0)).collect(),
+            surges: Vec::new(),
+            band: None,
+        };
+        let signal_kinds = [NameKind::State, NameKind::Time, NameKind::Param];
+        for o in opts {
+            let key = o.key.to_string();
+            let expr = match &o.value {
+                OptValue::Expr(e) => Some(e),
+                _ => None,
+            };
+            match (key.as_str(), expr) {
+                ("x0", Some(e)) => match &e.kind {
+                    ExprKind::List(items) if items.len() == states.len() => {
+                        for (i, it) in items.iter().enumerate() {
+                            spec.x0[i] = self.constant(it, "an initial state").unwrap_or(0.0);
+                        }
+                    }
+                    _ => self.diags.error(e.span, format!("`x0` is a list of {} initial values `[…]`", states.len())),
+                },
+                ("t_end", Some(e)) => {
+                    let v = self.constant(e, "`t_end`").unwrap_or(1.0);
+                    if !(v > 0.0 && v <= 1e6) {
+                        self.diags.error(e.span, format!("`t_end` must be in (0, 1e6] seconds, found {v}"));
+                    } else {
+                        spec.t_end = v;
+                    }
+                }
+                ("substeps", Some(e)) => {
+                    let v = self.constant(e, "`substeps`").unwrap_or(1.0);
+                    if !(v >= 1.0 && v <= 1000.0 && v.fract() == 0.0) {
+                        self.diags.error(e.span, format!("`substeps` must be an integer in 1..=1000, found {v}"));
+                    } else {
+                        spec.substeps = v as u32;
+                    }
+                }
+                ("band", Some(e)) => spec.band = self.constant(e, "`band`"),
+                ("surge", None) => {
+                    if let OptValue::Bare(inner) = &o.value {
+                        if let Some(s) = self.lower_surge(inner, us) {
+                            spec.surges.push(s);
+                        }
+                    } else {
+                        self.diags.error(o.span, "write `surge: { at: time, eta: signal }`");
+                    }
+                }
+                (k, Some(e)) => {
+                    if let Some(i) = us.iter().position(|u| u.sym.name == k) {
+                        if let Some(id) = self.expr(e, &signal_kinds, "a disturbance signal") {
+                            spec.disturbance[i] = id;
+                        }
+                    } else if let Some(i) = params.iter().position(|p| p.sym.name == k) {
+                        if let Some(v) = self.constant(e, "a true parameter value") {
+                            let iv = params[i].interval;
+                            if !iv.contains(v) {
+                                self.diags.error(e.span, format!("true value {v} of `{k}` is outside its declared interval [{}, {}]; the design only covers the interval", iv.lo, iv.hi));
+                            }
+                            spec.params[i] = v;
+                        }
+                    } else {
+                        self.diags.error(o.span, format!("unknown simulation setting `{k}`; expected x0, t_end, substeps, band, surge, an uncertainty or a parameter name"));
+                    }
+                }
+                (k, None) => self.diags.error(o.span, format!("`{k}` takes a value, not a block")),
+            }
+        }
+        spec
+    }
+
+    fn lower_surge(&mut self, opts: &[ast::Opt], us: &[Uncertainty]) -> Option<Surge> {
+        let mut at = None;
+        let mut disturbance = Vec::new();
+        for o in opts {
+            let k = o.key.to_string();
+            let OptValue::Expr(e) = &o.value else {
+                self.diags.error(o.span, format!("`{k}` takes a value"));
+                continue;
+            };
+            if k == "at" {
+                at = self.constant(e, "the surge time");
+            } else if let Some(i) = us.iter().position(|u| u.sym.name == k) {
+                if let Some(id) = self.expr(e, &[NameKind::State, NameKind::Time, NameKind::Param], "a disturbance signal") {
+                    disturbance.push((i, id));
+                }
+            } else {
+                self.diags.error(o.span, format!("unknown surge setting `{k}`; expected `at` or an uncertainty name"));
+            }
+        }
+        match at {
+            Some(at) => Some(Surge { at, disturbance }),
+            None => {
+                if let Some(o) = opts.first() {
+                    self.diags.error(o.span, "a surge needs `at: time`");
+                }
+                None
+            }
+        }
+    }
+}
+
+fn names_of(s: &[Symbol]) -> String {
+    s.iter().map(|s| format!("`{}`", s.name)).collect::<Vec<_>>().join(", ")
+}

@@ -1,0 +1,8 @@
+//! IR: the resolved model of a description.
+
+pub mod lower;
+pub mod model;
+pub mod names;
+
+pub use lower::lower;
+pub use model::*;

@@ -1,0 +1,197 @@
+//! The intermediate representation: names resolved to symbols of one expression arena, constants
+//! evaluated, every construct still carrying its source range for later diagnostics.
+
+use crate::diag::SpanRange;
+use crate::sym::{Arena, Id};
+use solvers::interval::Interval;
+
+/// The scalar type of the generated controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Scalar {
+    /// `f32` (single precision, what a Cortex-M4F FPU computes)
+    F32,
+    /// `f64`
+    F64,
+}
+
+impl Scalar {
+    /// The Rust type name.
+    pub fn rust_name(self) -> &'static str {
+        match self {
+            Scalar::F32 => "f32",
+            Scalar::F64 => "f64",
+        }
+    }
+}
+
+/// A named symbol with its source range.
+#[derive(Clone, Debug)]
+pub struct Symbol {
+    /// The name as written.
+    pub name: String,
+    /// Its arena symbol.
+    pub id: Id,
+    /// Where it was declared.
+    pub span: SpanRange,
+}
+
+/// A parameter: nominal value (used by the control law) and interval (used by the checks).
+#[derive(Clone, Debug)]
+pub struct Param {
+    /// The symbol.
+    pub sym: Symbol,
+    /// Nominal value.
+    pub nominal: f64,
+    /// Interval of possible true values; a point interval when only a value was given.
+    pub interval: Interval,
+}
+
+/// A bounded uncertainty `|η| ≤ β`, `|η̇| ≤ β_d`.
+#[derive(Clone, Debug)]
+pub struct Uncertainty {
+    /// The symbol that stands for the unknown signal in the plant.
+    pub sym: Symbol,
+    /// The bound on |η| (an expression in states and `t`, usually constant).
+    pub bound: Option<(Id, SpanRange)>,
+    /// The bound on |η̇|.
+    pub rate_bound: Option<(Id, SpanRange)>,
+}
+
+/// A reference trajectory.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    /// Symbols `x1d…xnd` standing for the reference of each state.
+    pub syms: Vec<Symbol>,
+    /// Their values as explicit functions of `t`, one per state.
+    pub signals: Vec<Id>,
+    /// Where the reference was declared.
+    pub span: SpanRange,
+}
+
+/// The sliding surface.
+#[derive(Clone, Debug)]
+pub struct Surface {
+    /// σ in terms of the error symbols `e1…en` (and possibly `t`).
+    pub in_errors: Id,
+    /// Where it was declared.
+    pub span: SpanRange,
+}
+
+/// A value in a scheme's option tree, with constants already evaluated where they could be.
+#[derive(Clone, Debug)]
+pub enum OptionValue {
+    /// A number.
+    Num(f64),
+    /// An expression that is not constant (e.g. in the states).
+    Expr(Id),
+    /// A name (e.g. `sign`, `worst_case_bound`).
+    Name(String),
+    /// A list of numbers.
+    List(Vec<f64>),
+    /// A named block `name { … }`.
+    Block(String, Vec<SchemeOption>),
+}
+
+/// `key: value` of a scheme option tree.
+#[derive(Clone, Debug)]
+pub struct SchemeOption {
+    /// Option name.
+    pub key: String,
+    /// Its value.
+    pub value: OptionValue,
+    /// Where it was written.
+    pub span: SpanRange,
+}
+
+/// The chosen scheme and its options.
+#[derive(Clone, Debug)]
+pub struct SchemeDecl {
+    /// Scheme name.
+    pub name: String,
+    /// Options.
+    pub options: Vec<SchemeOption>,
+    /// Where it was declared.
+    pub span: SpanRange,
+}
+
+/// A disturbance change at a given time (for the simulation truth).
+#[derive(Clone, Debug)]
+pub struct Surge {
+    /// When it happens.
+    pub at: f64,
+    /// New disturbance signals, one per uncertainty (by index).
+    pub disturbance: Vec<(usize, Id)>,
+}
+
+/// The simulation truth: what `smc sim` and the examples integrate.
+#[derive(Clone, Debug)]
+pub struct SimSpec {
+    /// Initial state.
+    pub x0: Vec<f64>,
+    /// End time.
+    pub t_end: f64,
+    /// RK4 sub-steps per sample.
+    pub substeps: u32,
+    /// True parameter values (nominal unless overridden).
+    pub params: Vec<f64>,
+    /// Disturbance signal per uncertainty, in `t` and the states.
+    pub disturbance: Vec<Id>,
+    /// Disturbance surges.
+    pub surges: Vec<Surge>,
+    /// Precision band ε for the reaching-time metric.
+    pub band: Option<f64>,
+}
+
+/// A whole resolved controller description.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Type name of the generated controller.
+    pub name: String,
+    /// Where the name was written.
+    pub name_span: SpanRange,
+    /// Doc comments.
+    pub docs: Vec<String>,
+    /// Scalar type.
+    pub scalar: Scalar,
+    /// Sample time T_s in seconds.
+    pub sample_time: f64,
+    /// Where the sample time was written.
+    pub sample_time_span: SpanRange,
+    /// The expression arena all expressions live in.
+    pub arena: Arena,
+    /// Time `t`.
+    pub t: Id,
+    /// States, in declaration order.
+    pub states: Vec<Symbol>,
+    /// Inputs.
+    pub inputs: Vec<Symbol>,
+    /// Parameters.
+    pub params: Vec<Param>,
+    /// Uncertainties.
+    pub uncertainties: Vec<Uncertainty>,
+    /// Plant right-hand sides, one per state (index = state index).
+    pub plant: Vec<Id>,
+    /// Where the plant was declared.
+    pub plant_span: SpanRange,
+    /// Error symbols `e1…en`.
+    pub errors: Vec<Symbol>,
+    /// Reference trajectory.
+    pub reference: Option<Reference>,
+    /// Sliding surface.
+    pub surface: Option<Surface>,
+    /// Scheme.
+    pub scheme: SchemeDecl,
+    /// Operating domain: boxes on states (and `t`) for state-dependent conditions.
+    pub domain: Vec<(Id, Interval)>,
+    /// Simulation truth.
+    pub simulate: Option<SimSpec>,
+    /// The span of the whole description (for errors about missing entries).
+    pub span: SpanRange,
+}
+
+impl Model {
+    /// The nominal value of each parameter as a substitution environment.
+    pub fn param_value(&self, id: Id) -> Option<f64> {
+        self.params.iter().find(|p| p.sym.id == id).map(|p| p.nominal)
+    }
+}

@@ -1,0 +1,84 @@
+//! The name table: what each identifier of a description stands for.
+
+use crate::diag::SpanRange;
+use crate::sym::Id;
+use std::collections::HashMap;
+
+/// What a name stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NameKind {
+    /// A plant state.
+    State,
+    /// A control input.
+    Input,
+    /// A parameter.
+    Param,
+    /// A bounded uncertainty signal.
+    Uncertainty,
+    /// Time `t`.
+    Time,
+    /// A tracking error `e_i`.
+    Error,
+    /// A reference signal `x_id`.
+    Reference,
+    /// The sliding variable `sigma`.
+    Sigma,
+}
+
+impl NameKind {
+    /// A word for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            NameKind::State => "state",
+            NameKind::Input => "input",
+            NameKind::Param => "parameter",
+            NameKind::Uncertainty => "uncertainty",
+            NameKind::Time => "time",
+            NameKind::Error => "tracking error",
+            NameKind::Reference => "reference signal",
+            NameKind::Sigma => "sliding variable",
+        }
+    }
+}
+
+/// One declared name.
+#[derive(Clone, Copy, Debug)]
+pub struct NameEntry {
+    /// What it is.
+    pub kind: NameKind,
+    /// Its symbol.
+    pub id: Id,
+    /// Where it was declared.
+    pub span: SpanRange,
+}
+
+/// Names in declaration order, with lookup.
+#[derive(Default)]
+pub struct Names {
+    map: HashMap<String, NameEntry>,
+    order: Vec<String>,
+}
+
+impl Names {
+    /// Declare a name; returns the earlier declaration when the name is taken.
+    pub fn declare(&mut self, name: &str, entry: NameEntry) -> Result<(), NameEntry> {
+        if let Some(prev) = self.map.get(name) {
+            return Err(*prev);
+        }
+        self.map.insert(name.to_string(), entry);
+        self.order.push(name.to_string());
+        Ok(())
+    }
+    /// Look a name up.
+    pub fn get(&self, name: &str) -> Option<&NameEntry> {
+        self.map.get(name)
+    }
+    /// Names of the given kinds, in declaration order, for "did you mean" lists.
+    pub fn list(&self, kinds: &[NameKind]) -> Vec<&str> {
+        self.order
+            .iter()
+            .filter(|n| self.map.get(n.as_str()).is_some_and(|e| kinds.contains(&e.kind)))
+            .map(|s| s.as_str())
+            .collect()
+    }
+}

@@ -1,0 +1,206 @@
+//! The expression parser: a Pratt parser over Rust tokens.
+//!
+//! Rust's own expression grammar does not fit control formulas (`^` is XOR with the wrong
+//! precedence, `|x|` would be a closure), so expressions are parsed here with the usual
+//! mathematical precedence: `+ -` < `* /` < unary `-` < `^` (right associative) < postfix `%`.
+//! Nesting depth is limited so hostile input cannot overflow the stack.
+
+use super::ast::{BinOp, Expr, ExprKind};
+use crate::diag::SpanRange;
+use proc_macro2::{Delimiter, Spacing};
+use syn::ext::IdentExt;
+use syn::parse::ParseStream;
+use syn::{Ident, Token};
+
+/// Deepest nesting of parentheses, calls and operators accepted.
+pub const MAX_DEPTH: usize = 200;
+
+/// Parse one expression.
+pub fn parse_expr(input: ParseStream) -> syn::Result<Expr> {
+    parse_bp(input, 0, 0)
+}
+
+fn too_deep(input: ParseStream) -> syn::Error {
+    input.error(format!(
+        "expression nested more than {MAX_DEPTH} levels deep; split it into named definitions"
+    ))
+}
+
+/// Whether the next tokens are the tolerance operator `+-` (written without a space).
+pub fn peek_plus_minus(input: ParseStream) -> bool {
+    let c = input.cursor();
+    if let Some((p, rest)) = c.punct() {
+        if p.as_char() == '+' && p.spacing() == Spacing::Joint {
+            if let Some((q, _)) = rest.punct() {
+                return q.as_char() == '-';
+            }
+        }
+    }
+    false
+}
+
+fn peek_binop(input: ParseStream) -> Option<(BinOp, u8, u8)> {
+    if peek_plus_minus(input) {
+        return None;
+    }
+    // (operator, left binding power, right binding power)
+    if input.peek(Token![+]) && !input.peek(Token![+=]) {
+        Some((BinOp::Add, 1, 2))
+    } else if input.peek(Token![-]) && !input.peek(Token![->]) && !input.peek(Token![-=]) {
+        Some((BinOp::Sub, 1, 2))
+    } else if input.peek(Token![*]) && !input.peek(Token![*=]) {
+        Some((BinOp::Mul, 3, 4))
+    } else if input.peek(Token![/]) && !input.peek(Token![/=]) {
+        Some((BinOp::Div, 3, 4))
+    } else if input.peek(Token![^]) && !input.peek(Token![^=]) {
+        Some((BinOp::Pow, 8, 7))
+    } else {
+        None
+    }
+}
+
+const UNARY_BP: u8 = 5;
+
+fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<Expr> {
+    if depth > MAX_DEPTH {
+        return Err(too_deep(input));
+    }
+    let mut lhs = parse_prefix(input, depth)?;
+    loop {
+        if input.peek(Token![%]) {
+            let p: Token![%] = input.parse()?;
+            let span = lhs.span.to(SpanRange::single(p.span));
+            lhs = Expr { kind: ExprKind::Percent(Box::new(lhs)), span };
+            continue;
+        }
+        let Some((op, lbp, rbp)) = peek_binop(input) else { break };
+        if lbp < min_bp {
+            break;
+        }
+        // consume the operator token
+        let _: proc_macro2::Punct = input.parse()?;
+        let rhs = parse_bp(input, rbp, depth + 1)?;
+        let span = lhs.span.to(rhs.span);
+        lhs = Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span };
+    }
+    Ok(lhs)
+}
+
+fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<Expr> {
+    if depth > MAX_DEPTH {
+        return Err(too_deep(input));
+    }
+    if input.peek(Token![-]) {
+        let m: Token![-] = input.parse()?;
+        let inner = parse_bp(input, UNARY_BP, depth + 1)?;
+        let span = SpanRange::single(m.span).to(inner.span);
+        return Ok(Expr { kind: ExprKind::Neg(Box::new(inner)), span });
+    }
+    if input.peek(Token![+]) {
+        let _: Token![+] = input.parse()?;
+        return parse_bp(input, UNARY_BP, depth + 1);
+    }
+    if input.peek(Token![|]) {
+        let open: Token![|] = input.parse()?;
+        let inner = parse_bp(input, 0, depth + 1)?;
+        if !input.peek(Token![|]) {
+            return Err(input.error("expected the closing `|` of an absolute value `|x|`"));
+        }
+        let close: Token![|] = input.parse()?;
+        let span = SpanRange { start: open.span, end: close.span };
+        return Ok(Expr { kind: ExprKind::Abs(Box::new(inner)), span });
+    }
+    if input.peek(syn::LitInt) || input.peek(syn::LitFloat) {
+        return parse_number(input);
+    }
+    if input.peek(syn::token::Paren) {
+        let content;
+        let paren = syn::parenthesized!(content in input);
+        let inner = parse_bp(&content, 0, depth + 1)?;
+        expect_end(&content, "a closing `)`")?;
+        let span = SpanRange { start: paren.span.open(), end: paren.span.close() };
+        return Ok(Expr { span, ..inner });
+    }
+    if input.peek(syn::token::Bracket) {
+        let content;
+        let br = syn::bracketed!(content in input);
+        let mut items = Vec::new();
+        while !content.is_empty() {
+            items.push(parse_bp(&content, 0, depth + 1)?);
+            if content.is_empty() {
+                break;
+            }
+            let _: Token![,] = content.parse()?;
+        }
+        let span = SpanRange { start: br.span.open(), end: br.span.close() };
+        return Ok(Expr { kind: ExprKind::List(items), span });
+    }
+    if input.peek(Ident::peek_any) {
+        let name = Ident::parse_any(input)?;
+        if input.peek(syn::token::Paren) {
+            let content;
+            let paren = syn::parenthesized!(content in input);
+            let mut args = Vec::new();
+            while !content.is_empty() {
+                args.push(parse_bp(&content, 0, depth + 1)?);
+                if content.is_empty() {
+                    break;
+                }
+                let _: Token![,] = content.parse()?;
+            }
+            let span = SpanRange { start: name.span(), end: paren.span.close() };
+            return Ok(Expr { kind: ExprKind::Call(name, args), span });
+        }
+        let span = SpanRange::single(name.span());
+        return Ok(Expr { kind: ExprKind::Var(name), span });
+    }
+    if let Some((tt, _)) = input.cursor().token_tree() {
+        if let proc_macro2::TokenTree::Group(g) = &tt {
+            if g.delimiter() == Delimiter::Brace {
+                return Err(syn::Error::new(
+                    g.span(),
+                    "braces `{ }` are not an expression; use parentheses `( )` to group",
+                ));
+            }
+        }
+        return Err(syn::Error::new(
+            tt.span(),
+            format!("expected an expression (a number, a name, `f(x)`, `(…)` or `|x|`), found `{tt}`"),
+        ));
+    }
+    Err(input.error("expected an expression, found the end of the input"))
+}
+
+fn parse_number(input: ParseStream) -> syn::Result<Expr> {
+    let (text, suffix, span) = if input.peek(syn::LitInt) {
+        let l: syn::LitInt = input.parse()?;
+        (l.base10_digits().to_string(), l.suffix().to_string(), l.span())
+    } else {
+        let l: syn::LitFloat = input.parse()?;
+        (l.base10_digits().to_string(), l.suffix().to_string(), l.span())
+    };
+    if !suffix.is_empty() {
+        return Err(syn::Error::new(
+            span,
+            format!("numeric literal with suffix `{suffix}`; write the plain number (the scalar type is chosen by `scalar:`)"),
+        ));
+    }
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => {
+            Ok(Expr { kind: ExprKind::Num(v), span: SpanRange::single(span) })
+        }
+        _ => Err(syn::Error::new(
+            span,
+            format!("number `{text}` is not a finite f64; use a value below 1.8e308"),
+        )),
+    }
+}
+
+/// Require that a stream is exhausted.
+pub fn expect_end(input: ParseStream, what: &str) -> syn::Result<()> {
+    if input.is_empty() {
+        Ok(())
+    } else {
+        Err(input.error(format!("unexpected tokens; expected {what}")))
+    }
+}
