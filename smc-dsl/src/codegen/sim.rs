@@ -34,7 +34,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     leaves.push((u_id, quote!(#u_name)));
     let outs: Vec<(String, Id)> = before.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
     let mut body = emit_block(&m, &outs, s, &leaves)?;
-    let dx: Vec<_> = (0..n).map(|i| format_ident!("dx{i}")).collect();
+    let dx: Vec<_> = (0..m.states.len()).map(|i| format_ident!("dx{i}")).collect();
     body = quote!({ #body [#(#dx),*] });
     // surges in time order: the latest one whose time has passed is in force
     let mut surges = spec.surges.clone();
