@@ -7,10 +7,11 @@
 
 /// One chapter-6 controller: the plant, reference, surface and bound are those of §6.4; the
 /// switching function and the disturbance of the case vary.
+#[macro_export]
+#[doc(hidden)]
 macro_rules! ch6 {
     ($(#[$doc:meta])* $name:ident, scalar: $s:ident, switching: { $($sw:tt)* }, eta: { $($eta:tt)* }) => {
-        ::smc_macros::controller! {
-            $(#[$doc])*
+        $crate::ch6!(@emit $(#[$doc])* {
             name: $name,
             scalar: $s,
             sample_time: 0.02,
@@ -22,6 +23,13 @@ macro_rules! ch6 {
             surface: sigma = e2 + 5*e1,
             scheme: classic { k: 10.1, switching: $($sw)* },
             simulate: { x0: [1.5, 0], eta: $($eta)*, t_end: 10, substeps: 10 },
+        } $name);
+    };
+    (@emit $(#[$doc:meta])* { $($body:tt)* } $name:ident) => {
+        ::smc_macros::controller! { $(#[$doc])* $($body)* }
+        impl $name {
+            /// The description this controller was generated from (for snapshots and the CLI).
+            pub const SOURCE: &'static str = stringify!($($body)*);
         }
     };
 }
@@ -73,3 +81,19 @@ pub mod single {
     case2!(/// §6.4 case 2b, the new fractional interpolation, f32.
         Case2bNewF32, f32, new_fractional { delta: 0.01, alpha: 0.1 });
 }
+
+/// Every chapter-6 controller: (name, description source).
+pub const SOURCES: &[(&str, &str)] = &[
+    ("Case1Sign", Case1Sign::SOURCE),
+    ("Case1Sat", Case1Sat::SOURCE),
+    ("Case1Zinober", Case1Zinober::SOURCE),
+    ("Case1New", Case1New::SOURCE),
+    ("Case2aSign", Case2aSign::SOURCE),
+    ("Case2aSat", Case2aSat::SOURCE),
+    ("Case2aZinober", Case2aZinober::SOURCE),
+    ("Case2aNew", Case2aNew::SOURCE),
+    ("Case2bSign", Case2bSign::SOURCE),
+    ("Case2bSat", Case2bSat::SOURCE),
+    ("Case2bZinober", Case2bZinober::SOURCE),
+    ("Case2bNew", Case2bNew::SOURCE),
+];
