@@ -7,10 +7,16 @@
 //! Guarantee: branch-and-bound over cells `P' × Ω'` (parameter sub-box × frequency band), best
 //! first. Each cell is bounded with interval arithmetic ([`crate::interval`], outward rounding):
 //! - a band `Ω' ⊂ [0, ω_hi]`: enclose `G(jΩ'; P')`; if `Im` excludes 0 there is no crossing, if
-//!   `Re ≥ 0` none on the negative axis, otherwise `−inf Re` bounds every crossing magnitude there, and so does
-//!   `Π sup|Nᵢ(jω)| / inf|Dᵢ(jω)|` (the smaller is used);
+//!   `Re ≥ 0` none on the negative axis; otherwise both `−inf Re G` and `Π sup|Nᵢ| / inf|Dᵢ|`
+//!   bound every crossing magnitude in the cell (the smaller is used);
 //! - the tail `ω ≥ ω_hi`, with `z = 1/ω ∈ [0, 1/ω_hi]`: every factor is `z^{dD−dN} |Ñ(jz)|/|D̃(jz)|`
 //!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞.
+//!
+//! Splitting: every processed cell tries bisecting each dimension and keeps the split whose children
+//! have the smallest total bound excess. The enclosures are first order (natural interval
+//! extensions), so the gap closes like the cell width: fast for a few parameters, slowly for
+//! five or more (see the chapter 9 servo test: gap 0.054…0.10 after 40 000 bounds, 0.054…0.063
+//! after 10⁶). A mean-value form would close it faster; it is not implemented.
 //!
 //! The union of cells covers all ω ≥ 0 and all of P, so `upper` (the largest bound of any cell not
 //! discarded, or the best value found) is a certified upper bound on γ; `lower` is the magnitude of
@@ -44,7 +50,8 @@ pub struct WorstCaseOptions {
     pub rel_tol: f64,
     /// Absolute gap tolerance.
     pub abs_tol: f64,
-    /// Maximal number of cells bounded (work budget).
+    /// Maximal number of cell bounds evaluated (work budget; each processed cell tries a split
+    /// in every dimension, 2(d+1) bounds).
     pub max_cells: usize,
     /// Scan density (points per decade) for the point crossover searches.
     pub per_decade: usize,
@@ -148,6 +155,28 @@ fn tail_bound(tf: &Tf<Interval>, z: Interval) -> f64 {
         f64::INFINITY
     } else {
         b.hi.max(0.0)
+    }
+}
+
+/// Bisect a band: geometric midpoint for `ω ⊂ (0, ∞)`, arithmetic when it starts at 0, and the
+/// tail in `z = 1/ω`.
+fn split_band(band: &Band) -> (Band, Band) {
+    match band {
+        Band::Omega(w) if w.lo > 0.0 => {
+            let m = (w.lo * w.hi).sqrt().clamp(w.lo, w.hi);
+            (
+                Band::Omega(Interval::new(w.lo, m)),
+                Band::Omega(Interval::new(m, w.hi)),
+            )
+        }
+        Band::Omega(w) => {
+            let (a, b) = w.split();
+            (Band::Omega(a), Band::Omega(b))
+        }
+        Band::Tail(z) => {
+            let (a, b) = z.split();
+            (Band::Tail(a), Band::Tail(b))
+        }
     }
 }
 
@@ -276,7 +305,6 @@ pub fn worst_crossover<F: ParamFamily>(
         }
     }
     let widths: Vec<f64> = pbox.iter().map(|i| i.hi - i.lo).collect();
-    let log_span = (whi / wlo).ln();
     let mut status = WorstCaseStatus::Converged;
     while let Some(cell) = heap.pop() {
         let lb = lower(&best);
@@ -296,55 +324,42 @@ pub fn worst_crossover<F: ParamFamily>(
                 better(&mut best, point_crossing(fam, &pm, w.lo, w.hi, 8));
             }
         }
-        // Split the widest dimension (parameters relative to the box, frequency relative to the band).
-        let mut k = usize::MAX;
-        let mut wmax = match &cell.band {
-            Band::Omega(w) if w.lo > 0.0 => (w.hi / w.lo).ln() / log_span,
-            Band::Omega(w) => w.width() / wlo,
-            Band::Tail(z) => z.width() / z_hi,
-        };
-        for (i, iv) in cell.p.iter().enumerate() {
-            if widths[i] > 0.0 {
-                let r = (iv.hi - iv.lo) / widths[i];
-                if r > wmax {
-                    wmax = r;
-                    k = i;
-                }
+        // Trial splits: bisect the frequency band and every parameter side that is not already
+        // tiny, bound both children, and keep the split with the smallest total excess of the
+        // child bounds over the best value found (the plain "widest side" rule wastes splits on
+        // parameters that a resonant factor does not depend on).
+        let mut trials: Vec<[(Vec<Interval>, Band); 2]> = Vec::with_capacity(d + 1);
+        let (a, b) = split_band(&cell.band);
+        trials.push([(cell.p.clone(), a), (cell.p.clone(), b)]);
+        for k in 0..d {
+            if widths[k] > 0.0 && cell.p[k].hi - cell.p[k].lo > 1e-9 * widths[k] {
+                let (a, b) = cell.p[k].split();
+                let mut pa = cell.p.clone();
+                let mut pb = cell.p.clone();
+                pa[k] = a;
+                pb[k] = b;
+                trials.push([(pa, cell.band.clone()), (pb, cell.band.clone())]);
             }
         }
-        let children: Vec<(Vec<Interval>, Band)> = if k == usize::MAX {
-            let (a, b) = match &cell.band {
-                Band::Omega(w) if w.lo > 0.0 => {
-                    let m = (w.lo * w.hi).sqrt().clamp(w.lo, w.hi);
-                    (
-                        Band::Omega(Interval::new(w.lo, m)),
-                        Band::Omega(Interval::new(m, w.hi)),
-                    )
+        let mut chosen: Option<(f64, Vec<Cell>)> = None;
+        for t in trials {
+            let mut kids = Vec::with_capacity(2);
+            let mut worst = 0.0;
+            let lb = lower(&best);
+            for (p, band) in t {
+                cells += 1;
+                if let Some(ub) = bound(fam, &p, &band) {
+                    worst += (ub - lb).max(0.0);
+                    kids.push(Cell { p, band, ub });
                 }
-                Band::Omega(w) => {
-                    let (a, b) = w.split();
-                    (Band::Omega(a), Band::Omega(b))
-                }
-                Band::Tail(z) => {
-                    let (a, b) = z.split();
-                    (Band::Tail(a), Band::Tail(b))
-                }
-            };
-            vec![(cell.p.clone(), a), (cell.p.clone(), b)]
-        } else {
-            let (a, b) = cell.p[k].split();
-            let mut pa = cell.p.clone();
-            let mut pb = cell.p.clone();
-            pa[k] = a;
-            pb[k] = b;
-            vec![(pa, cell.band.clone()), (pb, cell.band.clone())]
-        };
-        for (p, band) in children {
-            cells += 1;
-            if let Some(ub) = bound(fam, &p, &band) {
-                if ub > lower(&best) {
-                    heap.push(Cell { p, band, ub });
-                }
+            }
+            if chosen.as_ref().is_none_or(|c| worst < c.0) {
+                chosen = Some((worst, kids));
+            }
+        }
+        for c in chosen.map(|c| c.1).unwrap_or_default() {
+            if c.ub > lower(&best) {
+                heap.push(c);
             }
         }
     }
