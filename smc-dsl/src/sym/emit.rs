@@ -383,6 +383,19 @@ fn digits(v: f64, scalar: Scalar) -> String {
     s
 }
 
+/// `1_078_530_000_u32`: digits grouped by three (clippy's `unreadable_literal`) and suffixed.
+fn grouped(v: u64, suffix: &str) -> String {
+    let d = v.to_string();
+    let mut out = String::new();
+    for (i, c) in d.chars().enumerate() {
+        if i > 0 && (d.len() - i) % 3 == 0 {
+            out.push('_');
+        }
+        out.push(c);
+    }
+    format!("{out}_{suffix}")
+}
+
 /// A typed literal for `v` (`-1.5_f32` as `-` + literal); an error for non-finite values.
 pub fn literal(v: f64, scalar: Scalar) -> Result<TokenStream, SymError> {
     let in_type = match scalar {
@@ -412,10 +425,13 @@ pub fn literal(v: f64, scalar: Scalar) -> Result<TokenStream, SymError> {
             out.extend(quote!(::core::#ty::consts::#name));
         } else {
             // Not the constant: spell the exact value without a decimal literal.
-            let bits = match scalar {
-                Scalar::F32 => Literal::u32_suffixed((a as f32).to_bits()),
-                Scalar::F64 => Literal::u64_suffixed(a.to_bits()),
+            let (bits, int) = match scalar {
+                Scalar::F32 => (u64::from((a as f32).to_bits()), "u32"),
+                Scalar::F64 => (a.to_bits(), "u64"),
             };
+            let bits: Literal = grouped(bits, int)
+                .parse()
+                .map_err(|_| SymError::NonFinite(text.clone()))?;
             out.extend(quote!(#ty::from_bits(#bits)));
         }
         return Ok(out);
