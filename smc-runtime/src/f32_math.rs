@@ -26,6 +26,12 @@
 //! |x|·1.4e-8 (at |x| = 8192 an `f32` input is itself only known to ±5e-4).
 //! Non-finite inputs give NaN for the trigonometric functions, the IEEE results for the others.
 
+/// |x| by clearing the sign bit (`f32::abs` is not in `core` on every supported toolchain).
+#[inline]
+fn fabs(x: f32) -> f32 {
+    f32::from_bits(x.to_bits() & 0x7fff_ffff)
+}
+
 /// 4/π.
 const FOPI: f32 = 1.273_239_5;
 /// π/4 split into three parts so that `y·DP1` and `y·DP2` are exact for the reduced range.
@@ -76,7 +82,7 @@ pub fn sin(x: f32) -> f32 {
     if !x.is_finite() {
         return f32::NAN;
     }
-    let (mut j, r) = reduce(x.abs());
+    let (mut j, r) = reduce(fabs(x));
     let mut negative = x < 0.0;
     if j > 3 {
         negative = !negative;
@@ -96,7 +102,7 @@ pub fn cos(x: f32) -> f32 {
     if !x.is_finite() {
         return f32::NAN;
     }
-    let (mut j, r) = reduce(x.abs());
+    let (mut j, r) = reduce(fabs(x));
     let mut negative = false;
     if j > 3 {
         j -= 4;
@@ -120,7 +126,7 @@ pub fn tan(x: f32) -> f32 {
     if !x.is_finite() {
         return f32::NAN;
     }
-    let (mut j, r) = reduce(x.abs());
+    let (mut j, r) = reduce(fabs(x));
     let mut negative = x < 0.0;
     if j > 3 {
         j -= 4;
@@ -176,7 +182,7 @@ pub fn exp(x: f32) -> f32 {
         * r
         + 1.666_666_5e-1)
         * r
-        + 5.000_000_1e-1)
+        + 5e-1)
         * z
         + r
         + 1.0;
@@ -193,7 +199,7 @@ pub fn exp(x: f32) -> f32 {
 /// |eˣ − 1| ≥ 1/2).
 #[inline]
 pub fn exp_m1(x: f32) -> f32 {
-    if x.abs() < core::f32::consts::LN_2 {
+    if fabs(x) < core::f32::consts::LN_2 {
         // Horner form of Σ_{n=2}^{10} x^{n-2}/n!.
         let mut p = 1.0 / 3_628_800.0;
         p = p * x + 1.0 / 362_880.0;
@@ -246,7 +252,7 @@ pub fn ln(x: f32) -> f32 {
     y = y * m - 1.666_805_8e-1;
     y = y * m + 2.000_071_4e-1;
     y = y * m - 2.499_999_4e-1;
-    y = y * m + 3.333_333_1e-1;
+    y = y * m + 3.333_333e-1;
     y *= m * z;
     let fe = e as f32;
     y += LN2_LO * fe;
@@ -272,7 +278,7 @@ pub fn powf(x: f32, y: f32) -> f32 {
         return if y > 0.0 { 0.0 } else { f32::INFINITY };
     }
     // x < 0: defined only for integer y.
-    let (integer, odd) = if y.abs() >= 16_777_216.0 {
+    let (integer, odd) = if fabs(y) >= 16_777_216.0 {
         (true, false)
     } else {
         let t = y as i32;

@@ -32,13 +32,13 @@ impl<T: Real> LowPass<T> {
     /// previous input times γ); `ts ≤ 0` gives `a = 1`, `b = 0` (time does not advance: hold).
     /// Use [`LowPass::try_new`] to reject them instead.
     pub fn new(tau: T, gain: T, ts: T) -> Self {
-        if !(ts > T::ZERO) {
+        if ts.is_nan() || ts <= T::ZERO {
             return LowPass {
                 a: T::ONE,
                 b: T::ZERO,
             };
         }
-        if !(tau > T::ZERO) || !tau.is_finite() {
+        if !tau.is_finite() || tau <= T::ZERO {
             return LowPass {
                 a: T::ZERO,
                 b: gain,

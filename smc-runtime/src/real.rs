@@ -93,7 +93,7 @@ pub trait Real:
 
 /// The operations whose definition does not depend on precision.
 macro_rules! common {
-    ($t:ty) => {
+    ($t:ty, $sign_mask:expr) => {
         const ZERO: Self = 0.0;
         const ONE: Self = 1.0;
         const TWO: Self = 2.0;
@@ -109,7 +109,8 @@ macro_rules! common {
         }
         #[inline]
         fn abs(self) -> Self {
-            <$t>::abs(self)
+            // Clearing the sign bit by hand: `f32::abs` is only in `core` on recent toolchains.
+            <$t>::from_bits(self.to_bits() & !$sign_mask)
         }
         #[inline]
         fn min(self, other: Self) -> Self {
@@ -167,7 +168,7 @@ macro_rules! common {
 }
 
 impl Real for f64 {
-    common!(f64);
+    common!(f64, 1u64 << 63);
     const PI: Self = core::f64::consts::PI;
 
     #[inline]
@@ -213,7 +214,7 @@ impl Real for f64 {
 }
 
 impl Real for f32 {
-    common!(f32);
+    common!(f32, 1u32 << 31);
     const PI: Self = core::f32::consts::PI;
 
     #[inline]

@@ -52,7 +52,7 @@ fn max_abs<T: Real, const N: usize>(v: &[T; N]) -> T {
 pub fn unit<T: Real, const N: usize>(v: &[T; N]) -> [T; N] {
     let m = max_abs(v);
     let mut out = [T::ZERO; N];
-    if !(m > T::ZERO) || !m.is_finite() {
+    if !m.is_finite() || m <= T::ZERO {
         return out;
     }
     // Rescale only when needed, so the common case costs one norm and N divisions.
@@ -83,7 +83,7 @@ pub fn unit<T: Real, const N: usize>(v: &[T; N]) -> [T; N] {
 /// linear law of gain 1/ε inside the layer). With ε ≤ 0 it is [`unit`].
 #[inline]
 pub fn unit_smooth<T: Real, const N: usize>(v: &[T; N], eps: T) -> [T; N] {
-    if !(eps > T::ZERO) {
+    if eps.is_nan() || eps <= T::ZERO {
         return unit(v);
     }
     let n = norm(v);
