@@ -9,7 +9,9 @@
 //! the pivot as LAPACK's `dlasy2` does and reports
 //! [`LyapunovStatus::NearlySingular`] so the caller can judge the residual.
 
+mod dense;
 pub(crate) mod schur;
+pub(crate) use dense::{inverse_logdet, lstsq_col_piv, mul, mul3};
 mod sylvester;
 
 use faer::{Mat, MatRef};
@@ -113,8 +115,8 @@ pub fn solve_lyapunov(
 
 /// Relative residual `‖AᵀX + XA + Q‖ / (‖AᵀX‖ + ‖XA‖ + ‖Q‖)` (Frobenius).
 pub(crate) fn lyapunov_residual(a: MatRef<'_, f64>, x: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 {
-    let atx = a.transpose() * x;
-    let xa = x * a;
+    let atx = mul(a.transpose(), x);
+    let xa = mul(x, a);
     let r = &atx + &xa + q;
     let den = atx.norm_l2() + xa.norm_l2() + q.norm_l2();
     if den == 0.0 {
@@ -130,9 +132,9 @@ pub(crate) fn lyapunov_residual(a: MatRef<'_, f64>, x: MatRef<'_, f64>, q: MatRe
 pub(crate) fn lyapunov_faer(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Option<(Mat<f64>, bool)> {
     let n = a.nrows();
     let s = schur::real_schur(a)?;
-    let c = s.z.transpose() * q * &s.z;
+    let c = mul3(s.z.transpose(), q, s.z.as_ref());
     let (y, singular) = sylvester::solve_quasi_triangular_lyapunov(s.t.as_ref(), c.as_ref());
-    let x = &s.z * &y * s.z.transpose();
+    let x = mul3(s.z.as_ref(), y.as_ref(), s.z.transpose());
     debug_assert_eq!(x.nrows(), n);
     Some((x, singular))
 }

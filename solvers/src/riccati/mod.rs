@@ -23,7 +23,7 @@ mod residual;
 pub mod sign;
 pub mod thesis;
 
-use crate::lyapunov::{schur, symmetrise, to_faer, to_nalgebra};
+use crate::lyapunov::{mul, schur, symmetrise, to_faer, to_nalgebra};
 use faer::Mat;
 use nalgebra::{Complex, DMatrix};
 
@@ -244,7 +244,7 @@ pub fn solve_care(
 
 /// Eigenvalues of `A − SX` from its real Schur form (empty if QR fails).
 fn closed_loop_eigs(a: &Mat<f64>, s: &Mat<f64>, x: &Mat<f64>) -> Vec<Complex<f64>> {
-    let ac = a - s * x;
+    let ac = a - mul(s.as_ref(), x.as_ref());
     match schur::real_schur(ac.as_ref()) {
         Some(sch) => schur::block_eigenvalues(sch.t.as_ref())
             .into_iter()

@@ -10,7 +10,7 @@
 //! of 4ε, or when a step gains less than a factor 2.
 
 use super::residual::care_residual;
-use crate::lyapunov::{lyapunov_faer, symmetrise};
+use crate::lyapunov::{lyapunov_faer, mul, symmetrise};
 use faer::{Mat, MatRef};
 
 /// Cap on Newton–Kleinman steps after the sign function (one or two are
@@ -28,7 +28,7 @@ pub(crate) fn newton_kleinman(
     let (mut r, mut rel) = care_residual(a, s, q, x.as_ref());
     let mut steps = 0;
     while steps < MAX_REFINEMENT_STEPS && rel > 4.0 * f64::EPSILON {
-        let ac = a - s * &*x;
+        let ac = a - mul(s, x.as_ref());
         let Some((delta, _)) = lyapunov_faer(ac.as_ref(), r.as_ref()) else {
             break;
         };

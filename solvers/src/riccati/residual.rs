@@ -1,5 +1,6 @@
 //! The CARE residual and its relative size.
 
+use crate::lyapunov::{mul, mul3};
 use faer::{Mat, MatRef};
 
 /// Returns `R = AᵀX + XA − XSX + Q` and
@@ -14,9 +15,9 @@ pub(crate) fn care_residual(
     q: MatRef<'_, f64>,
     x: MatRef<'_, f64>,
 ) -> (Mat<f64>, f64) {
-    let atx = a.transpose() * x;
-    let xa = x * a;
-    let xsx = x * s * x;
+    let atx = mul(a.transpose(), x);
+    let xa = mul(x, a);
+    let xsx = mul3(x, s, x);
     let r = &atx + &xa - &xsx + q;
     let den = atx.norm_l2() + xa.norm_l2() + xsx.norm_l2() + q.norm_l2();
     let rel = if den == 0.0 { 0.0 } else { r.norm_l2() / den };

@@ -13,7 +13,7 @@
 //! convergence within [`MAX_SIGN_ITERATIONS`], means the Hamiltonian has
 //! eigenvalues on (or numerically on) the imaginary axis.
 
-use faer::linalg::solvers::{DenseSolveCore, SolveLstsq};
+use crate::lyapunov::{inverse_logdet, lstsq_col_piv};
 use faer::{Mat, MatRef};
 
 /// Iteration cap for the sign function (quadratic convergence needs ~10
@@ -53,20 +53,9 @@ pub(crate) fn stable_subspace(
     let mut iterations = 0;
     while iterations < MAX_SIGN_ITERATIONS {
         iterations += 1;
-        let lu = z.partial_piv_lu();
-        let u = lu.U();
-        let mut logdet = 0.0;
-        for i in 0..m {
-            let d = u[(i, i)].abs();
-            if d == 0.0 || !d.is_finite() {
-                return SignOutcome::Failed { iterations };
-            }
-            logdet += d.ln();
-        }
-        let zinv = lu.inverse();
-        if !zinv.is_all_finite() {
+        let Some((zinv, logdet)) = inverse_logdet(z.as_ref()) else {
             return SignOutcome::Failed { iterations };
-        }
+        };
         let c = if scaling {
             (logdet / m as f64).exp()
         } else {
@@ -97,11 +86,7 @@ pub(crate) fn stable_subspace(
         z[(i, j + n)] + if i == j + n { 1.0 } else { 0.0 }
     });
     let rhs = Mat::<f64>::from_fn(m, n, |i, j| -(z[(i, j)] + if i == j { 1.0 } else { 0.0 }));
-    let qr = lhs.col_piv_qr();
-    let r = qr.R();
-    let r11 = r[(0, 0)].abs();
-    let rnn = r[(n - 1, n - 1)].abs();
-    let rcond = if r11 > 0.0 { rnn / r11 } else { 0.0 };
+    let (x, rcond) = lstsq_col_piv(lhs.as_ref(), rhs.as_ref());
     if rcond == 0.0 || !rcond.is_finite() {
         return SignOutcome::Basis {
             x: Mat::from_fn(n, n, |_, _| f64::NAN),
@@ -109,7 +94,6 @@ pub(crate) fn stable_subspace(
             iterations,
         };
     }
-    let x = qr.solve_lstsq(&rhs);
     SignOutcome::Basis {
         x,
         rcond,
