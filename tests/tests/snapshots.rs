@@ -1,0 +1,30 @@
+//! Snapshots of the code generated for every chapter-6 controller, for f32 and for f64.
+//!
+//! A snapshot changes only when codegen changes; reviewing the diff is how a change to the
+//! emitted code (a lost constant fold, a redundant evaluation, a relative path) is caught.
+//! CI sets `CI=true`, so insta compares and never writes.
+
+use smc_dsl::{CodegenOptions, Scalar};
+
+fn generated(source: &str, scalar: Scalar) -> String {
+    let opts = CodegenOptions { scalar: Some(scalar) };
+    let compiled = match smc_dsl::compile_str(source, opts) {
+        Ok(c) => c,
+        Err(e) => panic!("a chapter-6 description failed to compile: {e}"),
+    };
+    match smc_dsl::format_code(&compiled.code) {
+        Ok(s) => s,
+        Err(e) => panic!("generated code does not parse as a file: {e}"),
+    }
+}
+
+#[test]
+fn ch6_generated_code() {
+    assert_eq!(smc_examples::ch6::SOURCES.len(), 12, "every §6.4 controller is snapshotted");
+    for &(name, source) in smc_examples::ch6::SOURCES {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}
