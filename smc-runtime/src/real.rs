@@ -12,7 +12,9 @@ use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAss
 /// Conventions every implementation follows:
 /// - [`Real::signum`] is the mathematical sign with `signum(0) = 0` (and `signum(NaN) = 0`), unlike
 ///   `f64::signum`, which returns `±1` at `±0`: a switching law must be defined at σ = 0.
-/// - [`Real::min`]/[`Real::max`] return the other operand when one is NaN (IEEE `minNum`/`maxNum`).
+/// - [`Real::min`]/[`Real::max`] are one compare and a select: `a.min(b)` is `a` if `a < b`, else
+///   `b` (so a NaN `a` yields `b`, a NaN `b` yields NaN). IEEE `minNum` semantics would make LLVM
+///   emit calls to `fminf`/`fmaxf` on the Cortex-M4F, which has no min/max instruction.
 /// - [`Real::mul_add`] is `self * a + b`, *not* fused, in both precisions: `libm::fmaf` computes in
 ///   `f64` on the Cortex-M4F, and `libm::fma` is a software routine (or a run-time CPU-feature
 ///   dispatch) on most hosts, either of which would make the "hint" far slower than two flops.
@@ -77,9 +79,9 @@ pub trait Real:
     fn powf(self, y: Self) -> Self;
     /// `self` raised to an integer power (repeated squaring, exact sign for negative bases).
     fn powi(self, n: i32) -> Self;
-    /// Minimum; returns the other operand if one is NaN.
+    /// Minimum: `self` if `self < other`, else `other` (see the trait docs for NaN).
     fn min(self, other: Self) -> Self;
-    /// Maximum; returns the other operand if one is NaN.
+    /// Maximum: `self` if `self > other`, else `other` (see the trait docs for NaN).
     fn max(self, other: Self) -> Self;
     /// Sign with `signum(0) = 0`: `1` for positive, `−1` for negative, `0` for ±0 and NaN.
     fn signum(self) -> Self;
@@ -114,7 +116,7 @@ macro_rules! common {
         }
         #[inline]
         fn min(self, other: Self) -> Self {
-            if self < other || other != other {
+            if self < other {
                 self
             } else {
                 other
@@ -122,7 +124,7 @@ macro_rules! common {
         }
         #[inline]
         fn max(self, other: Self) -> Self {
-            if self > other || other != other {
+            if self > other {
                 self
             } else {
                 other
@@ -256,5 +258,46 @@ impl Real for f32 {
     #[inline]
     fn mul_add(self, a: Self, b: Self) -> Self {
         self * a + b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Real;
+
+    fn generic_checks<T: Real>() {
+        assert_eq!(T::ZERO.signum(), T::ZERO);
+        assert_eq!((-T::ZERO).signum(), T::ZERO);
+        assert_eq!(T::from_f64(-3.5).signum(), -T::ONE);
+        assert_eq!(T::from_f64(-3.5).abs(), T::from_f64(3.5));
+        assert_eq!((-T::ZERO).abs().to_f64().to_bits(), 0.0f64.to_bits());
+        assert_eq!(T::ONE.min(T::TWO), T::ONE);
+        assert_eq!(T::ONE.max(T::TWO), T::TWO);
+        assert_eq!(T::from_f64(f64::NAN).min(T::ONE), T::ONE);
+        assert_eq!(T::TWO.powi(10), T::from_f64(1024.0));
+        assert_eq!(T::TWO.powi(-2), T::from_f64(0.25));
+        assert_eq!(T::from_f64(-2.0).powi(3), T::from_f64(-8.0));
+        assert_eq!(T::from_f64(5.0).powi(0), T::ONE);
+        assert_eq!(T::HALF + T::HALF, T::ONE);
+        assert_eq!(T::TWO.mul_add(T::TWO, T::ONE), T::from_f64(5.0));
+        assert!((T::PI.sin()).abs() < T::from_f64(1e-6));
+        assert!((T::PI.cos() + T::ONE).abs() < T::from_f64(1e-6));
+        assert!((T::ONE.exp().ln() - T::ONE).abs() < T::from_f64(1e-6));
+        assert!((T::from_f64(9.0).sqrt() - T::from_f64(3.0)).abs() == T::ZERO);
+        assert!((T::TWO.powf(T::HALF) - T::TWO.sqrt()).abs() < T::from_f64(1e-6));
+        assert!(
+            (T::from_f64(0.5).tan() - T::from_f64(0.546_302_489_843_790_5)).abs()
+                < T::from_f64(1e-6)
+        );
+        let tiny = T::from_f64(1e-10);
+        assert!((tiny.exp_m1() - (tiny + tiny * tiny * T::HALF)).abs() <= tiny * T::EPSILON);
+        assert!(T::MAX.is_finite() && !T::INFINITY.is_finite() && T::from_f64(f64::NAN).is_nan());
+        assert!(T::EPSILON > T::ZERO && T::MIN_POSITIVE > T::ZERO);
+    }
+
+    #[test]
+    fn f32_and_f64_follow_the_conventions() {
+        generic_checks::<f32>();
+        generic_checks::<f64>();
     }
 }
