@@ -1,0 +1,83 @@
+//! A `#![no_std]` consumer of the generated f32 chapter-6 controllers, for a Cortex-M4F.
+//!
+//! Why it exists: building it proves the generated code needs only `core` + `smc-runtime`, and its
+//! link proves `step()` has no panic path. The `#[panic_handler]` calls an `extern "C"` function
+//! that is defined nowhere, so if the optimiser cannot remove every panic (an index check, an
+//! overflow, an `unwrap`) from what the `#[no_mangle]` entry points reach, the link fails with an
+//! undefined symbol naming the problem (the `no-panic` crate's technique).
+#![no_std]
+#![no_main]
+
+use core::panic::PanicInfo;
+
+mod controllers;
+
+use controllers::{Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat};
+
+// RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
+const _: () = {
+    assert!(core::mem::size_of::<Case1New>() == 4);
+    assert!(core::mem::size_of::<Case1Sat>() == 4);
+    assert!(core::mem::size_of::<Case1Zinober>() == 4);
+    assert!(core::mem::size_of::<Case1Sign>() == 4);
+    assert!(core::mem::size_of::<Case2bNew>() == 4);
+    assert!(core::mem::size_of::<Case2bSat>() == 4);
+};
+
+extern "C" {
+    /// Defined nowhere: referencing it from the panic handler turns a surviving panic path into
+    /// a link error.
+    fn __smc_step_has_a_panic_path() -> !;
+}
+
+#[panic_handler]
+fn panic(_info: &PanicInfo) -> ! {
+    // SAFETY: never executed when the link succeeds, because the symbol does not exist.
+    unsafe { __smc_step_has_a_panic_path() }
+}
+
+/// Exports one C entry point per controller. The caller owns the controller state and passes
+/// raw inputs, so the optimiser cannot fold the step away and nothing needs `static mut`.
+macro_rules! entry {
+    ($fn:ident, $ty:ident) => {
+        /// One sample: `state` is the controller, `x` the two measured states, `out` receives
+        /// `[u, sigma, u_c, u_s]`; returns 1 on a fault sample.
+        ///
+        /// # Safety
+        /// The pointers must be valid and aligned (the C caller's contract).
+        #[no_mangle]
+        pub unsafe extern "C" fn $fn(
+            state: *mut $ty,
+            t: f32,
+            x1: f32,
+            x2: f32,
+            out: *mut [f32; 4],
+        ) -> u32 {
+            let c = &mut *state;
+            let o = c.step(t, &[x1, x2]);
+            *out = [o.u, o.sigma, o.u_c, o.u_s];
+            o.fault as u32
+        }
+    };
+}
+
+entry!(smc_case1_new_step, Case1New);
+entry!(smc_case1_sat_step, Case1Sat);
+entry!(smc_case1_zinober_step, Case1Zinober);
+entry!(smc_case1_sign_step, Case1Sign);
+entry!(smc_case2b_new_step, Case2bNew);
+entry!(smc_case2b_sat_step, Case2bSat);
+
+/// The ELF entry symbol: references every step entry point so `--gc-sections` keeps them all.
+#[no_mangle]
+pub extern "C" fn smc_entry() -> usize {
+    let fns: [usize; 6] = [
+        smc_case1_new_step as *const () as usize,
+        smc_case1_sat_step as *const () as usize,
+        smc_case1_zinober_step as *const () as usize,
+        smc_case1_sign_step as *const () as usize,
+        smc_case2b_new_step as *const () as usize,
+        smc_case2b_sat_step as *const () as usize,
+    ];
+    fns.iter().fold(0, |a, &f| a ^ core::hint::black_box(f))
+}
