@@ -4,9 +4,13 @@
 //! The proc macro, the CLI and build scripts all call this crate; the grammar is in `GRAMMAR.md`.
 #![deny(missing_docs)]
 
+pub mod build;
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod codegen;
 pub mod design;
 pub mod diag;
+pub mod interp;
 pub mod ir;
 pub mod sym;
 pub mod syntax;

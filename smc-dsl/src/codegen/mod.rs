@@ -6,7 +6,7 @@
 
 mod classic;
 pub mod report;
-mod sim;
+pub(crate) mod sim;
 mod stub;
 
 use crate::design::Design;

@@ -1,0 +1,289 @@
+//! `smc sim`: the declared plant truth in closed loop with the interpreted controller
+//! (`smc_runtime::sim`: RK4 sub-steps, controller sampled and held), and the metrics.
+
+use crate::interp::Interpreter;
+use crate::{compile_str, CodegenOptions};
+use smc_runtime::sim::{
+    simulate, FnPlant, Metrics, MetricsConfig, MetricsReport, SimConfig, Status,
+};
+use std::cell::Cell;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// The largest number of controller samples a run may take (bounds the time of any `smc sim`).
+pub const MAX_SAMPLES: u64 = 1_000_000;
+/// The largest number of RK4 steps a run may take.
+pub const MAX_RK4_STEPS: u64 = 10_000_000;
+
+/// Options of `smc sim`.
+pub(super) struct SimArgs {
+    pub file: PathBuf,
+    pub t_end: Option<f64>,
+    pub band: Option<f64>,
+    pub svg: Option<PathBuf>,
+    pub json: bool,
+}
+
+/// A simulated run, one entry per sample.
+struct Trace {
+    t: Vec<f64>,
+    sigma: Vec<f64>,
+    u: Vec<f64>,
+    status: Status,
+    metrics: MetricsReport,
+}
+
+/// Run the loop for `N` states.
+fn run_n<const N: usize>(
+    ip: &Interpreter,
+    x0: &[f64],
+    cfg: &SimConfig<N, 1>,
+    mcfg: MetricsConfig,
+) -> Result<Trace, String> {
+    let x0: [f64; N] = x0
+        .try_into()
+        .map_err(|_| format!("`x0` has {} entries, the model {N} states", x0.len()))?;
+    // evaluate once up front so a broken model is an error, not a silent NaN run
+    let mut probe = [0.0; N];
+    ip.plant(0.0, &x0, 0.0, &mut probe)
+        .map_err(|e| e.to_string())?;
+    ip.control(0.0, &x0).map_err(|e| e.to_string())?;
+    ip.tracking_error(0.0, &x0).map_err(|e| e.to_string())?;
+    let plant = FnPlant(|t: f64, x: &[f64; N], u: &[f64; 1], out: &mut [f64; N]| {
+        if ip.plant(t, x, u[0], out).is_err() {
+            out.fill(f64::NAN);
+        }
+    });
+    let last_sigma = Cell::new(f64::NAN);
+    let controller = |t: f64, _k: u64, y: &[f64; N]| -> [f64; 1] {
+        match ip.control(t, y) {
+            Ok(o) => {
+                last_sigma.set(if o.fault { f64::NAN } else { o.sigma });
+                [o.u]
+            }
+            Err(_) => {
+                last_sigma.set(f64::NAN);
+                [f64::NAN]
+            }
+        }
+    };
+    let samples = cfg.samples() as usize;
+    let mut trace = Trace {
+        t: Vec::with_capacity(samples),
+        sigma: Vec::with_capacity(samples),
+        u: Vec::with_capacity(samples),
+        status: Status::Completed,
+        metrics: MetricsReport::default(),
+    };
+    let mut metrics = Metrics::<1>::new(mcfg);
+    let outcome = simulate(
+        &plant,
+        x0,
+        cfg,
+        |_, _| [0.0],
+        controller,
+        |r| {
+            let s = last_sigma.get();
+            let e = ip.tracking_error(r.t, &r.x).unwrap_or(f64::NAN);
+            metrics.update(r.t, s, e, &r.u);
+            trace.t.push(r.t);
+            trace.sigma.push(s);
+            trace.u.push(r.u[0]);
+        },
+    );
+    trace.status = outcome.status;
+    trace.metrics = metrics.report();
+    Ok(trace)
+}
+
+macro_rules! dispatch {
+    ($n:expr, $ip:expr, $x0:expr, $ts:expr, $t_end:expr, $sub:expr, $m:expr; $($k:literal)*) => {
+        match $n {
+            $($k => run_n::<$k>($ip, $x0, &SimConfig::<$k, 1>::new($ts, $t_end).with_substeps($sub), $m),)*
+            n => Err(format!("`smc sim` simulates up to 8 states; the model has {n}")),
+        }
+    };
+}
+
+/// The reaching band: the option, the description's `band:`, the design's precision bound, 0.05.
+fn band(args: &SimArgs, ip: &Interpreter, report: &crate::DesignReport) -> f64 {
+    let from_spec = ip.model().simulate.as_ref().and_then(|s| s.band);
+    let from_design = report
+        .derived
+        .iter()
+        .find(|d| d.name == "precision_bound")
+        .map(|d| d.value);
+    [args.band, from_spec, from_design]
+        .into_iter()
+        .flatten()
+        .find(|b| b.is_finite() && *b > 0.0)
+        .unwrap_or(0.05)
+}
+
+fn opt(v: Option<f64>) -> serde_json::Value {
+    v.map_or(serde_json::Value::Null, serde_json::Value::from)
+}
+
+fn show(v: Option<f64>, unit: &str) -> String {
+    v.map_or_else(|| "—".into(), |x| format!("{x:.6}{unit}"))
+}
+
+/// Run `smc sim`.
+pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let src = match super::read(&args.file, err) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let compiled = match compile_str(&src, CodegenOptions::default()) {
+        Ok(c) => c,
+        Err(e) => {
+            super::report_errors(&e, &args.file, &src, err);
+            return 1;
+        }
+    };
+    let fail = |err: &mut dyn Write, msg: String| {
+        let _ = writeln!(err, "error: {msg}");
+        1
+    };
+    let ip = match Interpreter::new(&compiled) {
+        Ok(ip) => ip,
+        Err(e) => return fail(err, e.to_string()),
+    };
+    let Some(spec) = ip.model().simulate.clone() else {
+        return fail(err, crate::interp::InterpError::NoSimulation.to_string());
+    };
+    if ip.model().inputs.len() != 1 {
+        return fail(
+            err,
+            format!(
+                "`smc sim` simulates single-input models; this one has {} inputs",
+                ip.model().inputs.len()
+            ),
+        );
+    }
+    let t_end = args.t_end.unwrap_or(spec.t_end);
+    let ts = ip.sample_time();
+    if !(t_end.is_finite() && t_end > 0.0) {
+        let _ = writeln!(
+            err,
+            "error: the end time must be a positive finite number of seconds, got {t_end}"
+        );
+        return 2;
+    }
+    let samples = t_end / ts;
+    let substeps = spec.substeps.max(1);
+    if !(samples <= MAX_SAMPLES as f64 && samples * substeps as f64 <= MAX_RK4_STEPS as f64) {
+        return fail(
+            err,
+            format!(
+                "t_end / sample_time = {samples:.3e} samples × {substeps} substeps exceeds the limit of {MAX_SAMPLES} samples and {MAX_RK4_STEPS} RK4 steps; shorten `t_end` (or pass `--t-end`)"
+            ),
+        );
+    }
+    let band = band(args, &ip, compiled.design.report());
+    let mut mcfg = MetricsConfig::new(band);
+    let first_surge = spec.surges.iter().map(|s| s.at).min_by(f64::total_cmp);
+    if let Some(at) = first_surge {
+        mcfg = mcfg.with_surge(at, band);
+    }
+    let n = ip.states();
+    let trace = match dispatch!(n, &ip, &spec.x0, ts, t_end, substeps, mcfg; 1 2 3 4 5 6 7 8) {
+        Ok(t) => t,
+        Err(msg) => return fail(err, msg),
+    };
+    let m = &trace.metrics;
+    let name = &ip.model().name;
+    let (status, blew_up) = match trace.status {
+        Status::Completed => ("completed".to_string(), false),
+        Status::NonFinite { t } => (format!("the state became non-finite at t = {t}"), true),
+    };
+    if let Some(path) = &args.svg {
+        let svg = super::svg::plot(
+            name,
+            &trace.t,
+            &[("σ(t)", &trace.sigma, Some(band)), ("u(t)", &trace.u, None)],
+        );
+        if let Err(e) = std::fs::write(path, svg) {
+            let _ = writeln!(err, "error: cannot write `{}`: {e}", path.display());
+            return 2;
+        }
+    }
+    if args.json {
+        let v = serde_json::json!({
+            "name": name,
+            "file": args.file.display().to_string(),
+            "status": status,
+            "samples": m.samples,
+            "sample_time": ts,
+            "t_end": t_end,
+            "substeps": substeps,
+            "band": band,
+            "surge_time": opt(first_surge),
+            "metrics": {
+                "reaching_time": opt(m.reaching_time),
+                "max_abs_sigma_after_reach": opt(m.max_abs_sigma_after_reach),
+                "rms_error_after_reach": opt(m.rms_error_after_reach),
+                "max_error_after_reach": opt(m.max_error_after_reach),
+                "chattering_index": m.chattering_index,
+                "chattering_index_after_reach": opt(m.chattering_index_after_reach),
+                "recovery_time": opt(m.recovery_time),
+                "share_inside_band": m.share_inside_bound,
+            },
+        });
+        let _ = writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        );
+    } else {
+        let _ = writeln!(out, "simulated {name}: {} samples, T_s = {ts} s, t_end = {t_end} s, {substeps} RK4 substeps: {status}", m.samples);
+        let _ = writeln!(out, "  reaching band              |σ| ≤ {band}");
+        let _ = writeln!(
+            out,
+            "  reaching time              {}",
+            show(m.reaching_time, " s")
+        );
+        let _ = writeln!(
+            out,
+            "  max |σ| after reaching     {}",
+            show(m.max_abs_sigma_after_reach, "")
+        );
+        let _ = writeln!(
+            out,
+            "  RMS e1 after reaching      {}",
+            show(m.rms_error_after_reach, "")
+        );
+        let _ = writeln!(
+            out,
+            "  chattering index           {:.6} (total variation of u per second)",
+            m.chattering_index
+        );
+        let _ = writeln!(
+            out,
+            "  chattering after reaching  {}",
+            show(m.chattering_index_after_reach, "")
+        );
+        match first_surge {
+            Some(at) => {
+                let _ = writeln!(
+                    out,
+                    "  recovery after surge {at} s  {}",
+                    show(m.recovery_time, " s")
+                );
+            }
+            None => {
+                let _ = writeln!(out, "  recovery time              — (no surge declared)");
+            }
+        }
+        let _ = writeln!(
+            out,
+            "  share of time in band      {:.4}",
+            m.share_inside_bound
+        );
+    }
+    if blew_up {
+        1
+    } else {
+        0
+    }
+}
