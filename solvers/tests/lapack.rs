@@ -52,8 +52,17 @@ fn op(a: &[f64], ld: usize, t: bool, i: usize, j: usize) -> f64 {
 fn dgemm_matches_naive_product_for_all_transposes() {
     let mut rng = Rng(1);
     for &(m, n, k) in &[(1, 1, 1), (4, 4, 4), (5, 3, 7), (13, 9, 6), (2, 11, 1)] {
-        for &(ta, tb) in &[(b'N', b'N'), (b'T', b'N'), (b'N', b'T'), (b'T', b'T'), (b'c', b'n')] {
-            let (tra, trb) = (ta.to_ascii_uppercase() != b'N', tb.to_ascii_uppercase() != b'N');
+        for &(ta, tb) in &[
+            (b'N', b'N'),
+            (b'T', b'N'),
+            (b'N', b'T'),
+            (b'T', b'T'),
+            (b'c', b'n'),
+        ] {
+            let (tra, trb) = (
+                !ta.eq_ignore_ascii_case(&b'N'),
+                !tb.eq_ignore_ascii_case(&b'N'),
+            );
             let (ra, ca) = if tra { (k, m) } else { (m, k) };
             let (rb, cb) = if trb { (n, k) } else { (k, n) };
             let (lda, ldb, ldc) = (ra + 2, rb + 1, m + 3);
@@ -65,10 +74,26 @@ fn dgemm_matches_naive_product_for_all_transposes() {
                     c[0] = f64::NAN; // must not be read
                 }
                 let c0 = c.clone();
-                let (mi, ni, ki, ldai, ldbi, ldci) = (m as i32, n as i32, k as i32, lda as i32, ldb as i32, ldc as i32);
+                let (mi, ni, ki, ldai, ldbi, ldci) = (
+                    m as i32, n as i32, k as i32, lda as i32, ldb as i32, ldc as i32,
+                );
                 // SAFETY: all buffers have the sizes the arguments describe.
                 unsafe {
-                    dgemm_(&ch(ta), &ch(tb), &mi, &ni, &ki, &alpha, a.as_ptr(), &ldai, b.as_ptr(), &ldbi, &beta, c.as_mut_ptr(), &ldci);
+                    dgemm_(
+                        &ch(ta),
+                        &ch(tb),
+                        &mi,
+                        &ni,
+                        &ki,
+                        &alpha,
+                        a.as_ptr(),
+                        &ldai,
+                        b.as_ptr(),
+                        &ldbi,
+                        &beta,
+                        c.as_mut_ptr(),
+                        &ldci,
+                    );
                 }
                 for j in 0..n {
                     for i in 0..m {
@@ -76,10 +101,17 @@ fn dgemm_matches_naive_product_for_all_transposes() {
                         for p in 0..k {
                             s += op(&a, lda, tra, i, p) * op(&b, ldb, trb, p, j);
                         }
-                        let old = if beta == 0.0 { 0.0 } else { beta * at(&c0, ldc, i, j) };
+                        let old = if beta == 0.0 {
+                            0.0
+                        } else {
+                            beta * at(&c0, ldc, i, j)
+                        };
                         let want = alpha * s + old;
                         let got = at(&c, ldc, i, j);
-                        assert!((got - want).abs() <= 4.0 * (k + 2) as f64 * EPS * 4.0, "{ta} {tb} {m}x{n}x{k}: {got} vs {want}");
+                        assert!(
+                            (got - want).abs() <= 4.0 * (k + 2) as f64 * EPS * 4.0,
+                            "{ta} {tb} {m}x{n}x{k}: {got} vs {want}"
+                        );
                     }
                     for i in m..ldc {
                         assert_eq!(at(&c, ldc, i, j), 999.0, "padding touched");
@@ -93,8 +125,8 @@ fn dgemm_matches_naive_product_for_all_transposes() {
 fn check_syr(two: bool) {
     let mut rng = Rng(2);
     for &(n, k) in &[(1, 1), (4, 4), (6, 3), (9, 12)] {
-        for &uplo in &[b'U', b'L'] {
-            for &tr in &[b'N', b'T'] {
+        for &uplo in b"UL" {
+            for &tr in b"NT" {
                 let t = tr == b'T';
                 let (r, c) = if t { (k, n) } else { (n, k) };
                 let (lda, ldb, ldc) = (r + 1, r + 2, n + 1);
@@ -103,13 +135,38 @@ fn check_syr(two: bool) {
                 let (alpha, beta) = (0.9, if n % 2 == 0 { 0.0 } else { -1.5 });
                 let mut cm = rng.mat(n, n, ldc);
                 let c0 = cm.clone();
-                let (ni, ki, ldai, ldbi, ldci) = (n as i32, k as i32, lda as i32, ldb as i32, ldc as i32);
+                let (ni, ki, ldai, ldbi, ldci) =
+                    (n as i32, k as i32, lda as i32, ldb as i32, ldc as i32);
                 // SAFETY: buffers sized as described by the arguments.
                 unsafe {
                     if two {
-                        dsyr2k_(&ch(uplo), &ch(tr), &ni, &ki, &alpha, a.as_ptr(), &ldai, b.as_ptr(), &ldbi, &beta, cm.as_mut_ptr(), &ldci);
+                        dsyr2k_(
+                            &ch(uplo),
+                            &ch(tr),
+                            &ni,
+                            &ki,
+                            &alpha,
+                            a.as_ptr(),
+                            &ldai,
+                            b.as_ptr(),
+                            &ldbi,
+                            &beta,
+                            cm.as_mut_ptr(),
+                            &ldci,
+                        );
                     } else {
-                        dsyrk_(&ch(uplo), &ch(tr), &ni, &ki, &alpha, a.as_ptr(), &ldai, &beta, cm.as_mut_ptr(), &ldci);
+                        dsyrk_(
+                            &ch(uplo),
+                            &ch(tr),
+                            &ni,
+                            &ki,
+                            &alpha,
+                            a.as_ptr(),
+                            &ldai,
+                            &beta,
+                            cm.as_mut_ptr(),
+                            &ldci,
+                        );
                     }
                 }
                 // op(A) is n × k
@@ -125,11 +182,22 @@ fn check_syr(two: bool) {
                         }
                         let mut s = 0.0;
                         for p in 0..k {
-                            s += if two { opa(i, p) * opb(j, p) + opb(i, p) * opa(j, p) } else { opa(i, p) * opa(j, p) };
+                            s += if two {
+                                opa(i, p) * opb(j, p) + opb(i, p) * opa(j, p)
+                            } else {
+                                opa(i, p) * opa(j, p)
+                            };
                         }
-                        let old = if beta == 0.0 { 0.0 } else { beta * at(&c0, ldc, i, j) };
+                        let old = if beta == 0.0 {
+                            0.0
+                        } else {
+                            beta * at(&c0, ldc, i, j)
+                        };
                         let want = alpha * s + old;
-                        assert!((got - want).abs() <= 8.0 * (k + 2) as f64 * EPS * 4.0, "{got} vs {want}");
+                        assert!(
+                            (got - want).abs() <= 8.0 * (k + 2) as f64 * EPS * 4.0,
+                            "{got} vs {want}"
+                        );
                     }
                 }
             }
@@ -174,7 +242,7 @@ fn potrf(uplo: u8, n: usize, a: &mut [f64], ld: usize) -> i32 {
 fn dpotrf_factors_spd_and_matches_naive_cholesky() {
     let mut rng = Rng(3);
     for &n in &[1, 4, 7, 16] {
-        for &uplo in &[b'L', b'U'] {
+        for &uplo in b"LU" {
             let ld = n + 2;
             let a0 = spd(&mut rng, n, ld);
             let mut a = a0.clone();
@@ -194,14 +262,25 @@ fn dpotrf_factors_spd_and_matches_naive_cholesky() {
             for j in 0..n {
                 for i in 0..n {
                     let lower = i >= j;
-                    let stored_in_tri = if uplo == b'L' { lower } else { !lower || i == j };
+                    let stored_in_tri = if uplo == b'L' {
+                        lower
+                    } else {
+                        !lower || i == j
+                    };
                     let got = at(&a, ld, i, j);
                     if !stored_in_tri {
                         assert_eq!(got, at(&a0, ld, i, j), "other triangle touched");
                         continue;
                     }
-                    let want = if uplo == b'L' { l[i + j * n] } else { l[j + i * n] };
-                    assert!((got - want).abs() <= 16.0 * n as f64 * EPS * scale, "{got} vs {want}");
+                    let want = if uplo == b'L' {
+                        l[i + j * n]
+                    } else {
+                        l[j + i * n]
+                    };
+                    assert!(
+                        (got - want).abs() <= 16.0 * n as f64 * EPS * scale,
+                        "{got} vs {want}"
+                    );
                 }
             }
         }
@@ -243,7 +322,7 @@ fn dpotrf_reports_first_non_positive_minor_and_nan() {
 fn dpotrs_solves_spd_systems() {
     let mut rng = Rng(5);
     for &n in &[1, 5, 12] {
-        for &uplo in &[b'L', b'U'] {
+        for &uplo in b"LU" {
             let (ld, ldb, nrhs) = (n + 1, n + 3, 3);
             let a0 = spd(&mut rng, n, ld);
             let mut f = a0.clone();
@@ -252,7 +331,18 @@ fn dpotrs_solves_spd_systems() {
             let mut x = b0.clone();
             let (ni, nr, ldi, ldbi, mut info) = (n as i32, nrhs as i32, ld as i32, ldb as i32, 9);
             // SAFETY: buffers sized as described.
-            unsafe { dpotrs_(&ch(uplo), &ni, &nr, f.as_ptr(), &ldi, x.as_mut_ptr(), &ldbi, &mut info) };
+            unsafe {
+                dpotrs_(
+                    &ch(uplo),
+                    &ni,
+                    &nr,
+                    f.as_ptr(),
+                    &ldi,
+                    x.as_mut_ptr(),
+                    &ldbi,
+                    &mut info,
+                )
+            };
             assert_eq!(info, 0);
             for r in 0..nrhs {
                 for i in 0..n {
@@ -260,7 +350,10 @@ fn dpotrs_solves_spd_systems() {
                     for j in 0..n {
                         s += at(&a0, ld, i, j) * at(&x, ldb, j, r);
                     }
-                    assert!((s - at(&b0, ldb, i, r)).abs() <= 64.0 * n as f64 * EPS * 4.0 * n as f64, "residual");
+                    assert!(
+                        (s - at(&b0, ldb, i, r)).abs() <= 64.0 * n as f64 * EPS * 4.0 * n as f64,
+                        "residual"
+                    );
                 }
             }
         }
@@ -270,7 +363,10 @@ fn dpotrs_solves_spd_systems() {
 /// Cyclic Jacobi eigenvalues of a symmetric matrix (reference).
 fn jacobi_eigs(mut a: Vec<f64>, n: usize) -> Vec<f64> {
     for _ in 0..100 {
-        let off: f64 = (0..n).flat_map(|j| (0..n).filter(move |&i| i != j).map(move |i| (i, j))).map(|(i, j)| a[i + j * n].powi(2)).sum();
+        let off: f64 = (0..n)
+            .flat_map(|j| (0..n).filter(move |&i| i != j).map(move |i| (i, j)))
+            .map(|(i, j)| a[i + j * n].powi(2))
+            .sum();
         if off < 1e-30 {
             break;
         }
@@ -280,11 +376,12 @@ fn jacobi_eigs(mut a: Vec<f64>, n: usize) -> Vec<f64> {
                 if apq == 0.0 {
                     continue;
                 }
+                // classical Jacobi rotation annihilating a[p, q]
                 let theta = (a[q + q * n] - a[p + p * n]) / (2.0 * apq);
-                let t = theta.signum().max(0.0) * 2.0 - 1.0;
-                let t = t / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let (c, s) = (1.0 / (t * t + 1.0).sqrt(), 0.0);
-                let s = if s == 0.0 { t * c } else { s };
+                let sign = if theta >= 0.0 { 1.0 } else { -1.0 };
+                let t = sign / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
                 for k in 0..n {
                     let (akp, akq) = (a[k + p * n], a[k + q * n]);
                     a[k + p * n] = c * akp - s * akq;
@@ -315,7 +412,17 @@ fn sym(rng: &mut Rng, n: usize) -> Vec<f64> {
 }
 
 /// Calls dsyevr_ with a workspace query first, as clarabel does.
-fn syevr(jobz: u8, range: u8, uplo: u8, n: usize, a: &mut [f64], vl: f64, vu: f64, il: i32, iu: i32) -> (i32, Vec<f64>, Vec<f64>, i32) {
+fn syevr(
+    jobz: u8,
+    range: u8,
+    uplo: u8,
+    n: usize,
+    a: &mut [f64],
+    vl: f64,
+    vu: f64,
+    il: i32,
+    iu: i32,
+) -> (i32, Vec<f64>, Vec<f64>, i32) {
     let ni = n as i32;
     let (mut m, mut info) = (0, 0);
     let mut w = vec![0.0; n];
@@ -325,16 +432,45 @@ fn syevr(jobz: u8, range: u8, uplo: u8, n: usize, a: &mut [f64], vl: f64, vu: f6
     let abstol = -1.0;
     let ldz = n.max(1) as i32;
     for pass in 0..2 {
-        let (lwork, liwork) = if pass == 0 { (-1, -1) } else { (work.len() as i32, iwork.len() as i32) };
+        let (lwork, liwork) = if pass == 0 {
+            (-1, -1)
+        } else {
+            (work.len() as i32, iwork.len() as i32)
+        };
         // SAFETY: buffers sized per the LAPACK documentation (work/iwork after the query).
         unsafe {
-            dsyevr_(&ch(jobz), &ch(range), &ch(uplo), &ni, a.as_mut_ptr(), &ni, &vl, &vu, &il, &iu, &abstol, &mut m, w.as_mut_ptr(), z.as_mut_ptr(), &ldz, isuppz.as_mut_ptr(), work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &liwork, &mut info);
+            dsyevr_(
+                &ch(jobz),
+                &ch(range),
+                &ch(uplo),
+                &ni,
+                a.as_mut_ptr(),
+                &ni,
+                &vl,
+                &vu,
+                &il,
+                &iu,
+                &abstol,
+                &mut m,
+                w.as_mut_ptr(),
+                z.as_mut_ptr(),
+                &ldz,
+                isuppz.as_mut_ptr(),
+                work.as_mut_ptr(),
+                &lwork,
+                iwork.as_mut_ptr(),
+                &liwork,
+                &mut info,
+            );
         }
         if info != 0 {
             return (info, w, z, m);
         }
         if pass == 0 {
-            assert!(work[0] >= (26 * n).max(1) as f64 && iwork[0] >= (10 * n).max(1) as i32, "query answer");
+            assert!(
+                work[0] >= (26 * n).max(1) as f64 && iwork[0] >= (10 * n).max(1) as i32,
+                "query answer"
+            );
             work.resize(work[0] as usize, 0.0);
             iwork.resize(iwork[0] as usize, 0);
         }
@@ -350,7 +486,7 @@ fn dsyevr_matches_jacobi_and_returns_orthonormal_vectors() {
         let reference = jacobi_eigs(a0.clone(), n);
         let norm: f64 = a0.iter().map(|v| v * v).sum::<f64>().sqrt();
         let tol = 16.0 * n as f64 * EPS * norm.max(1.0);
-        for &uplo in &[b'U', b'L'] {
+        for &uplo in b"UL" {
             // only the named triangle may be read: poison the other one
             let mut a = a0.clone();
             for j in 0..n {
@@ -392,7 +528,24 @@ fn dsyevr_matches_jacobi_and_returns_orthonormal_vectors() {
 
 #[test]
 fn dsyevr_nan_input_gives_nan_not_error_and_bad_args_are_negative() {
-    let mut a = vec![1.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 0.0, f64::NAN];
+    let mut a = vec![
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        2.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        3.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        f64::NAN,
+    ];
     let (info, w, _, _) = syevr(b'N', b'A', b'U', 4, &mut a, 0.0, 0.0, 0, 0);
     assert_eq!(info, 0);
     assert!(w.iter().all(|v| v.is_nan()));
@@ -433,7 +586,9 @@ fn jacobi_svals(mut a: Vec<f64>, m: usize, n: usize) -> Vec<f64> {
             break;
         }
     }
-    let mut s: Vec<f64> = (0..n).map(|j| (0..m).map(|i| a[i + j * m].powi(2)).sum::<f64>().sqrt()).collect();
+    let mut s: Vec<f64> = (0..n)
+        .map(|j| (0..m).map(|i| a[i + j * m].powi(2)).sum::<f64>().sqrt())
+        .collect();
     s.sort_by(|x, y| y.total_cmp(x));
     s
 }
@@ -449,7 +604,13 @@ fn transpose(a: &[f64], m: usize, n: usize) -> Vec<f64> {
 }
 
 /// Runs dgesdd_ (query, then compute) or dgesvd_ with the same flag for U and VT.
-fn svd(gesdd: bool, job: u8, m: usize, n: usize, a: &mut [f64]) -> (i32, Vec<f64>, Vec<f64>, Vec<f64>) {
+fn svd(
+    gesdd: bool,
+    job: u8,
+    m: usize,
+    n: usize,
+    a: &mut [f64],
+) -> (i32, Vec<f64>, Vec<f64>, Vec<f64>) {
     let (mi, ni, k) = (m as i32, n as i32, m.min(n));
     let (ucols, vtrows) = match job {
         b'A' => (m, n),
@@ -469,9 +630,39 @@ fn svd(gesdd: bool, job: u8, m: usize, n: usize, a: &mut [f64]) -> (i32, Vec<f64
         // SAFETY: buffers sized per the LAPACK documentation for this job.
         unsafe {
             if gesdd {
-                dgesdd_(&ch(job), &mi, &ni, a.as_mut_ptr(), &mi, s.as_mut_ptr(), u.as_mut_ptr(), &ldu, vt.as_mut_ptr(), &ldvt, work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &mut info);
+                dgesdd_(
+                    &ch(job),
+                    &mi,
+                    &ni,
+                    a.as_mut_ptr(),
+                    &mi,
+                    s.as_mut_ptr(),
+                    u.as_mut_ptr(),
+                    &ldu,
+                    vt.as_mut_ptr(),
+                    &ldvt,
+                    work.as_mut_ptr(),
+                    &lwork,
+                    iwork.as_mut_ptr(),
+                    &mut info,
+                );
             } else {
-                dgesvd_(&ch(job), &ch(job), &mi, &ni, a.as_mut_ptr(), &mi, s.as_mut_ptr(), u.as_mut_ptr(), &ldu, vt.as_mut_ptr(), &ldvt, work.as_mut_ptr(), &lwork, &mut info);
+                dgesvd_(
+                    &ch(job),
+                    &ch(job),
+                    &mi,
+                    &ni,
+                    a.as_mut_ptr(),
+                    &mi,
+                    s.as_mut_ptr(),
+                    u.as_mut_ptr(),
+                    &ldu,
+                    vt.as_mut_ptr(),
+                    &ldvt,
+                    work.as_mut_ptr(),
+                    &lwork,
+                    &mut info,
+                );
             }
         }
         if info != 0 {
@@ -490,7 +681,11 @@ fn svd_drivers_match_jacobi_and_reconstruct() {
     let mut rng = Rng(7);
     for &(m, n) in &[(4, 4), (7, 7), (9, 5), (5, 9), (1, 3)] {
         let a0 = rng.mat(m, n, m);
-        let reference = if m >= n { jacobi_svals(a0.clone(), m, n) } else { jacobi_svals(transpose(&a0, m, n), n, m) };
+        let reference = if m >= n {
+            jacobi_svals(a0.clone(), m, n)
+        } else {
+            jacobi_svals(transpose(&a0, m, n), n, m)
+        };
         let norm: f64 = a0.iter().map(|v| v * v).sum::<f64>().sqrt();
         let tol = 16.0 * (m + n) as f64 * EPS * norm;
         for gesdd in [true, false] {
@@ -531,7 +726,24 @@ fn svd_overwrite_jobs_nan_and_bad_args() {
     let mut lwork = -1;
     for _ in 0..2 {
         // SAFETY: buffers sized for JOBZ = O with m >= n (U in A, LDU = 1 allowed).
-        unsafe { dgesdd_(&ch(b'O'), &mi, &ni, a.as_mut_ptr(), &mi, s.as_mut_ptr(), u.as_mut_ptr(), &one, vt.as_mut_ptr(), &ni, work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &mut info) };
+        unsafe {
+            dgesdd_(
+                &ch(b'O'),
+                &mi,
+                &ni,
+                a.as_mut_ptr(),
+                &mi,
+                s.as_mut_ptr(),
+                u.as_mut_ptr(),
+                &one,
+                vt.as_mut_ptr(),
+                &ni,
+                work.as_mut_ptr(),
+                &lwork,
+                iwork.as_mut_ptr(),
+                &mut info,
+            )
+        };
         assert_eq!(info, 0);
         if lwork == -1 {
             lwork = work[0] as i32;

@@ -3,7 +3,9 @@
 //! that the link tests exercise every routine clarabel uses.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 use nalgebra::DMatrix;
 use solvers::lapack::{call_counts, PROVIDED_SYMBOLS};
 
@@ -32,7 +34,13 @@ fn lambda_min_sdp(n: usize, bw: usize, chordal: bool) -> (SolverStatus, f64, f64
             k += 1;
         }
     }
-    let a = CscMatrix::new_from_triplets(b.len(), 1, rows.clone(), vec![0; rows.len()], vec![1.0; rows.len()]);
+    let a = CscMatrix::new_from_triplets(
+        b.len(),
+        1,
+        rows.clone(),
+        vec![0; rows.len()],
+        vec![1.0; rows.len()],
+    );
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .chordal_decomposition_enable(chordal)
@@ -40,15 +48,26 @@ fn lambda_min_sdp(n: usize, bw: usize, chordal: bool) -> (SolverStatus, f64, f64
         .chordal_decomposition_complete_dual(true)
         .build()
         .unwrap();
-    let mut solver =
-        DefaultSolver::new(&CscMatrix::zeros((1, 1)), &[-1.0], &a, &b, &[SupportedConeT::PSDTriangleConeT(n)], settings).unwrap();
+    let mut solver = DefaultSolver::new(
+        &CscMatrix::zeros((1, 1)),
+        &[-1.0],
+        &a,
+        &b,
+        &[SupportedConeT::PSDTriangleConeT(n)],
+        settings,
+    )
+    .unwrap();
     solver.solve();
     let lmin = c.symmetric_eigen().eigenvalues.min();
     (solver.solution.status, -solver.solution.obj_val, lmin)
 }
 
 fn delta(before: [usize; 8], after: [usize; 8]) -> Vec<(&'static str, usize)> {
-    PROVIDED_SYMBOLS.iter().zip(before.iter().zip(after)).map(|(s, (b, a))| (*s, a - b)).collect()
+    PROVIDED_SYMBOLS
+        .iter()
+        .zip(before.iter().zip(after))
+        .map(|(s, (b, a))| (*s, a - b))
+        .collect()
 }
 
 #[test]
@@ -74,5 +93,8 @@ fn dense_and_chordal_sdp_solves_call_every_routine_clarabel_uses() {
     assert!((obj - lmin).abs() < 1e-7, "{obj} vs {lmin}");
     let chordal = delta(before, call_counts());
     println!("chordal SDP calls: {chordal:?}");
-    assert!(chordal.iter().any(|(n, c)| *n == "dpotrs_" && *c > 0), "dpotrs_ not exercised: {chordal:?}");
+    assert!(
+        chordal.iter().any(|(n, c)| *n == "dpotrs_" && *c > 0),
+        "dpotrs_ not exercised: {chordal:?}"
+    );
 }

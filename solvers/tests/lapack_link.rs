@@ -5,13 +5,17 @@
 //! routine we do not provide, this test binary fails to link.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 use nalgebra::DMatrix;
 use solvers as _;
 
 /// Symmetric test matrix with a known spectrum spread.
 fn c_matrix(n: usize) -> DMatrix<f64> {
-    DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 7 + i * j) % 11) as f64 / 5.0 - 1.0 + if i == j { i as f64 } else { 0.0 })
+    DMatrix::from_fn(n, n, |i, j| {
+        ((i * 7 + j * 7 + i * j) % 11) as f64 / 5.0 - 1.0 + if i == j { i as f64 } else { 0.0 }
+    })
 }
 
 /// `min tr(C X) s.t. tr X = 1, X ⪰ 0` has optimum `λ_min(C)`.
@@ -43,12 +47,23 @@ fn clarabel_sdp_with_psd_cone_6_and_no_chordal_decomposition() {
     let a = CscMatrix::new_from_triplets(1 + nv, nv, ri, ci, vi);
     let mut b = vec![0.0; 1 + nv];
     b[0] = 1.0;
-    let cones = [SupportedConeT::ZeroConeT(1), SupportedConeT::PSDTriangleConeT(n)];
-    let settings = DefaultSettingsBuilder::default().verbose(false).chordal_decomposition_enable(false).build().unwrap();
+    let cones = [
+        SupportedConeT::ZeroConeT(1),
+        SupportedConeT::PSDTriangleConeT(n),
+    ];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .chordal_decomposition_enable(false)
+        .build()
+        .unwrap();
     let p = CscMatrix::zeros((nv, nv));
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).unwrap();
     solver.solve();
     assert_eq!(solver.solution.status, SolverStatus::Solved);
     let lmin = c.symmetric_eigen().eigenvalues.min();
-    assert!((solver.solution.obj_val - lmin).abs() < 1e-7, "{} vs {lmin}", solver.solution.obj_val);
+    assert!(
+        (solver.solution.obj_val - lmin).abs() < 1e-7,
+        "{} vs {lmin}",
+        solver.solution.obj_val
+    );
 }

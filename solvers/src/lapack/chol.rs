@@ -2,11 +2,14 @@
 //!
 //! Clarabel factors every PSD-cone block each iteration and uses `INFO > 0`
 //! ("not positive definite") as control flow in its step-length search, so the
-//! exact LAPACK failure semantics matter more than blocking: the pivot test is
-//! `!(d > 0)`, which also rejects NaN, and `INFO = j` names the first leading
+//! exact LAPACK failure semantics matter more than blocking: a pivot fails when
+//! `d ≤ 0` or `d` is NaN, and `INFO = j` names the first leading
 //! minor that is not positive definite (1-based), leaving columns `1..j-1`
 //! factored. The cone blocks are small (tens of rows), where an unblocked
 //! column-oriented loop with contiguous inner loops is as fast as anything.
+
+// Index loops mirror the textbook/LAPACK formulation of the triangular sweeps.
+#![allow(clippy::needless_range_loop)]
 
 use super::{flag, int, no_unwind};
 use std::ffi::{c_char, c_int};
@@ -40,7 +43,7 @@ fn factor_lower(m: &mut Col<'_>, n: usize) -> i32 {
             }
         }
         let d = m.at(j, j);
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return (j + 1) as i32;
         }
         let ljj = d.sqrt();
@@ -68,7 +71,7 @@ fn factor_upper(m: &mut Col<'_>, n: usize) -> i32 {
         for q in 0..j {
             d -= m.at(q, j) * m.at(q, j);
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return (j + 1) as i32;
         }
         m.set(j, j, d.sqrt());

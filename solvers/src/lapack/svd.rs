@@ -29,12 +29,11 @@ impl Dest {
     }
 }
 
+/// Singular values (descending), `U` and `V` (each if requested).
+type SvdParts = (Vec<f64>, Option<Mat<f64>>, Option<Mat<f64>>);
+
 /// Singular values (descending) and the requested `U` and `V` of `a`.
-fn factor(
-    a: MatRef<'_, f64>,
-    cu: ComputeSvdVectors,
-    cv: ComputeSvdVectors,
-) -> Option<(Vec<f64>, Option<Mat<f64>>, Option<Mat<f64>>)> {
+fn factor(a: MatRef<'_, f64>, cu: ComputeSvdVectors, cv: ComputeSvdVectors) -> Option<SvdParts> {
     let (m, n) = a.shape();
     let k = m.min(n);
     let cols = |c: ComputeSvdVectors, dim: usize| match c {

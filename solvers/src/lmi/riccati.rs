@@ -71,7 +71,10 @@ pub enum RiccatiObjective {
 /// Options of the Riccati LMIs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RiccatiLmiOptions {
-    /// `M(X) ⪰ margin·I` at every point (`> 0` for a strict inequality).
+    /// `M(X) ⪰ margin·I` at every point (`> 0` for a strict inequality). It
+    /// must exceed the solver tolerance (≈ 1e-8) for the result to be
+    /// certified: with a margin at rounding level the optimum sits on the
+    /// boundary and `R(P) ≺ 0` cannot be confirmed.
     pub margin: f64,
     /// Bound `P ⪯ p_max·I`, imposed as `X ⪰ I/p_max`.
     pub p_max: f64,
