@@ -108,8 +108,14 @@ fn literals_round_trip_and_avoid_clippy() {
     assert_eq!(lit(0.1, Scalar::F32), "0.1_f32");
     assert_eq!(lit(-2.0, Scalar::F64), "- 2.0_f64");
     assert_eq!(lit(1e-7, Scalar::F64), "1e-7_f64");
-    assert_eq!(lit(std::f64::consts::PI, Scalar::F64), ":: core :: f64 :: consts :: PI");
-    assert_eq!(lit(std::f64::consts::PI, Scalar::F32), ":: core :: f32 :: consts :: PI");
+    assert_eq!(
+        lit(std::f64::consts::PI, Scalar::F64),
+        ":: core :: f64 :: consts :: PI"
+    );
+    assert_eq!(
+        lit(std::f64::consts::PI, Scalar::F32),
+        ":: core :: f32 :: consts :: PI"
+    );
     assert!(lit(3.14, Scalar::F64).contains("from_bits"));
     assert_eq!(lit(3.0, Scalar::F64), "3.0_f64");
     // Every value the f64 literal denotes is the value itself.
@@ -118,8 +124,14 @@ fn literals_round_trip_and_avoid_clippy() {
         let back: f64 = text.trim_end_matches("_f64").parse().unwrap();
         assert_eq!(back, v);
     }
-    assert!(matches!(literal(f64::INFINITY, Scalar::F32), Err(SymError::NonFinite(_))));
-    assert!(matches!(literal(1e300, Scalar::F32), Err(SymError::NonFinite(_))));
+    assert!(matches!(
+        literal(f64::INFINITY, Scalar::F32),
+        Err(SymError::NonFinite(_))
+    ));
+    assert!(matches!(
+        literal(1e300, Scalar::F32),
+        Err(SymError::NonFinite(_))
+    ));
 }
 
 #[test]
@@ -132,7 +144,10 @@ fn problems_are_collected_not_panicked() {
     assert!(errs.contains(&SymError::Unbound("y".into())), "{errs:?}");
     assert!(errs.contains(&SymError::Unbound("q".into())), "{errs:?}");
     assert!(errs.contains(&SymError::BadName("2bad".into())), "{errs:?}");
-    assert!(errs.iter().any(|e| matches!(e, SymError::NonFinite(_))), "{errs:?}");
+    assert!(
+        errs.iter().any(|e| matches!(e, SymError::NonFinite(_))),
+        "{errs:?}"
+    );
     // Keywords that can be raw identifiers are escaped.
     let ok = lower(&ar, &[("fn".to_string(), ar.lookup_sym("x").unwrap())]);
     let ts = to_tokens(&ar, &ok, Scalar::F32, &leaf).unwrap();
@@ -147,7 +162,11 @@ fn deep_expressions_are_split_into_statements() {
         e = ar.sin(e);
     }
     let block = lower(&ar, &[("u".to_string(), e)]);
-    assert!(block.assigns.len() >= 10_000 / 32, "{}", block.assigns.len());
+    assert!(
+        block.assigns.len() >= 10_000 / 32,
+        "{}",
+        block.assigns.len()
+    );
     let leaf = |_: Id| Some(quote!(x));
     let ts = to_tokens(&ar, &block, Scalar::F64, &leaf).unwrap();
     let n = ts.to_string().matches("let ").count();

@@ -82,7 +82,10 @@ fn simplification_preserves_values() {
             let (xv, yv) = (rng.range(0.5, 2.0), rng.range(-1.0, 1.0));
             let a = ar.eval(e, &env2(x, y, xv, yv)).unwrap();
             let b = ar.eval(s, &env2(x, y, xv, yv)).unwrap();
-            assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{src}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
+                "{src}: {a} vs {b}"
+            );
         }
     }
 }
@@ -113,7 +116,12 @@ fn intervals_enclose_sampled_values() {
             for _ in 0..30 {
                 let (xv, yv) = (rng.range(bx.lo, bx.hi), rng.range(by.lo, by.hi));
                 let v = ar.eval(e, &env2(x, y, xv, yv)).unwrap();
-                assert!(iv.contains(v), "{src}: {v} at ({xv}, {yv}) outside [{}, {}]", iv.lo, iv.hi);
+                assert!(
+                    iv.contains(v),
+                    "{src}: {v} at ({xv}, {yv}) outside [{}, {}]",
+                    iv.lo,
+                    iv.hi
+                );
             }
         }
     }
@@ -128,7 +136,10 @@ fn square_is_tight_over_intervals() {
         .eval_interval(e, &|id| (id == x).then(|| Interval::new(-1.0, 2.0)))
         .unwrap();
     // x*x as a product of independent factors would be [-2, 4].
-    assert!(iv.lo >= -1e-300 && iv.lo <= 0.0 && iv.hi >= 4.0 && iv.hi < 4.0 + 1e-12, "{iv:?}");
+    assert!(
+        iv.lo >= -1e-300 && iv.lo <= 0.0 && iv.hi >= 4.0 && iv.hi < 4.0 + 1e-12,
+        "{iv:?}"
+    );
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! One-line rules: derivatives, constructor identities, simplifier rewrites, display.
 mod sym_common;
-use sym_common::{parse, same, shows};
 use smc_dsl::sym::{Arena, Func, SymError};
+use sym_common::{parse, same, shows};
 
 #[test]
 fn derivatives() {
@@ -29,7 +29,10 @@ fn derivatives() {
         ("d/dx x*ln(x) - x", "ln(x)"),
         ("d/dx exp(x)*sin(x)", "exp(x)*sin(x) + exp(x)*cos(x)"),
         // Zinober's interpolation σ/(|σ| + δ): derivative δ/(|σ|+δ)² away from 0.
-        ("d/ds s/(abs(s) + d)", "1/(abs(s) + d) - s*sign(s)/(abs(s) + d)^2"),
+        (
+            "d/ds s/(abs(s) + d)",
+            "1/(abs(s) + d) - s*sign(s)/(abs(s) + d)^2",
+        ),
     ] {
         same(lhs, rhs);
     }
@@ -109,7 +112,10 @@ fn simplify_reports_why_it_stopped() {
     assert_eq!(rep.stop, smc_dsl::sym::StopReason::Saturated);
     assert!(rep.cost_after < rep.cost_before, "{rep:?}");
     assert!(rep.applied.iter().any(|(n, _)| *n == "factor"), "{rep:?}");
-    assert!(rep.applied.iter().any(|(n, _)| *n == "pythagoras"), "{rep:?}");
+    assert!(
+        rep.applied.iter().any(|(n, _)| *n == "pythagoras"),
+        "{rep:?}"
+    );
     let cfg = smc_dsl::sym::SimplifyConfig {
         iter_limit: 1,
         node_limit: 1000,

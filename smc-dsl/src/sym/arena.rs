@@ -1,6 +1,6 @@
 //! The hash-consed arena: storage, interning, the node limit, and graph queries.
 
-use super::hash::{FxMap, FxSet};
+use super::hash::FxMap;
 use super::node::{Id, Node, Op, SymId};
 use super::{ops, SymError};
 
@@ -20,6 +20,8 @@ pub struct Arena {
     sym_nodes: Vec<Id>,
     limit: usize,
     poison: Option<Id>,
+    /// Nodes on which no simplification rule improves (rules are pure, so this never goes stale).
+    pub(crate) stable: Vec<bool>,
 }
 
 impl Default for Arena {
@@ -45,6 +47,7 @@ impl Arena {
             sym_nodes: Vec::new(),
             limit: max_nodes,
             poison: None,
+            stable: Vec::new(),
         }
     }
 
@@ -208,18 +211,26 @@ impl Arena {
 
     /// All nodes reachable from `roots`, in ascending (topological) order. A loop, not recursion.
     pub(crate) fn reachable(&self, roots: &[Id]) -> Vec<Id> {
-        let mut seen: FxSet<Id> = FxSet::default();
+        let bound = roots
+            .iter()
+            .filter(|r| r.index() < self.nodes.len())
+            .map(|r| r.index() + 1)
+            .max()
+            .unwrap_or(0);
+        let mut seen = vec![false; bound];
         let mut stack: Vec<Id> = Vec::new();
         let mut out = Vec::new();
         for &r in roots {
-            if r.index() < self.nodes.len() && seen.insert(r) {
+            if r.index() < bound && !seen[r.index()] {
+                seen[r.index()] = true;
                 stack.push(r);
             }
         }
         while let Some(id) = stack.pop() {
             out.push(id);
             for &c in self.nodes[id.index()].children() {
-                if seen.insert(c) {
+                if !seen[c.index()] {
+                    seen[c.index()] = true;
                     stack.push(c);
                 }
             }
@@ -246,7 +257,8 @@ impl Arena {
         if sym > e || e.index() >= self.nodes.len() {
             return false;
         }
-        let mut seen: FxSet<Id> = FxSet::default();
+        let base = sym.index();
+        let mut seen = vec![false; e.index() + 1 - base];
         let mut stack = vec![e];
         while let Some(id) = stack.pop() {
             if id == sym {
@@ -254,7 +266,8 @@ impl Arena {
             }
             for &c in self.nodes[id.index()].children() {
                 // Children have smaller ids; below `sym` nothing can contain it.
-                if c >= sym && seen.insert(c) {
+                if c >= sym && !seen[c.index() - base] {
+                    seen[c.index() - base] = true;
                     stack.push(c);
                 }
             }

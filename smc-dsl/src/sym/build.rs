@@ -129,6 +129,9 @@ impl Arena {
             (_, Some(y)) if y == 0.0 => return a,
             _ => {}
         }
+        if let Some(r) = self.add_fast(a, b).or_else(|| self.add_fast(b, a)) {
+            return r;
+        }
         let (mut terms, mut konst, mut budget) = (Vec::new(), 0.0, COLLECT_BUDGET);
         if self.collect_terms(a, 1.0, &mut terms, &mut konst, &mut budget)
             && self.collect_terms(b, 1.0, &mut terms, &mut konst, &mut budget)
@@ -138,6 +141,60 @@ impl Arena {
         }
         let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
         self.mk(Op::Add, [lo, hi])
+    }
+
+    /// `(term, coefficient)` of a node that is a single non-constant term.
+    fn term_parts(&self, x: Id) -> Option<(Id, f64)> {
+        let node = self.node(x);
+        match node.op {
+            Op::Add | Op::Num(_) | Op::Poison => None,
+            Op::Neg => Some((node.args[0], -1.0)),
+            Op::Mul => match self.as_const(node.args[0]) {
+                Some(k) => Some((node.args[1], k)),
+                None => Some((x, 1.0)),
+            },
+            _ => Some((x, 1.0)),
+        }
+    }
+
+    /// O(1) cases of [`Arena::add`] giving the same canonical result as the general path:
+    /// two single terms, or appending a term past the end of a sorted sum.
+    fn add_fast(&mut self, a: Id, b: Id) -> Option<Id> {
+        let (tb, cb) = self.term_parts(b)?;
+        if let Some((ta, ca)) = self.term_parts(a) {
+            return Some(match ta.cmp(&tb) {
+                std::cmp::Ordering::Equal => {
+                    let c = ca + cb;
+                    if !c.is_finite() {
+                        return None;
+                    }
+                    self.scaled(c, ta)
+                }
+                std::cmp::Ordering::Less => self.mk(Op::Add, [a, b]),
+                std::cmp::Ordering::Greater => self.mk(Op::Add, [b, a]),
+            });
+        }
+        let node = *self.node(a);
+        if node.op != Op::Add {
+            return None;
+        }
+        let [spine, last] = node.args;
+        if self.as_const(last).is_some() {
+            // a = S + k with S free of constants.
+            let (tl, _) = self.term_parts(spine).or_else(|| {
+                let n = self.node(spine);
+                (n.op == Op::Add)
+                    .then(|| self.term_parts(n.args[1]))
+                    .flatten()
+            })?;
+            if tl < tb && self.as_const(spine).is_none() {
+                let s = self.mk(Op::Add, [spine, b]);
+                return Some(self.mk(Op::Add, [s, last]));
+            }
+            return None;
+        }
+        let (tl, _) = self.term_parts(last)?;
+        (tl < tb).then(|| self.mk(Op::Add, [a, b]))
     }
 
     /// `a - b` (built as `a + (-b)`).
@@ -367,6 +424,9 @@ impl Arena {
             (_, Some(y)) if y == 1.0 => return a,
             _ => {}
         }
+        if let Some(r) = self.mul_fast(a, b).or_else(|| self.mul_fast(b, a)) {
+            return r;
+        }
         let (mut factors, mut coef, mut budget) = (Vec::new(), 1.0, COLLECT_BUDGET);
         if self.collect_factors(a, &mut factors, &mut coef, &mut budget)
             && self.collect_factors(b, &mut factors, &mut coef, &mut budget)
@@ -376,6 +436,58 @@ impl Arena {
         }
         let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
         self.mk(Op::Mul, [lo, hi])
+    }
+
+    /// `(base, n)` of a node that is a single factor `base^n` with a symbolic base.
+    fn factor_parts(&self, x: Id) -> Option<(Id, i32)> {
+        let node = self.node(x);
+        let (base, n) = match node.op {
+            Op::Mul | Op::Neg | Op::Num(_) | Op::Pow | Op::Poison => return None,
+            Op::PowI(n) => (node.args[0], n),
+            _ => (x, 1),
+        };
+        // Numeric bases fold and |x|^even becomes x^even: the general path handles those.
+        if matches!(self.op(base), Op::Num(_) | Op::Abs) {
+            None
+        } else {
+            Some((base, n))
+        }
+    }
+
+    /// O(1) cases of [`Arena::mul`] giving the same canonical result as the general path.
+    fn mul_fast(&mut self, a: Id, b: Id) -> Option<Id> {
+        if let Some(c) = self.as_const(a) {
+            let node = *self.node(b);
+            return match node.op {
+                Op::Num(_) => None,
+                Op::Neg => Some(self.scaled(-c, node.args[0])),
+                Op::Mul => match self.as_const(node.args[0]) {
+                    Some(k) => (c * k)
+                        .is_finite()
+                        .then(|| self.scaled(c * k, node.args[1])),
+                    None => Some(self.scaled(c, b)),
+                },
+                _ => Some(self.scaled(c, b)),
+            };
+        }
+        let (bb, nb) = self.factor_parts(b)?;
+        if let Some((ba, na)) = self.factor_parts(a) {
+            return match ba.cmp(&bb) {
+                std::cmp::Ordering::Equal => {
+                    let n = na.checked_add(nb)?;
+                    Some(self.power_node(ba, Expo::Int(n)))
+                }
+                std::cmp::Ordering::Less => Some(self.mk(Op::Mul, [a, b])),
+                std::cmp::Ordering::Greater => Some(self.mk(Op::Mul, [b, a])),
+            };
+        }
+        // Appending past the end of a coefficient-free product spine.
+        let node = *self.node(a);
+        if node.op != Op::Mul || self.as_const(node.args[0]).is_some() {
+            return None;
+        }
+        let (bl, _) = self.factor_parts(node.args[1])?;
+        (bl < bb).then(|| self.mk(Op::Mul, [a, b]))
     }
 
     /// `a / b` (built as `a * b^-1`).

@@ -1,7 +1,7 @@
 //! Symbolic differentiation (forward accumulation over the DAG) and substitution.
 
 use super::arena::Arena;
-use super::hash::FxMap;
+use super::hash::IdMap;
 use super::node::{Id, Op};
 use super::{ops, SymError};
 
@@ -17,17 +17,17 @@ impl Arena {
         }
         let order = self.reachable(&[e]);
         // Derivatives of the nodes that depend on `wrt` (absent = 0).
-        let mut d: FxMap<Id, Id> = FxMap::default();
+        let mut d = IdMap::with_bound(e.index() + 1);
         for id in order {
             if id == wrt {
                 let one = self.num(1.0);
-                d.insert(id, one);
+                d.insert(id, one.0);
                 continue;
             }
             let node = *self.node(id);
             let mut acc: Option<Id> = None;
             for (k, c) in node.children().iter().enumerate() {
-                let Some(&dc) = d.get(c) else { continue };
+                let Some(dc) = d.get_id(*c) else { continue };
                 let p = ops::partial(self, id, k);
                 let term = self.mul(p, dc);
                 acc = Some(match acc {
@@ -40,12 +40,12 @@ impl Arena {
                     return Err(self.size_error());
                 }
                 if !self.is_num(a, 0.0) {
-                    d.insert(id, a);
+                    d.insert(id, a.0);
                 }
             }
         }
-        match d.get(&e) {
-            Some(&r) => self.check_expr(r),
+        match d.get_id(e) {
+            Some(r) => self.check_expr(r),
             None => Ok(self.num(0.0)),
         }
     }
@@ -59,9 +59,9 @@ impl Arena {
             self.valid(k)?;
             self.check_expr(v)?;
         }
-        let mut new: FxMap<Id, Id> = FxMap::default();
+        let mut new = IdMap::with_bound(e.index() + 1);
         for &(k, v) in map {
-            new.insert(k, v);
+            new.insert(k, v.0);
         }
         let order = self.reachable(&[e]);
         let r = self.rebuild_all(&order, &mut new);
@@ -70,17 +70,17 @@ impl Arena {
 
     /// Rebuilds `order` (topological) bottom-up with `new` holding already-mapped nodes; returns
     /// the image of the last node.
-    pub(crate) fn rebuild_all(&mut self, order: &[Id], new: &mut FxMap<Id, Id>) -> Option<Id> {
+    pub(crate) fn rebuild_all(&mut self, order: &[Id], new: &mut IdMap) -> Option<Id> {
         let mut last = None;
         for &id in order {
-            let img = if let Some(&m) = new.get(&id) {
+            let img = if let Some(m) = new.get_id(id) {
                 m
             } else {
                 let node = *self.node(id);
                 let mut args = node.args;
                 let mut changed = false;
                 for a in &mut args[..node.op.arity()] {
-                    if let Some(&m) = new.get(a) {
+                    if let Some(m) = new.get_id(*a) {
                         changed |= m != *a;
                         *a = m;
                     }
@@ -90,7 +90,7 @@ impl Arena {
                 } else {
                     id
                 };
-                new.insert(id, m);
+                new.insert(id, m.0);
                 m
             };
             last = Some(img);

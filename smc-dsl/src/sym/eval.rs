@@ -1,7 +1,7 @@
 //! Evaluation in f64 and over intervals: one loop over the topologically ordered nodes.
 
 use super::arena::Arena;
-use super::hash::FxMap;
+use super::hash::IdMap;
 use super::node::{Id, Op};
 use super::{ops, SymError};
 use solvers::interval::Interval;
@@ -39,8 +39,7 @@ impl Arena {
     ) -> Result<V, SymError> {
         self.check_expr(e)?;
         let order = self.reachable(&[e]);
-        let mut slot: FxMap<Id, usize> = FxMap::default();
-        slot.reserve(order.len());
+        let mut slot = IdMap::with_bound(e.index() + 1);
         let mut vals: Vec<V> = Vec::with_capacity(order.len());
         for (i, &id) in order.iter().enumerate() {
             let node = self.node(id);
@@ -53,13 +52,13 @@ impl Arena {
                     let arg = |k: usize| {
                         node.children()
                             .get(k)
-                            .and_then(|c| slot.get(c))
-                            .map_or(filler, |&j| vals[j])
+                            .and_then(|&c| slot.get(c))
+                            .map_or(filler, |j| vals[j as usize])
                     };
                     apply(op, arg(0), arg(1))
                 }
             };
-            slot.insert(id, i);
+            slot.insert(id, i as u32);
             vals.push(v);
         }
         Ok(vals[vals.len() - 1])

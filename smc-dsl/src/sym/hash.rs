@@ -58,3 +58,47 @@ impl Hasher for FxHasher {
 pub(crate) type FxBuild = BuildHasherDefault<FxHasher>;
 pub(crate) type FxMap<K, V> = HashMap<K, V, FxBuild>;
 pub(crate) type FxSet<K> = HashSet<K, FxBuild>;
+
+/// A dense map from node ids to `u32` values over ids `0..n` (zero-initialised memory, so a
+/// large but sparsely used table costs nothing until touched). Faster than hashing on the
+/// traversal paths, where keys are the ids of one expression.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct IdMap {
+    v: Vec<u32>,
+}
+
+use super::node::Id;
+
+impl IdMap {
+    /// A map for keys below `bound`.
+    pub(crate) fn with_bound(bound: usize) -> IdMap {
+        IdMap { v: vec![0; bound] }
+    }
+
+    #[inline]
+    pub(crate) fn get(&self, k: Id) -> Option<u32> {
+        match self.v.get(k.index()) {
+            Some(&x) if x != 0 => Some(x - 1),
+            _ => None,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn get_id(&self, k: Id) -> Option<Id> {
+        self.get(k).map(Id)
+    }
+
+    #[inline]
+    pub(crate) fn contains(&self, k: Id) -> bool {
+        self.get(k).is_some()
+    }
+
+    #[inline]
+    pub(crate) fn insert(&mut self, k: Id, val: u32) {
+        let i = k.index();
+        if i >= self.v.len() {
+            self.v.resize(i + 1, 0);
+        }
+        self.v[i] = val.saturating_add(1);
+    }
+}

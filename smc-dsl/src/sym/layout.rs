@@ -35,9 +35,17 @@ pub(crate) enum Callee {
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Piece {
     /// A subexpression (`neg`: print its negation), parenthesised if its precedence is `< min`.
-    Node { id: Id, neg: bool, min: u8 },
+    Node {
+        id: Id,
+        neg: bool,
+        min: u8,
+    },
     /// The virtual power `base^e` (positive numeric or symbolic exponent).
-    Power { base: Id, e: Expo, min: u8 },
+    Power {
+        base: Id,
+        e: Expo,
+        min: u8,
+    },
     Plus,
     Minus,
     Times,
@@ -311,7 +319,11 @@ fn product(
                 out.push(Piece::Times);
             }
             // After a unary minus the factor must bind tighter than `-`.
-            let min = if i == 0 && prec == P_NEG { P_NEG + 1 } else { P_MUL };
+            let min = if i == 0 && prec == P_NEG {
+                P_NEG + 1
+            } else {
+                P_MUL
+            };
             out.push(factor(f, min));
         }
     }

@@ -16,7 +16,7 @@
 
 use super::arena::Arena;
 use super::build::{Expo, COLLECT_BUDGET};
-use super::hash::FxMap;
+use super::hash::IdMap;
 use super::node::{Id, Op};
 use super::SymError;
 
@@ -131,14 +131,27 @@ impl Arena {
             }
             iterations += 1;
             let order = self.reachable(&[cur]);
-            let mut new: FxMap<Id, Id> = FxMap::default();
+            // Inner nodes of a sum or product spine: the rules see the whole spine at its top,
+            // so applying them to every prefix as well would only repeat work.
+            let mut inner = IdMap::with_bound(cur.index() + 1);
+            for &id in &order {
+                let node = self.node(id);
+                if matches!(node.op, Op::Add | Op::Mul) {
+                    for &c in node.children() {
+                        if self.op(c) == node.op {
+                            inner.insert(c, 0);
+                        }
+                    }
+                }
+            }
+            let mut new = IdMap::with_bound(cur.index() + 1);
             let mut full = false;
             for &id in &order {
                 let node = *self.node(id);
                 let mut args = node.args;
                 let mut changed = false;
                 for a in &mut args[..node.op.arity()] {
-                    if let Some(&m) = new.get(a) {
+                    if let Some(m) = new.get_id(*a) {
                         changed |= m != *a;
                         *a = m;
                     }
@@ -148,8 +161,12 @@ impl Arena {
                 } else {
                     id
                 };
+                let skip = inner.contains(id)
+                    || !matches!(self.op(img), Op::Add | Op::Mul | Op::Neg)
+                    || self.stable.get(img.index()).copied().unwrap_or(false);
+                let before = img;
                 for (k, rule) in RULES.iter().enumerate() {
-                    if self.is_poison(img) {
+                    if skip || self.is_poison(img) {
                         break;
                     }
                     if let Some(r) = (rule.apply)(self, img) {
@@ -159,16 +176,22 @@ impl Arena {
                         }
                     }
                 }
+                if !skip && img == before {
+                    if self.stable.len() <= img.index() {
+                        self.stable.resize(self.nodes.len(), false);
+                    }
+                    self.stable[img.index()] = true;
+                }
                 if self.is_poison(img) {
                     full = true;
                     break;
                 }
-                new.insert(id, img);
+                new.insert(id, img.0);
             }
             if full {
                 break StopReason::ArenaFull;
             }
-            let next = new.get(&cur).copied().unwrap_or(cur);
+            let next = new.get_id(cur).unwrap_or(cur);
             let c = self.dag_cost(next);
             if c < best_cost || (c == best_cost && self.tree_cost(next) < self.tree_cost(best)) {
                 best = next;
@@ -199,6 +222,45 @@ impl Arena {
         Ok((best, report))
     }
 
+    /// Counts the terms of a sum spine (coefficients stripped) satisfying `pred`, without
+    /// allocating: the rules' cheap pre-check.
+    fn count_terms(&self, e: Id, pred: impl Fn(&Arena, Id) -> bool) -> usize {
+        self.count_spine(e, Op::Add, &pred)
+    }
+
+    fn count_factors(&self, e: Id, pred: impl Fn(&Arena, Id) -> bool) -> usize {
+        let node = self.node(e);
+        let p = match node.op {
+            Op::Neg => node.args[0],
+            Op::Mul if self.as_const(node.args[0]).is_some() => node.args[1],
+            _ => e,
+        };
+        self.count_spine(p, Op::Mul, &pred)
+    }
+
+    fn count_spine(&self, e: Id, op: Op, pred: &dyn Fn(&Arena, Id) -> bool) -> usize {
+        let strip = |t: Id| {
+            let n = self.node(t);
+            match n.op {
+                Op::Neg => n.args[0],
+                Op::Mul if op == Op::Add && self.as_const(n.args[0]).is_some() => n.args[1],
+                _ => t,
+            }
+        };
+        let mut n = 0;
+        let mut x = e;
+        for _ in 0..COLLECT_BUDGET {
+            let node = self.node(x);
+            if node.op == op {
+                n += usize::from(pred(self, strip(node.args[1])));
+                x = node.args[0];
+            } else {
+                return n + usize::from(pred(self, strip(x)));
+            }
+        }
+        n
+    }
+
     fn terms_of(&self, e: Id) -> Option<(Vec<(Id, f64)>, f64)> {
         if self.op(e) != Op::Add {
             return None;
@@ -217,6 +279,12 @@ impl Arena {
 
 /// `c*sin(x)^2 + c*cos(x)^2 → c`.
 fn pythagoras(ar: &mut Arena, e: Id) -> Option<Id> {
+    let sq = |op: Op| {
+        move |ar: &Arena, t: Id| ar.op(t) == Op::PowI(2) && ar.op(ar.node(t).args[0]) == op
+    };
+    if ar.count_terms(e, sq(Op::Sin)) == 0 || ar.count_terms(e, sq(Op::Cos)) == 0 {
+        return None;
+    }
     let (mut terms, mut konst) = ar.terms_of(e)?;
     let square_of = |ar: &Arena, t: Id, op: Op| -> Option<Id> {
         let n = ar.node(t);
@@ -246,6 +314,9 @@ fn pythagoras(ar: &mut Arena, e: Id) -> Option<Id> {
 
 /// Distributes numeric coefficients over inner sums: `c*(x + y) + z → c*x + c*y + z`.
 fn expand(ar: &mut Arena, e: Id) -> Option<Id> {
+    if ar.count_terms(e, |ar, t| ar.op(t) == Op::Add) == 0 {
+        return None;
+    }
     let (terms, konst) = ar.terms_of(e)?;
     let mut out = Vec::with_capacity(terms.len());
     let mut k = konst;
@@ -265,7 +336,9 @@ fn expand(ar: &mut Arena, e: Id) -> Option<Id> {
 
 /// `x*sign(x) → |x|`, `|x|*sign(x) → x`.
 fn abs_sign(ar: &mut Arena, e: Id) -> Option<Id> {
-    if ar.op(e) != Op::Mul && ar.op(e) != Op::Neg {
+    if ar.op(e) != Op::Mul && ar.op(e) != Op::Neg
+        || ar.count_factors(e, |ar, f| ar.op(f) == Op::Sign) == 0
+    {
         return None;
     }
     let (mut factors, coef) = ar.factors_of(e)?;
@@ -294,7 +367,9 @@ fn abs_sign(ar: &mut Arena, e: Id) -> Option<Id> {
 
 /// `exp(a)*exp(b) → exp(a + b)`.
 fn exp_merge(ar: &mut Arena, e: Id) -> Option<Id> {
-    if ar.op(e) != Op::Mul && ar.op(e) != Op::Neg {
+    if ar.op(e) != Op::Mul && ar.op(e) != Op::Neg
+        || ar.count_factors(e, |ar, f| ar.op(f) == Op::Exp) < 2
+    {
         return None;
     }
     let (factors, coef) = ar.factors_of(e)?;
@@ -321,6 +396,9 @@ fn exp_merge(ar: &mut Arena, e: Id) -> Option<Id> {
 
 /// `c*ln(a) + c*ln(b) → c*ln(a*b)`.
 fn ln_merge(ar: &mut Arena, e: Id) -> Option<Id> {
+    if ar.count_terms(e, |ar, t| ar.op(t) == Op::Ln) < 2 {
+        return None;
+    }
     let (terms, konst) = ar.terms_of(e)?;
     let mut groups: Vec<(f64, Vec<Id>)> = Vec::new();
     let mut rest = Vec::new();
@@ -371,23 +449,27 @@ fn factor(ar: &mut Arena, e: Id) -> Option<Id> {
         })
         .collect();
     // Count, per base, the terms where it appears with a positive integer power (and the least).
-    let mut count: FxMap<Id, (usize, i32)> = FxMap::default();
+    let mut count: Vec<(Id, usize, i32)> = Vec::new();
     for (fs, _) in &split {
         for &(b, x) in fs {
             if let Expo::Int(n) = x {
                 if n > 0 {
-                    let entry = count.entry(b).or_insert((0, n));
-                    entry.0 += 1;
-                    entry.1 = entry.1.min(n);
+                    match count.iter_mut().find(|c| c.0 == b) {
+                        Some(c) => {
+                            c.1 += 1;
+                            c.2 = c.2.min(n);
+                        }
+                        None => count.push((b, 1, n)),
+                    }
                 }
             }
         }
     }
     let best = count
         .iter()
-        .filter(|(_, v)| v.0 >= 2)
-        .max_by_key(|(b, v)| (v.0, std::cmp::Reverse(**b)))
-        .map(|(b, v)| (*b, v.1));
+        .filter(|c| c.1 >= 2)
+        .max_by_key(|c| (c.1, std::cmp::Reverse(c.0)))
+        .map(|c| (c.0, c.2));
     let mut inner = Vec::new();
     let mut outer = Vec::new();
     let common: Id;
