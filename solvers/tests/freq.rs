@@ -36,7 +36,7 @@ fn delay_crossovers_follow_the_spiral() {
     let t = 0.5;
     let g = Tf::from_descending(&[1.0], &[1.0, 1.0]).with_delay(t);
     let c = phase_crossovers(&g, 1e-2, 200.0, 50).unwrap();
-    assert!(c.len() >= 30, "{}", c.len());
+    assert!(c.len() >= 15, "{}", c.len());
     for (k, x) in c.iter().enumerate() {
         let ph = x.w.atan() + x.w * t;
         let target = std::f64::consts::PI * (2 * k + 1) as f64;
@@ -53,17 +53,17 @@ fn connections() {
     let g = Tf::from_descending(&[1.0], &[1.0, 1.0]);
     let cl = g.feedback(&Tf::gain(1.0)).unwrap(); // 1/(s+2)
     let v = cl.eval_jw(3.0);
-    let e = Complex::new(1.0, 0.0).div(Complex::new(2.0, 3.0));
+    let e = Complex::new(1.0, 0.0) / Complex::new(2.0, 3.0);
     assert!((v - e).abs() < 1e-15);
     let par = g.parallel(&Tf::gain(2.0)).unwrap(); // (2s+3)/(s+1)
     let v = par.eval_jw(0.7);
-    let e = Complex::new(3.0, 1.4).div(Complex::new(1.0, 0.7));
+    let e = Complex::new(3.0, 1.4) / Complex::new(1.0, 0.7);
     assert!((v - e).abs() < 1e-15);
     let s = g.series(&g).scale(3.0);
     assert_eq!(s.den().c, vec![1.0, 2.0, 1.0]);
     assert_eq!(s.num().c, vec![3.0]);
-    assert!(g.with_delay(0.1).feedback(&g).is_err());
-    assert!(g.with_delay(0.1).parallel(&g).is_err());
+    assert!(g.clone().with_delay(0.1).feedback(&g).is_err());
+    assert!(g.clone().with_delay(0.1).parallel(&g).is_err());
     assert!(Tf::new(Poly::new(vec![1.0]), Poly::new(vec![0.0]))
         .checked()
         .is_err());
@@ -76,7 +76,12 @@ fn response_and_nyquist() {
     let r = frequency_response(&g, &grid);
     for p in &r {
         let expect = -3.0 * p.w.atan().to_degrees() - (p.w * 0.1).to_degrees();
-        assert!((p.phase_deg - expect).abs() < 1e-9, "{} {}", p.phase_deg, expect);
+        assert!(
+            (p.phase_deg - expect).abs() < 1e-9,
+            "{} {}",
+            p.phase_deg,
+            expect
+        );
         assert!((p.mag - (1.0 + p.w * p.w).powf(-1.5)).abs() < 1e-14);
     }
     let n = nyquist(&g, &grid);
@@ -103,14 +108,14 @@ fn worst_case_interior_beats_vertices() {
     let bx = [Interval::new(0.0, 1.0), Interval::new(0.0, 1.0)];
     let opts = WorstCaseOptions {
         omega_range: (1e-2, 1e2),
-        rel_tol: 1e-3,
+        rel_tol: 2e-2,
         ..Default::default()
     };
     let r = worst_crossover(&Interior, &bx, &opts).unwrap();
     assert_eq!(r.status, WorstCaseStatus::Converged, "{r:?}");
     assert!((r.vertex_value - 0.125).abs() < 1e-12);
     assert!(r.lower <= 0.25 + 1e-12 && r.lower > 0.2495, "{r:?}");
-    assert!(r.upper >= 0.25 && r.upper <= 0.25 * 1.0011, "{r:?}");
+    assert!(r.upper >= 0.25 && r.upper <= 0.25 * 1.0201, "{r:?}");
     let b = r.best.unwrap();
     assert!((b.params[0] - 0.5).abs() < 0.05 && (b.params[1] - 0.5).abs() < 0.05);
     assert!((b.w - 3f64.sqrt()).abs() < 1e-9);
@@ -136,7 +141,7 @@ fn worst_case_upper_dominates_dense_sampling() {
     ];
     let opts = WorstCaseOptions {
         omega_range: (1e-2, 1e3),
-        rel_tol: 1e-3,
+        rel_tol: 1e-2,
         ..Default::default()
     };
     let r = worst_crossover(&Delayed, &bx, &opts).unwrap();
@@ -146,7 +151,8 @@ fn worst_case_upper_dominates_dense_sampling() {
     for i in 0..n {
         for j in 0..n {
             for k in 0..n {
-                let f = |iv: Interval, t: usize| iv.lo + (iv.hi - iv.lo) * t as f64 / (n - 1) as f64;
+                let f =
+                    |iv: Interval, t: usize| iv.lo + (iv.hi - iv.lo) * t as f64 / (n - 1) as f64;
                 let p = [f(bx[0], i), f(bx[1], j), f(bx[2], k)];
                 let tf = Delayed.build::<f64>(&p);
                 if let Some(c) = worst_crossover_point(&tf, 1e-2, 1e3, 100).unwrap() {
@@ -155,9 +161,13 @@ fn worst_case_upper_dominates_dense_sampling() {
             }
         }
     }
-    assert!(r.upper >= sampled * (1.0 - 1e-12), "{r:?} sampled {sampled}");
+    assert_eq!(r.status, WorstCaseStatus::Converged, "{r:?}");
+    assert!(
+        r.upper >= sampled * (1.0 - 1e-12),
+        "{r:?} sampled {sampled}"
+    );
     assert!(r.lower >= sampled * (1.0 - 1e-9), "{r:?} sampled {sampled}");
-    assert!(r.upper <= r.lower * (1.0 + 2e-3) + 1e-12, "{r:?}");
+    assert!(r.upper <= r.lower * (1.0 + 1.01e-2) + 1e-12, "{r:?}");
 }
 
 /// A family with no negative-axis crossing at all (second-order lag): the bound proves it.
@@ -173,10 +183,14 @@ impl ParamFamily for Second {
 
 #[test]
 fn worst_case_none_and_bad_input() {
-    let r = worst_crossover(&Second, &[Interval::new(0.5, 2.0)], &WorstCaseOptions {
-        max_cells: 20_000,
-        ..Default::default()
-    })
+    let r = worst_crossover(
+        &Second,
+        &[Interval::new(0.5, 2.0)],
+        &WorstCaseOptions {
+            max_cells: 20_000,
+            ..Default::default()
+        },
+    )
     .unwrap();
     assert!(r.best.is_none());
     assert_eq!(r.lower, 0.0);

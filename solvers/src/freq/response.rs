@@ -131,8 +131,9 @@ fn refine(tf: &Tf<f64>, mut a: f64, mut b: f64) -> f64 {
     }
 }
 
-/// All phase crossovers in `[lo, hi]`, found as sign changes of `Im G(jω)` on a scan grid (see
-/// [`scan_grid`]: `per_decade` log steps, delay-aware) refined by bisection, kept where `Re G < 0`.
+/// All phase crossovers in `[lo, hi]`, found as sign changes of `Im G(jω)` on a scan grid
+/// (`per_decade` log steps, and at most 0.25 rad of delay phase per step), refined by bisection,
+/// kept where `Re G < 0`.
 /// A tangential touch of the real axis without a sign change, or two crossings within one grid
 /// step, can be missed: raise `per_decade` for lightly damped resonances (ζ ≲ 1/per_decade).
 pub fn phase_crossovers(
