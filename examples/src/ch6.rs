@@ -11,10 +11,13 @@
 #[doc(hidden)]
 macro_rules! ch6 {
     ($(#[$doc:meta])* $name:ident, scalar: $s:ident, switching: { $($sw:tt)* }, eta: { $($eta:tt)* }) => {
+        $crate::ch6!($(#[$doc])* $name, scalar: $s, ts: 0.02, switching: { $($sw)* }, eta: { $($eta)* });
+    };
+    ($(#[$doc:meta])* $name:ident, scalar: $s:ident, ts: $ts:literal, switching: { $($sw:tt)* }, eta: { $($eta:tt)* }) => {
         $crate::ch6!(@emit $(#[$doc])* {
             name: $name,
             scalar: $s,
-            sample_time: 0.02,
+            sample_time: $ts,
             states: [x1, x2],
             input: u,
             plant: { dot(x1) = x2, dot(x2) = u + eta },
@@ -72,6 +75,16 @@ case2!(/// §6.4 case 2b, Zinober's interpolation with δ = 0.01 (target α = 0.
 case2!(/// §6.4 case 2b, the new fractional interpolation with δ = 0.01, α = 0.1.
     Case2bNew, f64, new_fractional { delta: 0.01, alpha: 0.1 });
 
+/// Case 2b again at T_s = 1 ms: the thesis' smoothness claim for δ = 0.01 depends on the
+/// sampling rate (the slope kδ1/δ² = 2121 at σ = 0 times T_s = 0.02 s is far above the discrete
+/// stability limit 2), so the report shows both rates.
+pub mod fast {
+    ch6!(/// §6.4 case 2b at T_s = 1 ms, saturation with α = 0.1.
+        Case2bSatFast, scalar: f64, ts: 0.001, switching: { sat { alpha: 0.1 } }, eta: { 5*sin(10*t) + 5*cos(x2) });
+    ch6!(/// §6.4 case 2b at T_s = 1 ms, the new fractional interpolation with δ = 0.01.
+        Case2bNewFast, scalar: f64, ts: 0.001, switching: { new_fractional { delta: 0.01, alpha: 0.1 } }, eta: { 5*sin(10*t) + 5*cos(x2) });
+}
+
 /// f32 versions of the case-1 and case-2b controllers (what a Cortex-M4F runs).
 pub mod single {
     case1!(/// §6.4 case 1, the new fractional interpolation, f32.
@@ -97,3 +110,51 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("Case2bZinober", Case2bZinober::SOURCE),
     ("Case2bNew", Case2bNew::SOURCE),
 ];
+
+/// One simulated chapter-6 controller.
+pub struct Ch6Run {
+    /// Controller name.
+    pub name: &'static str,
+    /// Which case of §6.4.
+    pub case: &'static str,
+    /// Its design report.
+    pub report: &'static smc_runtime::report::DesignReport,
+    /// The closed-loop run.
+    pub run: crate::run::Run,
+}
+
+/// The reaching band of the metrics: the precision bound of the scheme when it has one, else the
+/// case's α.
+fn band(report: &smc_runtime::report::DesignReport, alpha: f64) -> f64 {
+    report.derived("precision_bound").unwrap_or(alpha)
+}
+
+macro_rules! run_one {
+    ($ty:ty, $case:expr, $alpha:expr) => {{
+        const R: &smc_runtime::report::DesignReport = &<$ty>::REPORT;
+        Ch6Run { name: R.name, case: $case, report: R, run: crate::run_generated!($ty, band(R, $alpha)) }
+    }};
+}
+
+/// Simulate every chapter-6 controller of §6.4 on its case.
+pub fn run_all() -> Vec<Ch6Run> {
+    vec![
+        run_one!(Case1Sign, "case 1 (η = 10, α = 0.1)", 0.1),
+        run_one!(Case1Sat, "case 1 (η = 10, α = 0.1)", 0.1),
+        run_one!(Case1Zinober, "case 1 (η = 10, α = 0.1)", 0.1),
+        run_one!(Case1New, "case 1 (η = 10, α = 0.1)", 0.1),
+        run_one!(Case2aSign, "case 2a (α = 0.5)", 0.5),
+        run_one!(Case2aSat, "case 2a (α = 0.5)", 0.5),
+        run_one!(Case2aZinober, "case 2a (α = 0.5)", 0.5),
+        run_one!(Case2aNew, "case 2a (α = 0.5)", 0.5),
+        run_one!(Case2bSign, "case 2b (α = 0.1)", 0.1),
+        run_one!(Case2bSat, "case 2b (α = 0.1)", 0.1),
+        run_one!(Case2bZinober, "case 2b (α = 0.1)", 0.1),
+        run_one!(Case2bNew, "case 2b (α = 0.1)", 0.1),
+        run_one!(fast::Case2bSatFast, "case 2b (α = 0.1), Ts = 1 ms", 0.1),
+        run_one!(fast::Case2bNewFast, "case 2b (α = 0.1), Ts = 1 ms", 0.1),
+        run_one!(single::Case1NewF32, "case 1 (η = 10, α = 0.1), f32", 0.1),
+        run_one!(single::Case2bSatF32, "case 2b (α = 0.1), f32", 0.1),
+        run_one!(single::Case2bNewF32, "case 2b (α = 0.1), f32", 0.1),
+    ]
+}

@@ -1,2 +1,3 @@
 //! Examples.
 pub mod ch6;
+pub mod run;

@@ -33,8 +33,9 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
     let name = format_ident!("{}", m.name);
     let out_name = format_ident!("{}Output", m.name);
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
-    let (bind, leaves) = state_bindings(m);
+    let (bind, leaves) = state_bindings(m, &[d.sigma, d.u_c]);
     let body = emit_block(m, &[("sigma".into(), d.sigma), ("u_c".into(), d.u_c)], s, &leaves)?;
+    let reference = reference_fn(m, s, &leaves)?;
     let k = match m.arena.as_const(d.gain) {
         Some(k) => lit(-k, s),
         None => return Err("a state-dependent switching gain is not supported by the classic scheme".into()),
@@ -43,10 +44,6 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
     let ts = lit(m.sample_time, s);
     let report = report_tokens(&d.report);
     let state_names: Vec<&str> = m.states.iter().map(|x| x.name.as_str()).collect();
-    let finite = m.states.iter().map(|x| {
-        let v = format_ident!("{}", x.name);
-        quote!(<#ty as ::smc_runtime::Real>::is_finite(#v))
-    });
     let docs = m.docs.iter().map(|l| quote!(#[doc = #l]));
     let law = d.report.laws.iter().map(|(k, v)| format!("- `{k} = {v}`"));
     let law_doc = law.map(|l| quote!(#[doc = #l]));
@@ -104,7 +101,7 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
             #[inline]
             pub fn step(&mut self, t: #ty, x: &[#ty; #n]) -> #out_name {
                 #bind
-                if !(<#ty as ::smc_runtime::Real>::is_finite(t) #(&& #finite)*) {
+                if !(<#ty as ::smc_runtime::Real>::is_finite(t) && x.iter().all(|v| <#ty as ::smc_runtime::Real>::is_finite(*v))) {
                     return self.fault();
                 }
                 #body
@@ -116,11 +113,32 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
                 #out_name { u, sigma, u_c, u_s, fault: false }
             }
 
+            #reference
+
             #[cold]
             fn fault(&mut self) -> #out_name {
                 self.faults = self.faults.saturating_add(1);
                 #out_name { fault: true, ..#out_name::default() }
             }
+        }
+    })
+}
+
+/// `pub fn reference(t) -> [T; N]`: the reference trajectory x_d(t) the law tracks (for plots,
+/// metrics and users who log the tracking error).
+fn reference_fn(m: &Model, s: Scalar, leaves: &[(crate::sym::Id, TokenStream)]) -> Result<TokenStream, String> {
+    let ty = scalar_ty(s);
+    let Some(r) = &m.reference else { return Ok(TokenStream::new()) };
+    let n = proc_macro2::Literal::usize_unsuffixed(r.signals.len());
+    let outs: Vec<(String, crate::sym::Id)> = r.signals.iter().zip(&r.syms).map(|(&id, sym)| (sym.name.clone(), id)).collect();
+    let body = emit_block(m, &outs, s, leaves)?;
+    let names = r.syms.iter().map(|sym| format_ident!("{}", sym.name));
+    let t = super::time_param(m, &r.signals);
+    Ok(quote! {
+        /// The reference trajectory x_d(t) (states in declaration order).
+        pub fn reference(#t: #ty) -> [#ty; #n] {
+            #body
+            [#(#names),*]
         }
     })
 }

@@ -65,12 +65,37 @@ pub(crate) fn lit(v: f64, s: Scalar) -> TokenStream {
     }
 }
 
-/// `let [x1, x2, …] = *x;` and the leaf mapping for the states and `t`.
-pub(crate) fn state_bindings(m: &Model) -> (TokenStream, Vec<(crate::sym::Id, TokenStream)>) {
-    let names: Vec<_> = m.states.iter().map(|s| format_ident!("{}", s.name)).collect();
-    let mut leaves: Vec<_> = m.states.iter().zip(&names).map(|(s, n)| (s.id, quote!(#n))).collect();
+/// `let [x1, x2, …] = *x;` (unused states bound to `_`) and the leaf mapping for the states and
+/// `t`. `used` are the expressions the bound names must cover.
+pub(crate) fn state_bindings(m: &Model, used: &[crate::sym::Id]) -> (TokenStream, Vec<(crate::sym::Id, TokenStream)>) {
+    let is_used = |s: crate::sym::Id| used.iter().any(|&e| m.arena.depends_on(e, s));
+    let pats = m.states.iter().map(|s| {
+        if is_used(s.id) {
+            let n = format_ident!("{}", s.name);
+            quote!(#n)
+        } else {
+            quote!(_)
+        }
+    });
+    let mut leaves: Vec<_> = m
+        .states
+        .iter()
+        .map(|s| {
+            let n = format_ident!("{}", s.name);
+            (s.id, quote!(#n))
+        })
+        .collect();
     leaves.push((m.t, quote!(t)));
-    (quote!(let [#(#names),*] = *x;), leaves)
+    (quote!(let [#(#pats),*] = *x;), leaves)
+}
+
+/// `t` or `_t` for a function parameter, depending on whether `used` mention time.
+pub(crate) fn time_param(m: &Model, used: &[crate::sym::Id]) -> TokenStream {
+    if used.iter().any(|&e| m.arena.depends_on(e, m.t)) {
+        quote!(t)
+    } else {
+        quote!(_t)
+    }
 }
 
 /// Emit `let` statements computing `outputs` from the arena, with shared subexpressions once.

@@ -30,22 +30,29 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let input = m.inputs.first().map(|u| (u.id, format_ident!("{}", u.name)));
     let Some((u_id, u_name)) = input else { return Ok(TokenStream::new()) };
     let before = true_plant(&mut m, spec, &spec.disturbance)?;
-    let (bind, mut leaves) = state_bindings(&m);
-    leaves.push((u_id, quote!(#u_name)));
-    let outs: Vec<(String, Id)> = before.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
-    let mut body = emit_block(&m, &outs, s, &leaves)?;
-    let dx: Vec<_> = (0..m.states.len()).map(|i| format_ident!("dx{i}")).collect();
-    body = quote!({ #body [#(#dx),*] });
-    // surges in time order: the latest one whose time has passed is in force
+    let mut all = before.clone();
+    let mut afters = Vec::new();
     let mut surges = spec.surges.clone();
     surges.sort_by(|a, b| a.at.total_cmp(&b.at));
-    let mut chain = body;
     for sg in &surges {
         let mut dist = spec.disturbance.clone();
         for (i, d) in &sg.disturbance {
             dist[*i] = *d;
         }
         let after = true_plant(&mut m, spec, &dist)?;
+        all.extend(after.iter().copied());
+        afters.push(after);
+    }
+    let (bind, mut leaves) = state_bindings(&m, &all);
+    let t_param = if surges.is_empty() { super::time_param(&m, &all) } else { quote!(t) };
+    leaves.push((u_id, quote!(#u_name)));
+    let outs: Vec<(String, Id)> = before.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
+    let mut body = emit_block(&m, &outs, s, &leaves)?;
+    let dx: Vec<_> = (0..m.states.len()).map(|i| format_ident!("dx{i}")).collect();
+    body = quote!({ #body [#(#dx),*] });
+    // surges in time order: the latest one whose time has passed is in force
+    let mut chain = body;
+    for (sg, after) in surges.iter().zip(&afters) {
         let outs: Vec<(String, Id)> = after.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
         let b = emit_block(&m, &outs, s, &leaves)?;
         let at = lit(sg.at, s);
@@ -77,7 +84,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
             pub const SIM_SURGES: &'static [f64] = &[#(#surge_times),*];
 
             /// The true plant ẋ = f(t, x, u) with the declared disturbance and true parameters.
-            pub fn sim_plant(t: f64, x: &[f64; #n], #u_name: f64) -> [f64; #n] {
+            pub fn sim_plant(#t_param: f64, x: &[f64; #n], #u_name: f64) -> [f64; #n] {
                 #bind
                 #chain
             }

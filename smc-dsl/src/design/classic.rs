@@ -295,10 +295,10 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         }),
     }
     // ρ ≠ 0
-    let (rho_min, rho_kind) = match m.arena.as_const(dynamics.rho) {
-        Some(r) => (r.abs(), CheckKind::Exact),
+    let (rho_min, rho_max, rho_kind) = match m.arena.as_const(dynamics.rho) {
+        Some(r) => (r.abs(), r.abs(), CheckKind::Exact),
         None => match eval_over_domain(m, dynamics.rho) {
-            Ok(iv) => (iv.mig(), CheckKind::Interval),
+            Ok(iv) => (iv.mig(), iv.mag(), CheckKind::Interval),
             Err(msg) => {
                 diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
                 return None;
@@ -329,6 +329,9 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
     derived.push(Derived { name: "beta".into(), value: beta, reference: "Assumption 6.1".into() });
     derived.push(Derived { name: "eps".into(), value: k - beta, reference: "(6.2): ε = k − β".into() });
     smoothing_checks(&switching, k, beta, sw_span, &mut checks, &mut derived);
+    if let Some(c) = super::smoothing::sampling_check(&switching, k, rho_max, m.sample_time, sw_span) {
+        checks.push(c);
+    }
     for p in &m.params {
         let in_plant = m.plant.iter().any(|&r| m.arena.depends_on(r, p.sym.id));
         if p.interval.lo < p.interval.hi && in_plant {

@@ -130,6 +130,35 @@ pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Di
     sw.map(|s| (s, opt.span))
 }
 
+/// The largest slope |d s/dσ| of the unit-gain switching function (at σ = 0 for all of them);
+/// `None` for `sign`, whose slope is unbounded.
+pub fn max_slope(sw: &Switching) -> Option<f64> {
+    match *sw {
+        Switching::Sign => None,
+        Switching::Sat { alpha } => Some(1.0 / alpha),
+        Switching::Zinober { delta, .. } => Some(1.0 / delta),
+        Switching::NewFractional { delta, delta1, .. } => Some(delta1 / (delta * delta)),
+    }
+}
+
+/// The sampled-data check: around σ = 0 the loop σ̇ = ρ·u_s sampled at T_s behaves like
+/// σ_{k+1} ≈ (1 − T_s·|ρ|·k·s′(0))·σ_k, which oscillates without decaying (chattering) once
+/// T_s·|ρ|·k·s′(0) > 2. The thesis' claims of smoothness are continuous-time; this says whether
+/// they survive the chosen sample time.
+pub fn sampling_check(sw: &Switching, k: f64, rho_max: f64, ts: f64, span: SpanRange) -> Option<Check> {
+    let slope = max_slope(sw)?;
+    Some(Check::at_least(
+        "sampling.boundary_layer",
+        "Remark 2.4 (sampled-data limit of the smoothing)",
+        "2 ≥ T_s·|ρ|max·k·|s′(0)|: the smoothed law does not chatter at this sample time (linearised at σ = 0)",
+        2.0,
+        ts * rho_max * k * slope,
+        CheckKind::Exact,
+        Severity::Soft,
+        span,
+    ))
+}
+
 /// Checks and derived quantities of a switching function with gain `k` against a bound `beta`.
 pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, checks: &mut Vec<Check>, derived: &mut Vec<Derived>) {
     match *sw {
