@@ -1,3 +1,4 @@
 //! Examples.
 pub mod ch6;
 pub mod run;
+pub mod report;

@@ -1,18 +1,46 @@
-//! The thesis report: runs every example and prints one line per example.
+//! The thesis report (the main job): runs every example, prints one line per example and writes
+//! `target/smc-report/index.html` and `report.json`.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+fn out_dir() -> PathBuf {
+    // `cargo run` sets CARGO_MANIFEST_DIR to examples/; the report goes to the workspace target.
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("target")
+    });
+    target.join("smc-report")
+}
+
 fn main() {
-    for r in smc_examples::ch6::run_all() {
+    let started = std::time::Instant::now();
+    eprint!("chapter 6: simulating {} controllers … ", smc_examples::ch6::SOURCES.len() + 5);
+    let _ = std::io::stderr().flush();
+    let runs = smc_examples::ch6::run_all();
+    eprintln!("done");
+    for r in &runs {
         let m = &r.run.metrics;
         println!(
-            "{:<16} {:<32} t_r={:<8} max|σ|after={:<10} steady max|σ|={:<10.4} steady max|e1|={:<10.4} TV(u)/s={:<10.2} steadyTV/s={:<10.3} faults={}",
+            "ch6  {:<15} {:<32} t_r={:<7} steady max|σ|={:<8.4} steady max|e1|={:<8.4} TV(u)/s={:<8.1} hard checks: {}",
             r.name,
             r.case,
-            m.reaching_time.map_or("-".into(), |t| format!("{t:.3}")),
-            m.max_abs_sigma_after_reach.map_or("-".into(), |t| format!("{t:.4}")),
+            m.reaching_time.map_or("-".into(), |t| format!("{t:.2}")),
             r.run.steady_max_abs_sigma,
             r.run.steady_max_abs_e1,
             m.chattering_index,
-            r.run.steady_chattering,
-            r.run.faults
+            if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
+    }
+    let sections = vec![smc_examples::ch6::section::section(&runs)];
+    let dir = out_dir();
+    match smc_examples::report::write(&dir, &sections) {
+        Ok(()) => {
+            let index = std::fs::canonicalize(dir.join("index.html")).unwrap_or_else(|_| dir.join("index.html"));
+            println!("report: {} ({:.1} s)", index.display(), started.elapsed().as_secs_f64());
+        }
+        Err(e) => {
+            eprintln!("error: cannot write the report to {}: {e}", dir.display());
+            std::process::exit(1);
+        }
     }
 }

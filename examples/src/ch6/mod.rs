@@ -158,3 +158,5 @@ pub fn run_all() -> Vec<Ch6Run> {
         run_one!(single::Case2bNewF32, "case 2b (α = 0.1), f32", 0.1),
     ]
 }
+
+pub mod section;
