@@ -216,7 +216,7 @@ impl Interval {
         let m = n.unsigned_abs();
         let p = if m == 0 {
             Interval::point(1.0)
-        } else if m % 2 == 0 {
+        } else if m & 1 == 0 {
             pow_nonneg(Interval::raw(self.mig(), self.mag()), m)
         } else if self.lo >= 0.0 {
             pow_nonneg(self, m)
