@@ -8,8 +8,10 @@
 //!
 //! # The routines
 //!
-//! Checked by linking clarabel's SDP path (`tests/lapack_link.rs` and
-//! `nm` on a test binary, see the module tests), clarabel 0.11.1 references exactly:
+//! Checked by linking clarabel's SDP path into a test binary and listing its
+//! undefined symbols (`nm -u`: no other BLAS/LAPACK name remains), clarabel
+//! 0.11.1 references exactly these; `tests/lapack_calls.rs` counts the calls
+//! ([`call_counts`]) of a dense and a chordal SDP solve:
 //!
 //! | symbol     | how clarabel calls it                          | implementation |
 //! |------------|-------------------------------------------------|----------------|
@@ -61,11 +63,11 @@
 //! upstream rlib that is linked (rust-lang/rust PR #95604, Rust ≥ 1.62). The
 //! definitions in this module are therefore already requested before any
 //! archive is scanned, whatever the archive order and whichever linker is used.
-//! Verified here with `rust-lld` (the default on x86_64 Linux since Rust 1.90)
-//! and with GNU `ld` (`RUSTFLAGS=-Clinker-features=-lld`) in a reduced
-//! provider/consumer crate pair, and by `nm` on this crate's test binaries
-//! (`tests/lapack_link.rs` checks that every symbol is *defined* in its own
-//! executable).
+//! Verified with both linkers on `tests/lapack_link.rs`, a clarabel SDP solve
+//! in a test binary that only says `use solvers as _;` and calls nothing of
+//! this crate: `rust-lld` (the default on x86_64 Linux since Rust 1.90) and GNU
+//! `ld` (`cargo rustc -p solvers --test lapack_link -- -Clinker-features=-lld`;
+//! the binary's `.comment` then names no LLD). Both link and solve.
 //!
 //! The one requirement is that `solvers` is linked at all: a crate that calls
 //! clarabel's SDP solver without using anything from `solvers` must still name
