@@ -47,10 +47,31 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         diags.error(
             c.span,
             format!(
-                "design condition `{}` ({}) violated: {} — lhs = {}, rhs = {}, margin = {:.6e}",
-                c.id, c.reference, c.statement, c.lhs, c.rhs, c.margin
+                "design condition `{}` ({}) violated: {} — lhs = {}, rhs = {}, margin = {}; {}",
+                c.id,
+                c.reference,
+                c.statement,
+                c.lhs,
+                c.rhs,
+                c.margin,
+                remedy(&c.id)
             ),
         );
     }
     Some(d)
+}
+
+/// What would satisfy a failed hard check, for its error message.
+fn remedy(id: &str) -> &'static str {
+    match id {
+        "reaching.gain" | "sat.outside_gain" | "reaching.outside_alpha" => {
+            "raise the switching gain `k` above the bound β (or give `eps: value` for k = β + ε)"
+        }
+        "surface.hurwitz" => "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)",
+        "control.rho" => "the input must act on σ̇ everywhere in the domain: make the input gain nonzero over `domain`",
+        "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {
+            "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
+        }
+        _ => "change the design constants the condition depends on",
+    }
 }

@@ -123,7 +123,8 @@ pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Di
                 opt.span,
                 format!("unknown switching function `{other}`; expected one of {}", SWITCHING_NAMES.join(", ")),
             );
-            None
+            // its options cannot be judged without knowing the function: no "unknown option" on top
+            return None;
         }
     };
     o.finish(diags);

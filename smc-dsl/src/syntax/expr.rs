@@ -17,12 +17,13 @@ pub const MAX_DEPTH: usize = 200;
 
 /// Parse one expression.
 pub fn parse_expr(input: ParseStream) -> syn::Result<Expr> {
-    parse_bp(input, 0, 0)
+    parse_bp(input, 0, 0).map(|(e, _)| e)
 }
 
 fn too_deep(input: ParseStream) -> syn::Error {
     input.error(format!(
-        "expression nested more than {MAX_DEPTH} levels deep; split it into named definitions"
+        "expression nested more than {MAX_DEPTH} levels deep (a chain of operators counts one level per operator); \
+         simplify it or split it into several entries"
     ))
 }
 
@@ -61,16 +62,24 @@ fn peek_binop(input: ParseStream) -> Option<(BinOp, u8, u8)> {
 
 const UNARY_BP: u8 = 5;
 
-fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<Expr> {
+/// Parse with binding power `min_bp` at recursion `depth`; returns the expression and the height
+/// of its tree. The height, not only the recursion depth, is limited: a long left-associative chain
+/// `a + b + c + …` is a deep tree although it is parsed by a loop, and the passes after parsing
+/// (lowering, `Drop`) walk the tree recursively.
+fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, usize)> {
     if depth > MAX_DEPTH {
         return Err(too_deep(input));
     }
-    let mut lhs = parse_prefix(input, depth)?;
+    let (mut lhs, mut height) = parse_prefix(input, depth)?;
     loop {
+        if height > MAX_DEPTH {
+            return Err(too_deep(input));
+        }
         if input.peek(Token![%]) {
             let p: Token![%] = input.parse()?;
             let span = lhs.span.to(SpanRange::single(p.span));
             lhs = Expr { kind: ExprKind::Percent(Box::new(lhs)), span };
+            height += 1;
             continue;
         }
         let Some((op, lbp, rbp)) = peek_binop(input) else { break };
@@ -79,22 +88,23 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<Expr> {
         }
         // consume the operator token
         let _: proc_macro2::Punct = input.parse()?;
-        let rhs = parse_bp(input, rbp, depth + 1)?;
+        let (rhs, h_rhs) = parse_bp(input, rbp, depth + 1)?;
         let span = lhs.span.to(rhs.span);
         lhs = Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span };
+        height = height.max(h_rhs) + 1;
     }
-    Ok(lhs)
+    Ok((lhs, height))
 }
 
-fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<Expr> {
+fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> {
     if depth > MAX_DEPTH {
         return Err(too_deep(input));
     }
     if input.peek(Token![-]) {
         let m: Token![-] = input.parse()?;
-        let inner = parse_bp(input, UNARY_BP, depth + 1)?;
+        let (inner, h) = parse_bp(input, UNARY_BP, depth + 1)?;
         let span = SpanRange::single(m.span).to(inner.span);
-        return Ok(Expr { kind: ExprKind::Neg(Box::new(inner)), span });
+        return Ok((Expr { kind: ExprKind::Neg(Box::new(inner)), span }, h + 1));
     }
     if input.peek(Token![+]) {
         let _: Token![+] = input.parse()?;
@@ -102,38 +112,41 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<Expr> {
     }
     if input.peek(Token![|]) {
         let open: Token![|] = input.parse()?;
-        let inner = parse_bp(input, 0, depth + 1)?;
+        let (inner, h) = parse_bp(input, 0, depth + 1)?;
         if !input.peek(Token![|]) {
             return Err(input.error("expected the closing `|` of an absolute value `|x|`"));
         }
         let close: Token![|] = input.parse()?;
         let span = SpanRange { start: open.span, end: close.span };
-        return Ok(Expr { kind: ExprKind::Abs(Box::new(inner)), span });
+        return Ok((Expr { kind: ExprKind::Abs(Box::new(inner)), span }, h + 1));
     }
     if input.peek(syn::LitInt) || input.peek(syn::LitFloat) {
-        return parse_number(input);
+        return parse_number(input).map(|e| (e, 1));
     }
     if input.peek(syn::token::Paren) {
         let content;
         let paren = syn::parenthesized!(content in input);
-        let inner = parse_bp(&content, 0, depth + 1)?;
+        let (inner, h) = parse_bp(&content, 0, depth + 1)?;
         expect_end(&content, "a closing `)`")?;
         let span = SpanRange { start: paren.span.open(), end: paren.span.close() };
-        return Ok(Expr { span, ..inner });
+        return Ok((Expr { span, ..inner }, h));
     }
     if input.peek(syn::token::Bracket) {
         let content;
         let br = syn::bracketed!(content in input);
         let mut items = Vec::new();
+        let mut h = 0;
         while !content.is_empty() {
-            items.push(parse_bp(&content, 0, depth + 1)?);
+            let (item, hi) = parse_bp(&content, 0, depth + 1)?;
+            items.push(item);
+            h = h.max(hi);
             if content.is_empty() {
                 break;
             }
             let _: Token![,] = content.parse()?;
         }
         let span = SpanRange { start: br.span.open(), end: br.span.close() };
-        return Ok(Expr { kind: ExprKind::List(items), span });
+        return Ok((Expr { kind: ExprKind::List(items), span }, h + 1));
     }
     if input.peek(Ident::peek_any) {
         let name = Ident::parse_any(input)?;
@@ -141,18 +154,21 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<Expr> {
             let content;
             let paren = syn::parenthesized!(content in input);
             let mut args = Vec::new();
+            let mut h = 0;
             while !content.is_empty() {
-                args.push(parse_bp(&content, 0, depth + 1)?);
+                let (arg, ha) = parse_bp(&content, 0, depth + 1)?;
+                args.push(arg);
+                h = h.max(ha);
                 if content.is_empty() {
                     break;
                 }
                 let _: Token![,] = content.parse()?;
             }
             let span = SpanRange { start: name.span(), end: paren.span.close() };
-            return Ok(Expr { kind: ExprKind::Call(name, args), span });
+            return Ok((Expr { kind: ExprKind::Call(name, args), span }, h + 1));
         }
         let span = SpanRange::single(name.span());
-        return Ok(Expr { kind: ExprKind::Var(name), span });
+        return Ok((Expr { kind: ExprKind::Var(name), span }, 1));
     }
     if let Some((tt, _)) = input.cursor().token_tree() {
         if let proc_macro2::TokenTree::Group(g) = &tt {

@@ -29,6 +29,7 @@ pub const KEYS: &[&str] = &[
 /// Parse a whole description from tokens. Every entry is parsed independently and all errors
 /// are returned together.
 pub fn parse_description(tokens: TokenStream) -> syn::Result<Description> {
+    check_nesting(&tokens)?;
     let mut diags = Diagnostics::new();
     let (docs, rest) = split_docs(tokens, &mut diags);
     let mut entries = Vec::new();
@@ -45,6 +46,33 @@ pub fn parse_description(tokens: TokenStream) -> syn::Result<Description> {
     }
     diags.finish()?;
     Ok(Description { docs, entries, span: whole.unwrap_or_default() })
+}
+
+/// Deepest nesting of `( )`, `[ ]`, `{ }` groups accepted in a description.
+pub const MAX_GROUP_DEPTH: usize = 2 * super::expr::MAX_DEPTH;
+
+/// Reject absurdly nested groups before any recursive pass (syn's token buffer, the option parser)
+/// sees them, so hostile input cannot overflow the stack. Walks the tree with an explicit stack.
+fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
+    let mut stack = vec![tokens.clone().into_iter()];
+    while let Some(top) = stack.last_mut() {
+        match top.next() {
+            Some(TokenTree::Group(g)) => {
+                if stack.len() > MAX_GROUP_DEPTH {
+                    return Err(syn::Error::new(
+                        g.span_open(),
+                        format!("brackets nested more than {MAX_GROUP_DEPTH} levels deep; a description is a flat list of entries with short expressions"),
+                    ));
+                }
+                stack.push(g.stream().into_iter());
+            }
+            Some(_) => {}
+            None => {
+                stack.pop();
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Split off leading `#[doc = "…"]` attributes (`///` comments).
@@ -247,7 +275,9 @@ fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
     } else {
         (false, head)
     };
-    let _: Token![|] = input.parse()?;
+    let _: Token![|] = input.parse().map_err(|e| {
+        syn::Error::new(e.span(), format!("expected the closing `|` of `|{name}|`; a bound is written `|{name}| <= value`"))
+    })?;
     if !input.peek(Token![<=]) && !input.peek(Token![<]) {
         return Err(input.error("expected `<=` after `|…|`; a bound is written `|eta| <= value`"));
     }

@@ -44,7 +44,7 @@ struct Slots<'a> {
     name: Option<&'a proc_macro2::Ident>,
     scalar: Option<&'a proc_macro2::Ident>,
     sample_time: Option<&'a ast::Expr>,
-    states: Option<&'a Vec<proc_macro2::Ident>>,
+    states: Option<(&'a Vec<proc_macro2::Ident>, SpanRange)>,
     inputs: Option<&'a Vec<proc_macro2::Ident>>,
     plant: Option<(&'a Vec<ast::Equation>, SpanRange)>,
     params: Option<&'a Vec<ast::ParamDecl>>,
@@ -89,7 +89,10 @@ impl Cx {
         };
         let t = self.declare_one("t", NameKind::Time, SpanRange::single(name.span()));
         // declarations first, so that entries may refer to each other in any order
-        let states = self.declare_list(slots.states, NameKind::State);
+        let states = self.declare_list(slots.states.map(|s| s.0), NameKind::State);
+        if let Some((_, span)) = slots.states.filter(|s| s.0.is_empty()) {
+            self.diags.error(span, "`states: []` is empty; list the plant states in chain order, e.g. `states: [x1, x2]`");
+        }
         if slots.states.is_none() {
             self.diags.error(SpanRange::single(name.span()), "missing `states: [x1, …]`: the plant states in chain order");
         }
@@ -146,7 +149,7 @@ impl Cx {
             Some(e) => {
                 let v = self.constant(e, "the sample time").unwrap_or(1.0);
                 if !(v > 0.0) {
-                    self.diags.error(e.span, format!("sample time must be positive, found {v}"));
+                    self.diags.error(e.span, format!("sample time must be positive, found {v}; give the controller period in seconds, e.g. `sample_time: 0.01`"));
                 }
                 (v, e.span)
             }
@@ -205,7 +208,7 @@ impl Cx {
                 Item::Name(i) => s.name = Some(i),
                 Item::Scalar(i) => s.scalar = Some(i),
                 Item::SampleTime(x) => s.sample_time = Some(x),
-                Item::States(v) => s.states = Some(v),
+                Item::States(v) => s.states = Some((v, e.span)),
                 Item::Input(v) => s.inputs = Some(v),
                 Item::Plant(v) => s.plant = Some((v, e.span)),
                 Item::Params(v) => s.params = Some(v),

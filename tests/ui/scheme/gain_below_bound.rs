@@ -1,0 +1,14 @@
+// k = 5 <= beta = 10: the hard reaching condition fails.
+smc_macros::controller! {
+    name: Ctl,
+    sample_time: 0.02,
+    states: [x1, x2],
+    input: u,
+    plant: { dot(x1) = x2, dot(x2) = u + eta },
+    reference: { x1 = 1 - sin(t) },
+    uncertainty: { |eta| <= 10 },
+    surface: sigma = e2 + 5*e1,
+    scheme: classic { k: 5, switching: sign },
+}
+
+fn main() {}
