@@ -92,8 +92,9 @@ pub fn render_diagnostics(err: &syn::Error, file: &str, src: &str) -> String {
         };
         // a window of the line around the span, so a 1 MB line does not flood the terminal
         let lo = from.saturating_sub(WINDOW);
-        let hi = to.min(from + WINDOW).max(from + 1).min(full.len()).max(lo);
-        let to = to.min(hi.max(from + 1));
+        let span_end = to.min(from + WINDOW);
+        let hi = (span_end + WINDOW).min(full.len()).max(lo);
+        let to = span_end;
         let mut text: String = full[lo..hi].iter().collect();
         let mut from = from - lo;
         let mut to = to - lo;
