@@ -41,9 +41,9 @@ fn undamped_oscillator_observed_but_uncontrolled() {
 #[test]
 fn scalar_lqr_closed_form() {
     // a x + x a − s x² + q = 0 → x = (a + √(a² + s q))/s
-    let (a, s, q) = (0.7, 2.0, 3.0);
+    let (a, s, q): (f64, f64, f64) = (0.7, 2.0, 3.0);
     let sol = solve_care(&dmatrix![a], &dmatrix![s], &dmatrix![q]).expect("input");
-    let exact = (a + (a * a + s * q as f64).sqrt()) / s;
+    let exact = (a + (a * a + s * q).sqrt()) / s;
     assert_eq!(sol.status, CareStatus::Stabilising);
     assert!((sol.x[(0, 0)] - exact).abs() < 1e-14 * exact);
     assert!((sol.closed_loop_eigenvalues[0].re + (a * a + s * q).sqrt()).abs() < 1e-13);

@@ -106,7 +106,7 @@ fn francis_qr(h: &mut Mat<f64>, z: &mut Mat<f64>) -> bool {
                 if l >= 2 {
                     tst += h[(l - 1, l - 2)].abs();
                 }
-                if l + 1 <= i {
+                if l < i {
                     tst += h[(l + 1, l)].abs();
                 }
             }

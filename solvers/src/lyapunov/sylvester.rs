@@ -109,13 +109,15 @@ fn solve_small(mat: &mut [[f64; 4]; 4], rhs: &mut [f64; 4], m: usize, smin: f64)
             mat[k][k] = smin;
             perturbed = true;
         }
-        for i in k + 1..m {
-            let f = mat[i][k] / mat[k][k];
+        let (top, bottom) = mat.split_at_mut(k + 1);
+        let pivot = &top[k];
+        for (off, row) in bottom.iter_mut().take(m - k - 1).enumerate() {
+            let f = row[k] / pivot[k];
             if f != 0.0 {
-                for j in k..m {
-                    mat[i][j] -= f * mat[k][j];
+                for (dst, src) in row[k..m].iter_mut().zip(&pivot[k..m]) {
+                    *dst -= f * src;
                 }
-                rhs[i] -= f * rhs[k];
+                rhs[k + 1 + off] -= f * rhs[k];
             }
         }
     }

@@ -225,7 +225,7 @@ pub fn solve_care(
         CareStatus::NotSymmetric { asymmetry }
     } else if closed_loop_eigenvalues.is_empty() || max_real >= -stab_tol {
         CareStatus::NotStabilising { max_real }
-    } else if !(residual <= RESIDUAL_TOL) {
+    } else if residual.is_nan() || residual > RESIDUAL_TOL {
         CareStatus::Inaccurate { residual }
     } else {
         CareStatus::Stabilising

@@ -35,7 +35,7 @@ pub(crate) fn newton_kleinman(
         let mut xn = &*x + &delta;
         symmetrise(&mut xn);
         let (rn, reln) = care_residual(a, s, q, xn.as_ref());
-        if !(reln < rel) {
+        if reln.is_nan() || reln >= rel {
             break;
         }
         let gain = rel / reln;
