@@ -200,3 +200,52 @@ fn worst_case_none_and_bad_input() {
     assert!(worst_crossover(&Second, &[], &Default::default()).is_err());
     assert!(worst_crossover(&Second, &[Interval::ENTIRE], &Default::default()).is_err());
 }
+
+mod enclosure {
+    //! The branch-and-bound is only as sound as the interval evaluation of G(jω) over a box:
+    //! every point value must lie inside it.
+    use super::*;
+    use proptest::prelude::*;
+
+    /// An uncertain third-order plant with a delay, all coefficients parameter-dependent.
+    struct Rich;
+    impl ParamFamily for Rich {
+        fn dim(&self) -> usize {
+            4
+        }
+        fn build<T: Scalar>(&self, p: &[T]) -> Tf<T> {
+            let one = T::cst(1.0);
+            let a = Tf::from_descending(&[p[0], one], &[one, p[1], p[1] * p[2]]);
+            let b = Tf::from_descending(&[p[2]], &[p[3], one]);
+            a.series(&b).with_delay(p[3] * T::cst(0.1))
+        }
+    }
+
+    fn sub(lo: f64, hi: f64, s: f64, t: f64) -> (Interval, f64, f64) {
+        let a = lo + (hi - lo) * s.min(t);
+        let b = lo + (hi - lo) * s.max(t);
+        (Interval::new(a, b), a, b)
+    }
+
+    proptest! {
+        #[test]
+        fn interval_response_contains_points(
+            s in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..=1.0), 5),
+        ) {
+            let ranges = [(0.1, 3.0), (0.2, 4.0), (0.5, 2.0), (0.01, 1.0), (0.0, 50.0)];
+            let mut bx = Vec::new();
+            let mut pt = Vec::new();
+            for (k, &(lo, hi)) in ranges.iter().enumerate() {
+                let (iv, a, b) = sub(lo, hi, s[k].0, s[k].1);
+                bx.push(iv);
+                pt.push(a + (b - a) * s[k].2);
+            }
+            let w = bx.pop().unwrap();
+            let wp = pt.pop().unwrap();
+            let g = Rich.build::<Interval>(&bx).eval_jw(w);
+            let gp = Rich.build::<f64>(&pt).eval_jw(wp);
+            prop_assert!(g.re.contains(gp.re), "re {:?} {}", g.re, gp.re);
+            prop_assert!(g.im.contains(gp.im), "im {:?} {}", g.im, gp.im);
+        }
+    }
+}
