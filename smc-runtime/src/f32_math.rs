@@ -11,15 +11,20 @@
 //! in units in the last place of the true value; the test `f32_math::tests::accuracy_report` prints
 //! the current numbers with `cargo test -p smc-runtime --lib accuracy -- --nocapture`):
 //!
-//! | function | domain tested | bound asserted |
-//! |---|---|---|
-//! | [`sin`], [`cos`] | \|x\| ≤ 8192 | ≤ 2 ulp, or absolute error ≤ 6e-8 where the value is tiny |
-//! | [`tan`] | \|x\| ≤ 8192 | \|error\| ≤ 4 ulp + 1e-9·(1 + tan²x) (the reduced argument carries an absolute error ≈ 1e-10, amplified by the slope near the poles); ≤ 4 ulp for \|x\| ≤ 4 |
-//! | [`exp`] | −87 ≤ x ≤ 88 (normal results) | ≤ 2 ulp |
-//! | [`exp_m1`] | −20 ≤ x ≤ 20 | ≤ 3 ulp |
-//! | [`ln`] | all positive normal f32 | ≤ 2 ulp |
-//! | [`powf`] | x ∈ [1e-3, 1e3], \|y\| ≤ 8 | relative error ≤ (3 + \|y ln x\|)·2⁻²³ |
-//! | [`sqrt`] | all | correctly rounded (`libm::sqrtf`, integer Goldschmidt on targets without a hardware path; no `f64`) |
+//! | function | domain tested | bound asserted | measured (400 000 points) |
+//! |---|---|---|---|
+//! | [`sin`], [`cos`] | \|x\| ≤ 8192 | ≤ 2 ulp; absolute ≤ 6e-8 where \|value\| < 1e-3 | 1.49 ulp; 1.0e-10 absolute |
+//! | [`tan`] | \|x\| ≤ 4 | ≤ 4 ulp | 3.23 ulp |
+//! | [`tan`] | \|x\| ≤ 8192 | \|error\| ≤ 4 ulp + 1e-9·(1 + tan²x) (the reduced argument carries an absolute error ≈ 1e-10, amplified by the slope near the poles) | 0.78 of the bound |
+//! | [`exp`] | −87 ≤ x ≤ 88 (normal results) | ≤ 2 ulp | 0.96 ulp |
+//! | [`exp_m1`] | −20 ≤ x ≤ 20 | ≤ 3 ulp | 1.67 ulp (0.91 on [−½, ½]) |
+//! | [`ln`] | all positive normal f32 | ≤ 2 ulp | 0.73 ulp |
+//! | [`powf`] | x ∈ [1e-3, 1e3], \|y\| ≤ 8 | relative error ≤ (3 + \|y ln x\|)·2⁻²³ | 0.81 of the bound |
+//! | [`sqrt`] | all | correctly rounded (`libm::sqrtf`: SSE on x86, an integer Goldschmidt iteration on the M4F, 64 instructions, no `f64`) | — |
+//!
+//! `smc-runtime/check-f32-only.sh` builds every `f32` path for `thumbv7em-none-eabihf` and fails if
+//! the assembly contains an `f64` instruction or a call to `__aeabi_d*` or an `f64`-internal `libm`
+//! routine; the only calls are `libm::sqrtf` and `libm::fmodf` (|x| > 8192), both integer code.
 //!
 //! Beyond |x| = 8192 the trigonometric argument is first reduced with the exact `f32` remainder by
 //! `2π` rounded to `f32`; the result stays finite and in [−1, 1] but its absolute error grows like

@@ -31,9 +31,9 @@ pub enum Method {
 /// State of an integrator: the integral and the previous input (used by the trapezoidal rule).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct IntegratorState<T> {
-    /// The integral x[k].
+    /// The integral `x[k]`.
     pub x: T,
-    /// The input of the previous sample u[k−1] (0 before the first sample).
+    /// The input of the previous sample `u[k−1]` (0 before the first sample).
     pub u_prev: T,
 }
 

@@ -80,7 +80,7 @@ pub fn unit<T: Real, const N: usize>(v: &[T; N]) -> [T; N] {
 ///
 /// ε > 0 is the boundary-layer offset; the thesis uses a decaying `ε·e^{−νt}`, which
 /// [`unit_smooth_decaying`] computes. Continuous everywhere, ‖result‖ < 1, and ≈ v/ε near 0 (a
-/// linear law of gain 1/ε inside the layer). With ε ≤ 0 it is [`unit`].
+/// linear law of gain 1/ε inside the layer). With ε ≤ 0 it is [`unit()`].
 #[inline]
 pub fn unit_smooth<T: Real, const N: usize>(v: &[T; N], eps: T) -> [T; N] {
     if eps.is_nan() || eps <= T::ZERO {
@@ -102,7 +102,7 @@ pub fn unit_smooth<T: Real, const N: usize>(v: &[T; N], eps: T) -> [T; N] {
 /// (3.34) with the thesis' time-varying offset: v/(‖v‖ + ε·e^{−νt}).
 ///
 /// As t grows the offset decays and the law tends to the unit vector (3.17). Once `ε·e^{−νt}`
-/// underflows to 0 the result is exactly [`unit`], so it stays defined at v = 0.
+/// underflows to 0 the result is exactly [`unit()`], so it stays defined at v = 0.
 #[inline]
 pub fn unit_smooth_decaying<T: Real, const N: usize>(v: &[T; N], eps: T, nu: T, t: T) -> [T; N] {
     unit_smooth(v, eps * (-(nu * t)).exp())
