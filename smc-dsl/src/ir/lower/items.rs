@@ -32,7 +32,7 @@ impl Cx {
                 };
                 if let Some(v) = self.constant(expr, &ctx) {
                     let half = if pct { nom.abs() * v / 100.0 } else { v };
-                    if !(half >= 0.0) {
+                    if half.is_nan() || half < 0.0 {
                         self.diags.error(tol.span, format!("tolerance of `{n}` must be non-negative, found {v}"));
                     } else if interval.is_some() {
                         self.diags.error(tol.span, format!("`{n}` has both `+-` and `in [..]`; give one of them"));
@@ -75,7 +75,7 @@ impl Cx {
             let Some(id) = self.expr(&b.bound, &allowed, &format!("the bound on `{n}`")) else { continue };
             let params = self.param_values.clone();
             if let Ok(v) = self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
-                if !(v > 0.0) {
+                if v.is_nan() || v <= 0.0 {
                     let what = if b.derivative { format!("|dot({n})|") } else { format!("|{n}|") };
                     self.diags.error(b.bound.span, format!("the bound on {what} must be positive, found {v}; a bound is a number > 0"));
                     continue;
@@ -320,7 +320,7 @@ impl Cx {
                 }
                 ("substeps", Some(e)) => {
                     let v = self.constant(e, "`substeps`").unwrap_or(1.0);
-                    if !(v >= 1.0 && v <= 1000.0 && v.fract() == 0.0) {
+                    if !(1.0..=1000.0).contains(&v) || v.fract() != 0.0 {
                         self.diags.error(e.span, format!("`substeps` must be an integer in 1..=1000, found {v}"));
                     } else {
                         spec.substeps = v as u32;

@@ -116,7 +116,7 @@ impl Cx {
             .map(|bs| {
                 let mut out: Vec<Uncertainty> = Vec::new();
                 for b in bs {
-                    if out.iter().any(|u| u.sym.name == b.name.to_string()) {
+                    if out.iter().any(|u| b.name == u.sym.name) {
                         continue;
                     }
                     let n = b.name.to_string();
@@ -148,7 +148,7 @@ impl Cx {
             }
             Some(e) => {
                 let v = self.constant(e, "the sample time").unwrap_or(1.0);
-                if !(v > 0.0) {
+                if v.is_nan() || v <= 0.0 {
                     self.diags.error(e.span, format!("sample time must be positive, found {v}; give the controller period in seconds, e.g. `sample_time: 0.01`"));
                 }
                 (v, e.span)
