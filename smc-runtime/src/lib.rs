@@ -14,6 +14,14 @@
 //! - [`integrator`]: discrete integrators for integral sliding surfaces.
 //! - [`sim`]: an allocation-free fixed-step closed-loop simulator (RK4 sub-steps, ZOH control,
 //!   seeded noise, saturation) and online metrics.
+//!
+//! # For code generators: call the trait, not the inherent method
+//!
+//! In code over a concrete `f32`/`f64`, `x.signum()`, `x.min(y)`, `x.max(y)`, `x.abs()` resolve
+//! to the *inherent* float methods, not to [`Real`]'s: `f32::signum(0.0)` is `1.0` (ours is 0),
+//! and `f32::min`/`max` compile to `fminf`/`fmaxf` library calls on the Cortex-M4F. Emit
+//! `::smc_runtime::Real::signum(x)` (or [`switching::sign`]) and `::smc_runtime::Real::min(x, y)`.
+//! Likewise `x.sin()` on a concrete `f32` needs `std`; `::smc_runtime::Real::sin(x)` does not.
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

@@ -179,3 +179,20 @@ fn huge_trig_arguments_are_finite_and_bounded() {
         b += 997;
     }
 }
+
+proptest::proptest! {
+    /// Every finite f32: sin/cos finite and in [−1, 1], exp never NaN, ln never NaN for x > 0.
+    #[test]
+    fn no_nan_for_finite_inputs(bits in proptest::prelude::any::<u32>()) {
+        let x = f32::from_bits(bits);
+        proptest::prop_assume!(x.is_finite());
+        let (s, c, t) = (sin(x), cos(x), tan(x));
+        proptest::prop_assert!(s.is_finite() && fabs(s) <= 1.0, "sin({}) = {}", x, s);
+        proptest::prop_assert!(c.is_finite() && fabs(c) <= 1.0, "cos({}) = {}", x, c);
+        proptest::prop_assert!(!t.is_nan(), "tan({}) = {}", x, t);
+        proptest::prop_assert!(!exp(x).is_nan() && !exp_m1(x).is_nan());
+        if x > 0.0 {
+            proptest::prop_assert!(ln(x).is_finite());
+        }
+    }
+}
