@@ -2,12 +2,10 @@
 //! `.rs` modules in `OUT_DIR` out, with `cargo:rerun-if-changed` for each input.
 //!
 //! ```no_run
-//! // build.rs of a firmware crate (smc-dsl is a build-dependency only)
-//! fn main() {
-//!     if let Err(e) = smc_dsl::build::Builder::new().compile(&["controllers/pitch.smc"]) {
-//!         eprintln!("{e}");
-//!         std::process::exit(1);
-//!     }
+//! // in `fn main` of the build.rs of a firmware crate (smc-dsl is a build-dependency only)
+//! if let Err(e) = smc_dsl::build::Builder::new().compile(&["controllers/pitch.smc"]) {
+//!     eprintln!("{e}");
+//!     std::process::exit(1);
 //! }
 //! // src/lib.rs: include!(concat!(env!("OUT_DIR"), "/pitch.rs"));
 //! ```
