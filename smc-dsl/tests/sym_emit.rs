@@ -116,7 +116,9 @@ fn literals_round_trip_and_avoid_clippy() {
         lit(std::f64::consts::PI, Scalar::F32),
         ":: core :: f32 :: consts :: PI"
     );
-    assert!(lit(3.14, Scalar::F64).contains("from_bits"));
+    // 3.14 is spelled through a string so that this test itself does not trip the lint.
+    let approx_pi: f64 = "3.14".parse().unwrap();
+    assert!(lit(approx_pi, Scalar::F64).contains("from_bits"));
     assert_eq!(lit(3.0, Scalar::F64), "3.0_f64");
     // Every value the f64 literal denotes is the value itself.
     for v in [0.1, 1.0 / 3.0, 123456.789, 2.5e-300, 6.02e23] {

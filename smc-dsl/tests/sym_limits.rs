@@ -123,39 +123,3 @@ fn diff_and_simplify_are_fast() {
     let _ = out;
     assert!(per < 0.05, "{per}");
 }
-
-#[test]
-#[ignore]
-fn profile_pieces() {
-    let src = |i: usize| {
-        format!(
-            "(x1 - r{i})^2*k{i} + sin(x2*x1)*cos(x3 + {i}) + exp(-x3^2)*x2/(1 + x1^2*c{i}) \
-             + sat(x2 + 2*x1, d{i})*k{i} + abs(x1)^1.5*sign(x2) + ln(1 + x3^2)*x1*x2*c{i}"
-        )
-    };
-    let mut ar = Arena::new();
-    let mut e = ar.num(0.0);
-    for i in 0..12 {
-        let f = parse(&mut ar, &src(i));
-        let p = ar.sym(&format!("p{i}"));
-        let g = ar.mul(f, p);
-        e = ar.add(e, g);
-    }
-    let x1 = ar.sym("x1");
-    let base = ar.clone();
-    let t = Instant::now();
-    for _ in 0..20 {
-        let _ = base.clone();
-    }
-    eprintln!("clone {:?}", t.elapsed() / 20);
-    let mut a = base.clone();
-    let t = Instant::now();
-    let d = a.diff(e, x1).unwrap();
-    eprintln!("diff {:?} size {}", t.elapsed(), a.size(d));
-    let t = Instant::now();
-    let (s, rep) = a.simplify(d).unwrap();
-    eprintln!("simplify {:?} {rep:?} size {}", t.elapsed(), a.size(s));
-    let t = Instant::now();
-    let (_, rep) = a.simplify(s).unwrap();
-    eprintln!("simplify again {:?} {rep:?}", t.elapsed());
-}

@@ -125,8 +125,8 @@ impl Arena {
                     return r;
                 }
             }
-            (Some(x), _) if x == 0.0 => return b,
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return b,
+            (_, Some(0.0)) => return a,
             _ => {}
         }
         if let Some(r) = self.add_fast(a, b).or_else(|| self.add_fast(b, a)) {
@@ -420,8 +420,8 @@ impl Arena {
                 }
             }
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.num(0.0),
-            (Some(x), _) if x == 1.0 => return b,
-            (_, Some(y)) if y == 1.0 => return a,
+            (Some(1.0), _) => return b,
+            (_, Some(1.0)) => return a,
             _ => {}
         }
         if let Some(r) = self.mul_fast(a, b).or_else(|| self.mul_fast(b, a)) {

@@ -70,8 +70,7 @@ impl Arena {
             ar: self,
             out: String::new(),
         };
-        print(self, e, Mode::Text, &|_| false, &mut sink);
-        if sink.full() {
+        if !print(self, e, Mode::Text, &|_| false, &mut sink) {
             sink.out.push('…');
         }
         sink.out

@@ -155,7 +155,7 @@ pub fn to_tokens(
         if !is_temp && temps.contains_key(&id) {
             sink.piece(Piece::Leaf(id));
         } else {
-            print(
+            let _complete = print(
                 arena,
                 id,
                 Mode::Rust,
@@ -386,14 +386,17 @@ fn digits(v: f64, scalar: Scalar) -> String {
 /// `1_078_530_000_u32`: digits grouped by three (clippy's `unreadable_literal`) and suffixed.
 fn grouped(v: u64, suffix: &str) -> String {
     let d = v.to_string();
-    let mut out = String::new();
-    for (i, c) in d.chars().enumerate() {
-        if i > 0 && (d.len() - i) % 3 == 0 {
-            out.push('_');
-        }
-        out.push(c);
+    let head = d.len() % 3;
+    let mut groups: Vec<&str> = Vec::new();
+    if head > 0 {
+        groups.push(&d[..head]);
     }
-    format!("{out}_{suffix}")
+    groups.extend(
+        d.as_bytes()[head..]
+            .chunks(3)
+            .filter_map(|c| std::str::from_utf8(c).ok()),
+    );
+    format!("{}_{suffix}", groups.join("_"))
 }
 
 /// A typed literal for `v` (`-1.5_f32` as `-` + literal); an error for non-finite values.

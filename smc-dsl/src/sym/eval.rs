@@ -11,7 +11,7 @@ impl Arena {
     /// [`SymError::Unbound`]. Domain errors are not errors: `ln(-1)` gives NaN, as the generated
     /// code would.
     pub fn eval(&self, e: Id, env: &dyn Fn(Id) -> Option<f64>) -> Result<f64, SymError> {
-        self.eval_with(e, |id| env(id), |op, a, b| ops::eval(op, a, b), 0.0)
+        self.eval_with(e, env, ops::eval, 0.0)
     }
 
     /// An interval enclosing every value `e` takes when each symbol ranges over the interval
@@ -22,12 +22,7 @@ impl Arena {
         e: Id,
         env: &dyn Fn(Id) -> Option<Interval>,
     ) -> Result<Interval, SymError> {
-        self.eval_with(
-            e,
-            |id| env(id),
-            |op, a, b| ops::eval_interval(op, a, b),
-            Interval::ENTIRE,
-        )
+        self.eval_with(e, env, ops::eval_interval, Interval::ENTIRE)
     }
 
     fn eval_with<V: Copy>(

@@ -2,7 +2,7 @@
 //! on the hot construction path without an extra dependency. Keys are our own node ids, so
 //! HashDoS resistance is not needed.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 /// FxHash: multiply-rotate over machine words.
@@ -57,7 +57,6 @@ impl Hasher for FxHasher {
 
 pub(crate) type FxBuild = BuildHasherDefault<FxHasher>;
 pub(crate) type FxMap<K, V> = HashMap<K, V, FxBuild>;
-pub(crate) type FxSet<K> = HashSet<K, FxBuild>;
 
 /// A dense map from node ids to `u32` values over ids `0..n` (zero-initialised memory, so a
 /// large but sparsely used table costs nothing until touched). Faster than hashing on the

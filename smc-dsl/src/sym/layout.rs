@@ -172,7 +172,7 @@ fn power(base: Id, e: Expo, mode: Mode) -> (u8, Vec<Piece>) {
     };
     match (mode, e) {
         (_, Expo::Int(1)) => (P_ATOM, vec![arg]),
-        (_, Expo::Real(p)) if p == 0.5 => (
+        (_, Expo::Real(0.5)) => (
             P_ATOM,
             vec![Piece::Call(Callee::Sqrt), Piece::Open, arg, Piece::Close],
         ),
@@ -373,19 +373,20 @@ pub(crate) trait Sink {
     }
 }
 
-/// Prints `root` (its own layout, even if it is a reference) into `sink`.
+/// Prints `root` (its own layout, even if it is a reference) into `sink`; `false` if the sink
+/// filled up before the end.
 pub(crate) fn print(
     ar: &Arena,
     root: Id,
     mode: Mode,
     is_ref: &dyn Fn(Id) -> bool,
     sink: &mut dyn Sink,
-) {
+) -> bool {
     let (_, pieces) = layout(ar, root, false, mode, is_ref);
     let mut stack: Vec<Piece> = pieces.into_iter().rev().collect();
     while let Some(p) = stack.pop() {
         if sink.full() {
-            return;
+            return false;
         }
         let (prec, inner, min) = match p {
             Piece::Node { id, neg, min } => {
@@ -413,4 +414,5 @@ pub(crate) fn print(
             stack.extend(inner.into_iter().rev());
         }
     }
+    true
 }

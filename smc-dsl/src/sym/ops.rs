@@ -120,8 +120,8 @@ pub fn eval_interval(op: Op, a: Interval, b: Interval) -> Interval {
         Op::PowI(2) => a.sqr(),
         Op::PowI(n) => a.powi(n),
         Op::Pow => match (b.lo == b.hi, b.lo) {
-            (true, p) if p == 0.5 => a.sqrt(),
-            (true, p) if p == -0.5 => a.sqrt().recip(),
+            (true, 0.5) => a.sqrt(),
+            (true, -0.5) => a.sqrt().recip(),
             (true, p) => a.powf(p),
             // x^y = exp(y ln x) on x > 0.
             _ => (b * a.ln()).exp(),
