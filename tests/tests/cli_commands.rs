@@ -259,12 +259,8 @@ fn builder_writes_modules_and_reports_rendered_errors() {
     assert_eq!(written, vec![d.join("chain3.rs")]);
     let code = std::fs::read_to_string(&written[0]).expect("written");
     assert!(syn::parse_file(&code).is_ok() && code.contains("t: f32"));
-    assert_eq!(
-        smc_dsl::build::compile_file(&good)
-            .expect("compiles")
-            .contains("t: f64"),
-        true
-    );
+    let default_scalar = smc_dsl::build::compile_file(&good).expect("compiles");
+    assert!(default_scalar.contains("t: f64"));
     let bad = write(&d, "bad.smc", "name: X, sample_time: -1,");
     let e = smc_dsl::build::Builder::new()
         .out_dir(&d)
