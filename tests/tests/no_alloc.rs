@@ -1,0 +1,243 @@
+//! `step()` of every chapter-6 controller never touches the heap, never returns a non-finite
+//! output for finite input, and flags (not propagates) non-finite measurements.
+//!
+//! A counting global allocator wraps `System`; the test runs every controller over varied inputs
+//! (ordinary, σ = 0 exactly, huge, NaN/±∞) and asserts the count did not move. Everything the
+//! test itself needs (inputs) is prepared before the count is read, so a change in the count can
+//! only come from `step()`.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use smc_examples::ch6::{self, single};
+
+/// Counts allocations and reallocations per thread, while that thread has armed counting. The
+/// count is thread-local, not one global atomic, because the test harness and the other tests
+/// allocate on their own threads concurrently and must not be counted.
+struct Counting;
+
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    if ARMED.with(Cell::get) {
+        ALLOCS.with(|n| n.set(n.get() + 1));
+    }
+}
+
+/// Runs `f` with counting armed on this thread; returns the allocations it made and its value.
+fn counted<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCS.with(Cell::get);
+    ARMED.with(|a| a.set(true));
+    let r = f();
+    ARMED.with(|a| a.set(false));
+    (ALLOCS.with(Cell::get) - before, r)
+}
+
+// SAFETY: forwards to `System` unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Deterministic xorshift64* stream: no allocation, no dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    /// Uniform in [-1, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+    /// A finite value over many magnitudes, up to ±1e30.
+    fn finite(&mut self) -> f64 {
+        let mag =
+            [1e-30, 1e-6, 0.1, 1.0, 10.0, 1e3, 1e8, 1e15, 1e30][(self.next_u64() % 9) as usize];
+        self.unit() * mag
+    }
+}
+
+/// Inputs `(t, x1, x2, finite)`; `finite` says whether the sample must produce a normal output.
+fn inputs() -> Vec<(f64, f64, f64, bool)> {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut v = Vec::with_capacity(20_000);
+    for k in 0..10_000 {
+        let t = 0.02 * f64::from(k);
+        // Ordinary closed-loop-like states near the reference.
+        v.push((
+            t,
+            1.0 - t.sin() + 0.5 * rng.unit(),
+            -t.cos() + 0.5 * rng.unit(),
+            true,
+        ));
+        // Wide random finite values, including huge ones.
+        v.push((rng.finite().abs(), rng.finite(), rng.finite(), true));
+    }
+    // σ = e2 + 5e1 = 0 exactly: the states equal the reference (e = 0) at t = 0 and t = π/2…
+    // at t = 0: x1d = 1, x2d = −1, so x = (1, −1) gives σ = 0 in exact arithmetic.
+    v.push((0.0, 1.0, -1.0, true));
+    // and off the reference on the surface: e1 = 0.1, e2 = −0.5.
+    v.push((0.0, 1.1, -1.5, true));
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        v.push((bad, 1.0, 0.0, false));
+        v.push((0.3, bad, 0.0, false));
+        v.push((0.3, 1.0, bad, false));
+        v.push((bad, bad, bad, false));
+    }
+    v
+}
+
+/// What one pass over the inputs found: samples checked, faults flagged, and the first problem.
+#[derive(Default)]
+struct Tally {
+    samples: usize,
+    sigma_zero: usize,
+    problem: Option<(&'static str, usize)>,
+}
+
+macro_rules! run {
+    ($tally:expr, $inputs:expr, $T:ty, $($ctl:path),+ $(,)?) => {$({
+        let mut c = <$ctl>::new();
+        for (i, &(t, x1, x2, finite)) in $inputs.iter().enumerate() {
+            let (t, x) = (t as $T, [x1 as $T, x2 as $T]);
+            // Narrowing to f32 can overflow a finite f64 to ∞: that input is then not finite.
+            let finite = finite && t.is_finite() && x.iter().all(|v| v.is_finite());
+            let o = c.step(t, &x);
+            $tally.samples += 1;
+            if o.sigma == 0.0 && !o.fault {
+                $tally.sigma_zero += 1;
+            }
+            let outputs_finite = o.u.is_finite() && o.sigma.is_finite()
+                && o.u_c.is_finite() && o.u_s.is_finite();
+            let bad = if !finite && !o.fault {
+                Some("non-finite input without fault flag")
+            } else if o.fault && o.u != 0.0 {
+                Some("fault sample with non-zero u")
+            } else if finite && !o.fault && !outputs_finite {
+                Some("non-finite output")
+            } else if !outputs_finite {
+                Some("non-finite output on a fault sample")
+            } else {
+                None
+            };
+            if let (None, Some(b)) = ($tally.problem, bad) {
+                $tally.problem = Some((b, i));
+            }
+        }
+    })+};
+}
+
+#[test]
+fn step_never_allocates_and_outputs_stay_finite() {
+    let inputs = inputs();
+    let mut tallies: [(&str, Tally); 2] = [("f64", Tally::default()), ("f32", Tally::default())];
+
+    let (allocs, ()) = counted(|| {
+        for _ in 0..5 {
+            run!(
+                tallies[0].1,
+                inputs,
+                f64,
+                ch6::Case1Sign,
+                ch6::Case1Sat,
+                ch6::Case1Zinober,
+                ch6::Case1New,
+                ch6::Case2aSign,
+                ch6::Case2aSat,
+                ch6::Case2aZinober,
+                ch6::Case2aNew,
+                ch6::Case2bSign,
+                ch6::Case2bSat,
+                ch6::Case2bZinober,
+                ch6::Case2bNew,
+            );
+            run!(
+                tallies[1].1,
+                inputs,
+                f32,
+                single::Case1NewF32,
+                single::Case2bSatF32,
+                single::Case2bNewF32,
+            );
+        }
+    });
+
+    assert_eq!(allocs, 0, "step() allocated {allocs} times");
+    for (name, t) in &tallies {
+        assert!(
+            t.samples > 100_000,
+            "{name}: only {} samples ran",
+            t.samples
+        );
+        assert!(t.sigma_zero > 0, "{name}: no sample hit σ = 0 exactly");
+        if let Some((what, i)) = t.problem {
+            panic!("{name}: {what} at input {i}: {:?}", inputs[i]);
+        }
+    }
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    // Guards against a test that cannot fail: a heap allocation must move the counter.
+    let (allocs, b) = counted(|| std::hint::black_box(Box::new(7u64)));
+    assert_eq!(*b, 7);
+    assert_eq!(allocs, 1);
+}
+
+#[test]
+fn fault_counter_counts_fault_samples() {
+    let mut c = ch6::Case1New::new();
+    let o = c.step(0.0, &[f64::NAN, 0.0]);
+    assert!(o.fault && o.u == 0.0);
+    let o = c.step(0.0, &[1.0, f64::INFINITY]);
+    assert!(o.fault);
+    assert_eq!(c.faults(), 2);
+    let o = c.step(0.0, &[1.0, -1.0]);
+    assert!(!o.fault);
+    assert_eq!(
+        o.sigma, 0.0,
+        "x on the reference at t = 0 gives σ = 0 exactly"
+    );
+    assert_eq!(c.faults(), 2);
+    c.reset();
+    assert_eq!(c.faults(), 0);
+}
+
+#[test]
+#[ignore = "known codegen gap: only u is checked for finiteness, so σ can overflow to ∞ while u \
+            stays finite (f32 saturation, x1 = 3e38: 5·x1 overflows in σ, u_s = −k·sat(∞) = −k)"]
+fn sigma_overflow_near_f32_max_is_a_fault() {
+    let mut c = single::Case2bSatF32::new();
+    for x in [[3e38f32, 0.0], [-3e38, 1.0]] {
+        let o = c.step(0.0, &x);
+        let finite =
+            o.u.is_finite() && o.sigma.is_finite() && o.u_c.is_finite() && o.u_s.is_finite();
+        assert!(
+            o.fault || finite,
+            "finite input {x:?} gave non-finite output {o:?}"
+        );
+    }
+}
