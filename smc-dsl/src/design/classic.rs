@@ -323,7 +323,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         beta,
         beta_kind,
         Severity::Hard,
-        scheme.span,
+        if k_given.is_some() { opts.span_of("k") } else { opts.span_of("eps") },
     ));
     derived.push(Derived { name: "k".into(), value: k, reference: "(6.2)".into() });
     derived.push(Derived { name: "beta".into(), value: beta, reference: "Assumption 6.1".into() });
