@@ -1,4 +1,4 @@
-//! CARE timing for n = 2, 4, 8, 16 on the scipy fixture problems (LQR-type
+//! CARE timing for n = 2, 4, 8, 10, 16 on the scipy fixture problems (LQR-type
 //! and indefinite H∞ `S`). Compare with `fixtures/time_scipy_care.py`, which
 //! times scipy's `solve_continuous_are` on the same problems.
 //!
@@ -33,7 +33,7 @@ fn care(c: &mut Criterion) {
     let cases = v["cases"].as_array().cloned().unwrap_or_default();
     let mut group = c.benchmark_group("care");
     for kind in ["lqr", "hinf"] {
-        for n in [2usize, 4, 8, 16] {
+        for n in [2usize, 4, 8, 10, 16] {
             let name = format!("{kind}_n{n}");
             let Some(case) = cases.iter().find(|c| c["name"] == name.as_str()) else {
                 continue;

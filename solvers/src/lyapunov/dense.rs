@@ -7,7 +7,6 @@
 //! caller, so these wrappers call faer's kernels with `Par::Seq`.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::lu::partial_pivoting::{factor, inverse};
 use faer::linalg::matmul::matmul;
 use faer::linalg::qr;
 use faer::{Accum, Mat, MatRef, Par};
@@ -24,46 +23,103 @@ pub(crate) fn mul3(a: MatRef<'_, f64>, b: MatRef<'_, f64>, c: MatRef<'_, f64>) -
     mul(mul(a, b).as_ref(), c)
 }
 
-/// Inverse by LU with partial pivoting, and `ln|det a|`; `None` if a pivot is
-/// exactly zero or the result is not finite.
-pub(crate) fn inverse_logdet(a: MatRef<'_, f64>) -> Option<(Mat<f64>, f64)> {
-    let n = a.nrows();
-    let mut lu = a.to_owned();
-    let mut fwd = vec![0usize; n];
-    let mut bwd = vec![0usize; n];
-    let mut buf = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
-        n,
-        n,
-        Par::Seq,
-        Default::default(),
-    ));
-    let (_, perm) = factor::lu_in_place(
-        lu.as_mut(),
-        &mut fwd,
-        &mut bwd,
-        Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    );
+/// Gauss–Jordan inversion with partial (row) pivoting of the column-major
+/// `n×n` matrix in `a`, in place; returns `ln|det a|`, or `None` when a pivot
+/// is exactly zero or an entry of the inverse is not finite. `piv` (length
+/// `n`) is scratch.
+///
+/// Why not faer's LU + `inverse`: for the 4…40-row iterates of the sign
+/// function, faer's recursive triangular inversion and its workspace set-up
+/// cost more than the n³ flops themselves (callgrind: 41 % of a CARE solve at
+/// n = 8). Gauss–Jordan does the same n³ flops in one cache-resident sweep,
+/// with no allocation, and is as accurate as LU-based inversion with partial
+/// pivoting for the purpose (Byers' sign iteration uses it too); the
+/// pivots' product is the determinant the scaling needs.
+pub(crate) fn invert_in_place(a: &mut [f64], n: usize, piv: &mut [usize]) -> Option<f64> {
+    debug_assert_eq!(a.len(), n * n);
     let mut logdet = 0.0;
-    for i in 0..n {
-        let d = lu[(i, i)].abs();
-        if d == 0.0 || !d.is_finite() {
+    let mut colk = vec![0.0f64; n];
+    for k in 0..n {
+        // pivot row
+        let (mut p, mut best) = (k, a[k + k * n].abs());
+        for i in k + 1..n {
+            let v = a[i + k * n].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
             return None;
         }
-        logdet += d.ln();
+        piv[k] = p;
+        if p != k {
+            for j in 0..n {
+                a.swap(k + j * n, p + j * n);
+            }
+        }
+        logdet += best.ln();
+        // column k becomes e_k, row k is divided by the pivot, then every
+        // other row eliminates with the old column k as multipliers
+        colk.copy_from_slice(&a[k * n..(k + 1) * n]);
+        let inv = 1.0 / colk[k];
+        // a zero multiplier for row k itself keeps the inner loop branch-free
+        // (and so vectorisable)
+        colk[k] = 0.0;
+        a[k * n..(k + 1) * n].fill(0.0);
+        a[k + k * n] = 1.0;
+        for col in a.chunks_exact_mut(n) {
+            let akj = col[k] * inv;
+            col[k] = akj;
+            if akj != 0.0 {
+                for (v, &f) in col.iter_mut().zip(colk.iter()) {
+                    *v -= f * akj;
+                }
+            }
+        }
     }
-    let mut out = Mat::<f64>::zeros(n, n);
-    let mut buf = MemBuffer::new(inverse::inverse_scratch::<usize, f64>(n, Par::Seq));
-    inverse::inverse(
-        out.as_mut(),
-        lu.as_ref(),
-        lu.as_ref(),
-        perm,
-        Par::Seq,
-        MemStack::new(&mut buf),
-    );
-    out.is_all_finite().then_some((out, logdet))
+    // undo the row interchanges as column interchanges, in reverse order
+    for k in (0..n).rev() {
+        let p = piv[k];
+        if p != k {
+            for i in 0..n {
+                a.swap(i + k * n, i + p * n);
+            }
+        }
+    }
+    a.iter().all(|v| v.is_finite()).then_some(logdet)
+}
+
+/// Frobenius norm of a column-major slice: a plain sum of squares, rescaled
+/// by the largest entry only if that sum overflows or underflows (NaN
+/// propagates). faer's `norm_l2` always does the scaled pairwise
+/// sum, which showed up at 14 % of a small CARE solve.
+pub(crate) fn fro_slice(v: &[f64]) -> f64 {
+    let ss: f64 = v.iter().map(|x| x * x).sum();
+    if ss.is_nan() || ss.is_finite() && ss > f64::MIN_POSITIVE {
+        return ss.sqrt();
+    }
+    let big = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
+    let ss: f64 = v.iter().map(|x| (x / big) * (x / big)).sum();
+    big * ss.sqrt()
+}
+
+/// Frobenius norm of a faer matrix (see [`fro_slice`]).
+pub(crate) fn fro(m: MatRef<'_, f64>) -> f64 {
+    let entries = || (0..m.ncols()).flat_map(move |j| (0..m.nrows()).map(move |i| m[(i, j)]));
+    let ss: f64 = entries().map(|x| x * x).sum();
+    if ss.is_nan() || ss.is_finite() && ss > f64::MIN_POSITIVE {
+        return ss.sqrt();
+    }
+    let big = entries().fold(0.0f64, |a, x| a.max(x.abs()));
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
+    let ss: f64 = entries().map(|x| (x / big) * (x / big)).sum();
+    big * ss.sqrt()
 }
 
 /// Least-squares solution of `m x ≈ rhs` (`m` tall, full column rank
@@ -116,6 +172,17 @@ pub(crate) fn lstsq_col_piv(m: MatRef<'_, f64>, rhs: MatRef<'_, f64>) -> (Mat<f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Inverse and `ln|det a|`; `None` if a pivot is exactly zero or the result
+    /// is not finite. Allocating wrapper of
+    /// [`invert_in_place`].
+    fn inverse_logdet(a: MatRef<'_, f64>) -> Option<(Mat<f64>, f64)> {
+        let n = a.nrows();
+        let mut buf: Vec<f64> = (0..n * n).map(|k| a[(k % n, k / n)]).collect();
+        let mut piv = vec![0usize; n];
+        let logdet = invert_in_place(&mut buf, n, &mut piv)?;
+        Some((Mat::from_fn(n, n, |i, j| buf[i + j * n]), logdet))
+    }
 
     fn test_matrix(r: usize, c: usize) -> Mat<f64> {
         Mat::from_fn(r, c, |i, j| {

@@ -11,7 +11,7 @@
 
 mod dense;
 pub(crate) mod schur;
-pub(crate) use dense::{inverse_logdet, lstsq_col_piv, mul, mul3};
+pub(crate) use dense::{fro, fro_slice, invert_in_place, lstsq_col_piv, mul, mul3};
 mod sylvester;
 
 use faer::{Mat, MatRef};
@@ -130,13 +130,20 @@ pub(crate) fn lyapunov_residual(a: MatRef<'_, f64>, x: MatRef<'_, f64>, q: MatRe
 /// Returns `None` if the Schur form fails; the flag says whether a block
 /// system needed a perturbed pivot.
 pub(crate) fn lyapunov_faer(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Option<(Mat<f64>, bool)> {
-    let n = a.nrows();
     let s = schur::real_schur(a)?;
+    Some(lyapunov_with_schur(&s, q))
+}
+
+/// Bartels–Stewart given the real Schur form of `A` already computed (the
+/// CARE refinement needs that form for the closed-loop eigenvalues too, so
+/// it is computed once per step and shared).
+pub(crate) fn lyapunov_with_schur(s: &schur::RealSchur, q: MatRef<'_, f64>) -> (Mat<f64>, bool) {
+    let n = s.t.nrows();
     let c = mul3(s.z.transpose(), q, s.z.as_ref());
     let (y, singular) = sylvester::solve_quasi_triangular_lyapunov(s.t.as_ref(), c.as_ref());
     let x = mul3(s.z.as_ref(), y.as_ref(), s.z.transpose());
     debug_assert_eq!(x.nrows(), n);
-    Some((x, singular))
+    (x, singular)
 }
 
 /// Replaces `x` by `(x + xᵀ)/2`.

@@ -23,7 +23,7 @@ mod residual;
 pub mod sign;
 pub mod thesis;
 
-use crate::lyapunov::{mul, schur, symmetrise, to_faer, to_nalgebra};
+use crate::lyapunov::{fro, mul, schur, symmetrise, to_faer, to_nalgebra};
 use faer::Mat;
 use nalgebra::{Complex, DMatrix};
 
@@ -195,30 +195,34 @@ pub fn solve_care(
                 })
             }
         };
-    let xnorm = x0.norm_l2();
+    let xnorm = fro(x0.as_ref());
     let asymmetry = if xnorm > 0.0 {
-        (&x0 - x0.transpose()).norm_l2() / xnorm
+        fro((&x0 - x0.transpose()).as_ref()) / xnorm
     } else {
         0.0
     };
     let mut x = x0;
     symmetrise(&mut x);
     let finite = x.is_all_finite();
-    let (residual, refinement_steps) = if finite && asymmetry <= SYMMETRY_TOL {
-        refine::newton_kleinman(af.as_ref(), sf.as_ref(), qf.as_ref(), &mut x)
-    } else {
-        (f64::NAN, 0)
-    };
-    let closed_loop_eigenvalues = if finite {
-        closed_loop_eigs(&af, &sf, &x)
-    } else {
-        Vec::new()
-    };
+    let (residual, refinement_steps, closed_loop_eigenvalues) =
+        if finite && asymmetry <= SYMMETRY_TOL {
+            let refined = refine::newton_kleinman(af.as_ref(), sf.as_ref(), qf.as_ref(), &mut x);
+            // refinement ends with the Schur form of A − SX for the final X
+            let eigs = refined
+                .closed_loop
+                .map(|sch| schur_eigenvalues(&sch))
+                .unwrap_or_default();
+            (refined.residual, refined.steps, eigs)
+        } else if finite {
+            (f64::NAN, 0, closed_loop_eigs(&af, &sf, &x))
+        } else {
+            (f64::NAN, 0, Vec::new())
+        };
     let max_real = closed_loop_eigenvalues
         .iter()
         .map(|z| z.re)
         .fold(f64::NEG_INFINITY, f64::max);
-    let stab_tol = 1e3 * f64::EPSILON * (af.norm_l2() + sf.norm_l2() * x.norm_l2());
+    let stab_tol = 1e3 * f64::EPSILON * (fro(af.as_ref()) + fro(sf.as_ref()) * fro(x.as_ref()));
     let status = if !finite || rcond < BASIS_RCOND_TOL {
         CareStatus::IllConditionedBasis { rcond }
     } else if asymmetry > SYMMETRY_TOL {
@@ -246,12 +250,17 @@ pub fn solve_care(
 fn closed_loop_eigs(a: &Mat<f64>, s: &Mat<f64>, x: &Mat<f64>) -> Vec<Complex<f64>> {
     let ac = a - mul(s.as_ref(), x.as_ref());
     match schur::real_schur(ac.as_ref()) {
-        Some(sch) => schur::block_eigenvalues(sch.t.as_ref())
-            .into_iter()
-            .map(|(re, im)| Complex::new(re, im))
-            .collect(),
+        Some(sch) => schur_eigenvalues(&sch),
         None => Vec::new(),
     }
+}
+
+/// Eigenvalues read off a real Schur form.
+fn schur_eigenvalues(sch: &schur::RealSchur) -> Vec<Complex<f64>> {
+    schur::block_eigenvalues(sch.t.as_ref())
+        .into_iter()
+        .map(|(re, im)| Complex::new(re, im))
+        .collect()
 }
 
 fn check_square(name: &'static str, m: &DMatrix<f64>) -> Result<(), CareError> {

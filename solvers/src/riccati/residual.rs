@@ -1,6 +1,6 @@
 //! The CARE residual and its relative size.
 
-use crate::lyapunov::{mul, mul3};
+use crate::lyapunov::{fro, mul, mul3};
 use faer::{Mat, MatRef};
 
 /// Returns `R = AᵀX + XA − XSX + Q` and
@@ -19,7 +19,11 @@ pub(crate) fn care_residual(
     let xa = mul(x, a);
     let xsx = mul3(x, s, x);
     let r = &atx + &xa - &xsx + q;
-    let den = atx.norm_l2() + xa.norm_l2() + xsx.norm_l2() + q.norm_l2();
-    let rel = if den == 0.0 { 0.0 } else { r.norm_l2() / den };
+    let den = fro(atx.as_ref()) + fro(xa.as_ref()) + fro(xsx.as_ref()) + fro(q.as_ref());
+    let rel = if den == 0.0 {
+        0.0
+    } else {
+        fro(r.as_ref()) / den
+    };
     (r, rel)
 }

@@ -13,7 +13,7 @@
 //! convergence within [`MAX_SIGN_ITERATIONS`], means the Hamiltonian has
 //! eigenvalues on (or numerically on) the imaginary axis.
 
-use crate::lyapunov::{inverse_logdet, lstsq_col_piv};
+use crate::lyapunov::{fro_slice, invert_in_place, lstsq_col_piv};
 use faer::{Mat, MatRef};
 
 /// Iteration cap for the sign function (quadratic convergence needs ~10
@@ -41,19 +41,29 @@ pub(crate) fn stable_subspace(
 ) -> SignOutcome {
     let n = a.nrows();
     let m = 2 * n;
-    let mut z = Mat::<f64>::from_fn(m, m, |i, j| match (i < n, j < n) {
-        (true, true) => a[(i, j)],
-        (true, false) => -s[(i, j - n)],
-        (false, true) => -q[(i - n, j)],
-        (false, false) => -a[(j - n, i - n)],
-    });
+    // Column-major buffers reused by every iteration: no allocation inside
+    // the loop, and the inverse is computed in place (Gauss–Jordan).
+    let mut z: Vec<f64> = (0..m * m)
+        .map(|k| {
+            let (i, j) = (k % m, k / m);
+            match (i < n, j < n) {
+                (true, true) => a[(i, j)],
+                (true, false) => -s[(i, j - n)],
+                (false, true) => -q[(i - n, j)],
+                (false, false) => -a[(j - n, i - n)],
+            }
+        })
+        .collect();
+    let mut zinv = vec![0.0f64; m * m];
+    let mut piv = vec![0usize; m];
     let mut scaling = true;
     let mut prev = f64::INFINITY;
     let mut converged = false;
     let mut iterations = 0;
     while iterations < MAX_SIGN_ITERATIONS {
         iterations += 1;
-        let Some((zinv, logdet)) = inverse_logdet(z.as_ref()) else {
+        zinv.copy_from_slice(&z);
+        let Some(logdet) = invert_in_place(&mut zinv, m, &mut piv) else {
             return SignOutcome::Failed { iterations };
         };
         let c = if scaling {
@@ -61,10 +71,30 @@ pub(crate) fn stable_subspace(
         } else {
             1.0
         };
-        let next = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (z[(i, j)] / c + c * zinv[(i, j)]));
-        let step = (&next - &z).norm_l2();
-        let size = next.norm_l2();
-        z = next;
+        // z ← (z/c + c z⁻¹)/2, accumulating ‖step‖² and ‖z_new‖² on the way
+        let (mut step2, mut size2) = (0.0f64, 0.0f64);
+        for (zv, &iv) in z.iter_mut().zip(zinv.iter()) {
+            let next = 0.5 * (*zv / c + c * iv);
+            let d = next - *zv;
+            step2 += d * d;
+            size2 += next * next;
+            *zv = next;
+        }
+        // plain sums of squares can only misbehave for entries beyond ~1e150
+        // or below ~1e-150; recompute those rare cases with scaling
+        let (step, size) = if step2.is_finite() && size2.is_finite() && size2 > f64::MIN_POSITIVE {
+            (step2.sqrt(), size2.sqrt())
+        } else {
+            let size = fro_slice(&z);
+            // step = ‖z_new − z_old‖ with z_old = (z_new·2 − c·z⁻¹)·c
+            let old: Vec<f64> = z
+                .iter()
+                .zip(zinv.iter())
+                .map(|(&zn, &iv)| (2.0 * zn - c * iv) * c)
+                .collect();
+            let diff: Vec<f64> = z.iter().zip(old.iter()).map(|(x, y)| x - y).collect();
+            (fro_slice(&diff), size)
+        };
         if !size.is_finite() || size == 0.0 {
             return SignOutcome::Failed { iterations };
         }
@@ -81,6 +111,7 @@ pub(crate) fn stable_subspace(
     if !converged {
         return SignOutcome::Failed { iterations };
     }
+    let z = Mat::<f64>::from_fn(m, m, |i, j| z[i + j * m]);
     // [W12; W22 + I] X = -[W11 + I; W21]
     let lhs = Mat::<f64>::from_fn(m, n, |i, j| {
         z[(i, j + n)] + if i == j + n { 1.0 } else { 0.0 }
