@@ -380,7 +380,15 @@ impl Arena {
                     }
                     // |x|^(2k) = x^(2k)
                     (Op::Abs, Expo::Int(n)) if n % 2 == 0 => {
-                        factors.push((node.args[0], e));
+                        // Through `powi`, so that `|x*y|^2` becomes `x^2*y^2`, not `(x*y)^2`.
+                        let p = self.powi(node.args[0], n);
+                        let (mut fs, mut c, mut budget) = (Vec::new(), 1.0, COLLECT_BUDGET);
+                        if self.collect_factors(p, &mut fs, &mut c, &mut budget) && c.is_finite() {
+                            coef *= c;
+                            factors.extend(fs);
+                        } else {
+                            factors.push((p, Expo::Int(1)));
+                        }
                         changed = true;
                     }
                     _ => factors.push((b, e)),
@@ -404,6 +412,8 @@ impl Arena {
         }
         match acc {
             None => self.num(coef),
+            // -1 times a sum is the negated sum (as `neg` builds it).
+            Some(p) if coef == -1.0 && self.op(p) == Op::Add => self.neg(p),
             Some(p) => self.scaled(coef, p),
         }
     }
@@ -467,6 +477,7 @@ impl Arena {
                         .then(|| self.scaled(c * k, node.args[1])),
                     None => Some(self.scaled(c, b)),
                 },
+                Op::Add if c == -1.0 => Some(self.neg(b)),
                 _ => Some(self.scaled(c, b)),
             };
         }

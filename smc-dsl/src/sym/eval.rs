@@ -50,6 +50,13 @@ impl Arena {
                             .and_then(|&c| slot.get(c))
                             .map_or(filler, |j| vals[j as usize])
                     };
+                    // The same child twice (`x*x`, never built by the constructors) is a square:
+                    // over intervals `x^2` is tight where `x*x` is not.
+                    let op = if op == Op::Mul && node.args[0] == node.args[1] {
+                        Op::PowI(2)
+                    } else {
+                        op
+                    };
                     apply(op, arg(0), arg(1))
                 }
             };

@@ -116,7 +116,7 @@ pub(crate) fn layout(
         Op::Neg => {
             let x = node.args[0];
             if !is_ref(x) && is_product(ar, x) {
-                (P_MUL, vec![Piece::UMinus, child(x, P_MUL)])
+                product(ar, id, false, mode, is_ref)
             } else {
                 (P_NEG, vec![Piece::UMinus, child(x, P_NEG + 1)])
             }
@@ -302,6 +302,7 @@ fn product(
     };
     let mut out = Vec::new();
     let mut prec = P_MUL;
+    let mut wrapped = false;
     if num.is_empty() {
         out.push(Piece::Num(coef));
     } else {
@@ -309,6 +310,10 @@ fn product(
             out.push(Piece::UMinus);
             if num.len() == 1 && den.is_empty() {
                 prec = P_NEG;
+            } else if !is_ref(num[0].0) && ar.op(num[0].0) == Op::Add {
+                // `-(a + b)*c` would read back as `(-a - b)*c`: write `-((a + b)*c)`.
+                out.push(Piece::Open);
+                wrapped = true;
             }
         } else if coef != 1.0 {
             out.push(Piece::Num(coef));
@@ -341,6 +346,9 @@ fn product(
             }
             out.push(Piece::Close);
         }
+    }
+    if wrapped {
+        out.push(Piece::Close);
     }
     (prec, out)
 }

@@ -113,8 +113,7 @@ pub fn eval_interval(op: Op, a: Interval, b: Interval) -> Interval {
         Op::Num(bits) => Interval::point(f64::from_bits(bits)),
         Op::Sym(_) | Op::Poison => Interval::ENTIRE,
         Op::Add => a + b,
-        // `x*x` is never built (it is `x^2`), but a hand-made one still gets the tight square.
-        Op::Mul if a == b => a.sqr(),
+        // (`x*x` with one child twice is evaluated as `x^2` by the evaluator: the tight square.)
         Op::Mul => a * b,
         Op::Neg => -a,
         Op::PowI(2) => a.sqr(),
