@@ -31,7 +31,25 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
-    let sections = vec![smc_examples::ch6::section::section(&runs)];
+    eprint!("chapter 2: simulating 4 controllers … ");
+    let _ = std::io::stderr().flush();
+    let runs2 = smc_examples::ch2::run_all();
+    eprintln!("done");
+    for r in &runs2 {
+        let m = &r.run.metrics;
+        println!(
+            "ch2  {:<18} t_r={:<7} k(0)={:<5} RMS(u_v+η) after t_r={:<8.3} mean k over [1,2.3)={:<8.3} steady max|e1|={:<9.2e} TV(u)/s={:<9.1} hard checks: {}",
+            r.name,
+            r.t_r.map_or("-".into(), |t| format!("{t:.3}")),
+            r.k.first().copied().unwrap_or(f64::NAN),
+            r.rms_uv_plus_eta(r.t_r.unwrap_or(0.0) + 0.5, 2.3),
+            r.mean_gain(1.0, 2.3),
+            r.run.steady_max_abs_e1,
+            m.chattering_index,
+            if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
+        );
+    }
+    let sections = vec![smc_examples::ch2::section::section(&runs2), smc_examples::ch6::section::section(&runs)];
     let dir = out_dir();
     match smc_examples::report::write(&dir, &sections) {
         Ok(()) => {

@@ -5,6 +5,9 @@
 //! division the optimiser cannot see through, non-finite results turn into a fault output.
 
 mod classic;
+mod filtering;
+mod refmodel;
+mod shell;
 pub mod report;
 pub(crate) mod sim;
 mod stub;
@@ -29,6 +32,7 @@ pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStre
     let scalar = opts.scalar.unwrap_or(m.scalar);
     let mut out = match d {
         Design::Classic(c) => classic::controller(m, c, scalar)?,
+        Design::Filtering(f) => filtering::controller(m, f, scalar)?,
     };
     if let Some(spec) = &m.simulate {
         out.extend(sim::simulation_truth(m, spec)?);

@@ -21,7 +21,55 @@ pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>,
     Ok(out)
 }
 
-/// `SIM_X0`, `SIM_T_END`, `SIM_SUBSTEPS`, `sim_plant(t, x, u)`.
+/// The disturbance signals with the true parameter values substituted.
+fn true_disturbance(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
+    let a = &mut m.arena;
+    let sub: Vec<(Id, Id)> = m.params.iter().zip(&spec.params).map(|(p, v)| (p.sym.id, a.num(*v))).collect();
+    dist.iter().map(|&d| a.substitute(d, &sub).map_err(|e| e.to_string())).collect()
+}
+
+/// `pub fn sim_disturbance(t, x) -> [f64; M]`: the true disturbance signals (surges applied), so
+/// that estimates such as u_v ≈ −η can be compared with the truth.
+fn disturbance_fn(m: &mut Model, spec: &SimSpec, surges: &[crate::ir::Surge]) -> Result<TokenStream, String> {
+    let nd = m.uncertainties.len();
+    if nd == 0 {
+        return Ok(TokenStream::new());
+    }
+    let mut variants = vec![true_disturbance(m, spec, &spec.disturbance)?];
+    for sg in surges {
+        let mut dist = spec.disturbance.clone();
+        for (i, d) in &sg.disturbance {
+            dist[*i] = *d;
+        }
+        variants.push(true_disturbance(m, spec, &dist)?);
+    }
+    let all: Vec<Id> = variants.iter().flatten().copied().collect();
+    let (bind, leaves) = state_bindings(m, &all);
+    let t_param = if surges.is_empty() { super::time_param(m, &all) } else { quote!(t) };
+    let names: Vec<_> = (0..nd).map(|i| format_ident!("w{i}")).collect();
+    let block = |m: &Model, v: &[Id]| -> Result<TokenStream, String> {
+        let outs: Vec<(String, Id)> = v.iter().enumerate().map(|(i, &e)| (format!("w{i}"), e)).collect();
+        let b = emit_block(m, &outs, Scalar::F64, &leaves)?;
+        Ok(quote!({ #b [#(#names),*] }))
+    };
+    let mut chain = block(m, &variants[0])?;
+    for (sg, v) in surges.iter().zip(&variants[1..]) {
+        let b = block(m, v)?;
+        let at = lit(sg.at, Scalar::F64);
+        chain = quote!(if t >= #at #b else #chain);
+    }
+    let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
+    let nd = proc_macro2::Literal::usize_unsuffixed(nd);
+    Ok(quote! {
+        /// The true disturbance signals η(t, x) of the simulation (surges applied), one per uncertainty.
+        pub fn sim_disturbance(#t_param: f64, x: &[f64; #n]) -> [f64; #nd] {
+            #bind
+            #chain
+        }
+    })
+}
+
+/// `SIM_X0`, `SIM_T_END`, `SIM_SUBSTEPS`, `sim_plant(t, x, u)`, `sim_disturbance(t, x)`.
 pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String> {
     let mut m = m.clone();
     let name = format_ident!("{}", m.name);
@@ -69,8 +117,8 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         None => quote!(::core::option::Option::None),
     };
     let surge_times = surges.iter().map(|s| f64_tokens(s.at));
+    let dist_fn = disturbance_fn(&mut m, spec, &surges)?;
     Ok(quote! {
-        #[automatically_derived]
         impl #name {
             /// Initial state of the simulation truth.
             pub const SIM_X0: [f64; #n] = [#(#x0),*];
@@ -88,6 +136,8 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
                 #bind
                 #chain
             }
+
+            #dist_fn
         }
     })
 }

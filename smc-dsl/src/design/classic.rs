@@ -130,6 +130,14 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         let term = a.mul(d, m.plant[i]);
         sdot = a.add(sdot, term);
     }
+    // a reference model moves x_d along ψ (2.2): σ̇ gains Σ ∂σ/∂x_id · ψ_i
+    if let Some(model) = &reference.model {
+        for (sym, &psi) in reference.syms.iter().zip(&model.rhs) {
+            let d = a.diff(sigma, sym.id).ok()?;
+            let term = a.mul(d, psi);
+            sdot = a.add(sdot, term);
+        }
+    }
     // parameters at their nominal values
     let psub: Vec<(Id, Id)> = m.params.iter().map(|p| (p.sym.id, a.num(p.nominal))).collect();
     let sdot = a.substitute(sdot, &psub).ok()?;

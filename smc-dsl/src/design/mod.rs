@@ -2,6 +2,7 @@
 
 pub mod checks;
 pub mod classic;
+pub mod filtering;
 pub mod hurwitz;
 pub mod options;
 pub mod smoothing;
@@ -11,13 +12,15 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic"];
+pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering"];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
 pub enum Design {
     /// Classic SMC with a switching function (chapter 6).
     Classic(classic::ClassicDesign),
+    /// SMC with closed-loop filtering (chapter 2).
+    Filtering(filtering::FilteringDesign),
 }
 
 impl Design {
@@ -25,6 +28,7 @@ impl Design {
     pub fn report(&self) -> &DesignReport {
         match self {
             Design::Classic(d) => &d.report,
+            Design::Filtering(d) => &d.report,
         }
     }
 }
@@ -33,6 +37,7 @@ impl Design {
 pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
     let d = match m.scheme.name.as_str() {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
+        "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "" => None,
         other => {
             diags.error(m.scheme.span, format!("unknown scheme `{other}`; expected one of: {}", SCHEMES.join(", ")));

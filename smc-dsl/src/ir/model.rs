@@ -62,10 +62,22 @@ pub struct Uncertainty {
 pub struct Reference {
     /// Symbols `x1d…xnd` standing for the reference of each state.
     pub syms: Vec<Symbol>,
-    /// Their values as explicit functions of `t`, one per state.
+    /// Their values: explicit functions of `t`, or (for a reference model) the symbols themselves.
     pub signals: Vec<Id>,
+    /// For a reference model (thesis (2.2), (2.40)): ẋ_d = ψ(x_d, t) per state, parameters folded,
+    /// and the initial state. The controller integrates it (RK4, one step per sample).
+    pub model: Option<ReferenceModel>,
     /// Where the reference was declared.
     pub span: SpanRange,
+}
+
+/// A reference model ODE integrated inside the controller.
+#[derive(Clone, Debug)]
+pub struct ReferenceModel {
+    /// ψ_i(x_d, t) for each reference state.
+    pub rhs: Vec<Id>,
+    /// x_d(0).
+    pub init: Vec<f64>,
 }
 
 /// The sliding surface.

@@ -136,14 +136,9 @@ impl Cx {
     ) -> Option<Reference> {
         let eqs = match r {
             ast::ReferenceDecl::Explicit(eqs) => eqs,
-            ast::ReferenceDecl::Model { .. } => {
-                self.diags.error(span, "reference models `model { … }` are not supported yet; give the reference explicitly in `t`, e.g. `reference: { x1 = sin(t) }`");
-                return None;
-            }
+            ast::ReferenceDecl::Model { equations, with } => return self.lower_reference_model(equations, with, span, states, syms),
         };
         let mut given: Vec<Option<Id>> = vec![None; states.len()];
-        // written but failed to lower (already reported): no "missing" error on top
-        let mut written = vec![false; states.len()];
         for eq in eqs {
             let n = eq.name.to_string();
             let idx = states.iter().position(|s| s.name == n || format!("{}d", s.name) == n);
@@ -155,7 +150,6 @@ impl Cx {
                 self.diags.error(eq.span, "an explicit reference is written `x1 = f(t)`; `dot(…)` belongs in `reference: model { … }`");
                 continue;
             }
-            written[idx] = true;
             given[idx] = self.expr(&eq.rhs, &[NameKind::Time, NameKind::Param], "the reference");
         }
         let t = self.names.get("t").map(|e| e.id)?;
@@ -164,12 +158,9 @@ impl Cx {
             let s = match (given[i], i) {
                 (Some(g), _) => g,
                 (None, 0) => {
-                    if !written[0] {
-                        self.diags.error(span, format!("the reference needs `{} = f(t)`, e.g. `reference: {{ {} = sin(t) }}`", states[0].name, states[0].name));
-                    }
+                    self.diags.error(span, format!("the reference needs `{} = f(t)`", states[0].name));
                     return None;
                 }
-                (None, _) if written[i] => return None,
                 (None, _) => match self.arena.diff(signals[i - 1], t) {
                     Ok(d) => d,
                     Err(e) => {
@@ -180,7 +171,69 @@ impl Cx {
             };
             signals.push(s);
         }
-        Some(Reference { syms, signals, span })
+        Some(Reference { syms, signals, model: None, span })
+    }
+
+    /// `model { dot(x1d) = …, … } with { mud = 1, x1d(0) = 2, … }`: the parameters of `with` are
+    /// local to the model and folded; every reference state needs an equation and an initial value.
+    fn lower_reference_model(
+        &mut self,
+        equations: &[ast::Equation],
+        with: &[ast::Equation],
+        span: SpanRange,
+        states: &[Symbol],
+        syms: Vec<Symbol>,
+    ) -> Option<Reference> {
+        let mut init: Vec<Option<f64>> = vec![None; states.len()];
+        let mut local: Vec<(Id, Id)> = Vec::new();
+        for w in with {
+            let n = w.name.to_string();
+            if w.is_derivative {
+                let Some(i) = syms.iter().position(|s| s.name == n) else {
+                    self.diags.error(w.span, format!("`{n}(0)` is not a reference state; initial values are given for {}", names_of(&syms)));
+                    continue;
+                };
+                init[i] = self.constant(&w.rhs, "an initial reference value");
+            } else {
+                let Some(v) = self.constant(&w.rhs, "a reference-model parameter") else { continue };
+                let id = self.declare_one(&n, NameKind::Param, w.span);
+                self.param_values.push((id, v));
+                let num = self.arena.num(v);
+                local.push((id, num));
+            }
+        }
+        let mut rhs: Vec<Option<Id>> = vec![None; states.len()];
+        let allowed = [NameKind::Reference, NameKind::Param, NameKind::Time];
+        for eq in equations {
+            let n = eq.name.to_string();
+            let Some(i) = syms.iter().position(|s| s.name == n) else {
+                self.diags.error(eq.span, format!("`{n}` is not a reference state; the model gives `dot(x_d) = …` for {}", names_of(&syms)));
+                continue;
+            };
+            if !eq.is_derivative {
+                self.diags.error(eq.span, format!("a reference model equation is written `dot({n}) = …`"));
+                continue;
+            }
+            let Some(e) = self.expr(&eq.rhs, &allowed, "the reference model") else { continue };
+            rhs[i] = self.arena.substitute(e, &local).ok();
+        }
+        let mut ok = true;
+        for (i, s) in syms.iter().enumerate() {
+            if rhs[i].is_none() {
+                self.diags.error(span, format!("the reference model has no equation for `dot({})`", s.name));
+                ok = false;
+            }
+            if init[i].is_none() {
+                self.diags.error(span, format!("the reference model needs `{}(0) = value` in `with {{ … }}`", s.name));
+                ok = false;
+            }
+        }
+        if !ok {
+            return None;
+        }
+        let signals = syms.iter().map(|s| s.id).collect();
+        let model = ReferenceModel { rhs: rhs.into_iter().flatten().collect(), init: init.into_iter().flatten().collect() };
+        Some(Reference { syms, signals, model: Some(model), span })
     }
 
     pub(super) fn lower_surface(&mut self, s: &ast::SurfaceDecl, span: SpanRange, errors: &[Symbol]) -> Option<Surface> {
