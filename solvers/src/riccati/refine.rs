@@ -9,8 +9,9 @@
 //!
 //! Stopping (each rule saves a Schur form + Lyapunov solve, the dominant cost
 //! of a step): refinement stops
-//! - at a relative residual ≤ [`STOP_RESIDUAL`] (≈ 45ε: one more step could
-//!   only trade rounding noise for rounding noise),
+//! - at a relative residual ≤ [`STOP_RESIDUAL`] (a thousand times below the
+//!   [`RESIDUAL_TOL`](super::RESIDUAL_TOL) bar; on the scipy fixtures the
+//!   distance to scipy's X stays ≤ 1.4e-12 either way),
 //! - when a step gains less than a factor 2 (rounding level reached: the
 //!   quadratic convergence is over),
 //! - when a step does not lower the residual (it is then rejected),
@@ -29,10 +30,11 @@ use faer::{Mat, MatRef};
 /// normally enough: the iteration converges quadratically).
 pub const MAX_REFINEMENT_STEPS: usize = 3;
 
-/// Relative residual at which refinement stops (`10⁻¹⁴`, about 45ε; far
-/// below the [`RESIDUAL_TOL`](super::RESIDUAL_TOL) bar, and at the level
-/// where a further step only reshuffles rounding errors).
-pub const STOP_RESIDUAL: f64 = 1e-14;
+/// Relative residual at which refinement stops (`10⁻¹³`, ~450ε). Measured
+/// on the 38 scipy fixtures: stopping here instead of at `10⁻¹⁴` skips the
+/// Newton step (a Schur form + Lyapunov solve, ~40 % of an n = 10 solve) on
+/// most problems and leaves the worst distance to scipy's X at 1.4e-12.
+pub const STOP_RESIDUAL: f64 = 1e-13;
 
 /// What refinement produced.
 pub(crate) struct Refined {
