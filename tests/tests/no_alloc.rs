@@ -226,9 +226,9 @@ fn fault_counter_counts_fault_samples() {
     assert_eq!(c.faults(), 0);
 }
 
+/// σ can overflow to ∞ while u stays finite (f32 saturation, x1 = 3e38: 5·x1 overflows in σ and
+/// u_s = −k·sat(∞) = −k): the generated code checks u, σ and u_c, so this is a fault.
 #[test]
-#[ignore = "known codegen gap: only u is checked for finiteness, so σ can overflow to ∞ while u \
-            stays finite (f32 saturation, x1 = 3e38: 5·x1 overflows in σ, u_s = −k·sat(∞) = −k)"]
 fn sigma_overflow_near_f32_max_is_a_fault() {
     let mut c = single::Case2bSatF32::new();
     for x in [[3e38f32, 0.0], [-3e38, 1.0]] {

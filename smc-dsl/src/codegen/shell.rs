@@ -129,7 +129,10 @@ pub fn shell(sh: Shell) -> Result<TokenStream, String> {
                 }
                 #body
                 #law
-                if !<#ty as ::smc_runtime::Real>::is_finite(u) {
+                if !(<#ty as ::smc_runtime::Real>::is_finite(u)
+                    && <#ty as ::smc_runtime::Real>::is_finite(sigma)
+                    && <#ty as ::smc_runtime::Real>::is_finite(u_c))
+                {
                     return self.fault();
                 }
                 #post

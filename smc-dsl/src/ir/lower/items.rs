@@ -139,6 +139,8 @@ impl Cx {
             ast::ReferenceDecl::Model { equations, with } => return self.lower_reference_model(equations, with, span, states, syms),
         };
         let mut given: Vec<Option<Id>> = vec![None; states.len()];
+        // written but failed to lower (already reported): no "missing" error on top
+        let mut written = vec![false; states.len()];
         for eq in eqs {
             let n = eq.name.to_string();
             let idx = states.iter().position(|s| s.name == n || format!("{}d", s.name) == n);
@@ -150,6 +152,7 @@ impl Cx {
                 self.diags.error(eq.span, "an explicit reference is written `x1 = f(t)`; `dot(…)` belongs in `reference: model { … }`");
                 continue;
             }
+            written[idx] = true;
             given[idx] = self.expr(&eq.rhs, &[NameKind::Time, NameKind::Param], "the reference");
         }
         let t = self.names.get("t").map(|e| e.id)?;
@@ -158,9 +161,12 @@ impl Cx {
             let s = match (given[i], i) {
                 (Some(g), _) => g,
                 (None, 0) => {
-                    self.diags.error(span, format!("the reference needs `{} = f(t)`", states[0].name));
+                    if !written[0] {
+                        self.diags.error(span, format!("the reference needs `{} = f(t)`, e.g. `reference: {{ {} = sin(t) }}`", states[0].name, states[0].name));
+                    }
                     return None;
                 }
+                (None, _) if written[i] => return None,
                 (None, _) => match self.arena.diff(signals[i - 1], t) {
                     Ok(d) => d,
                     Err(e) => {
