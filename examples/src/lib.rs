@@ -1,5 +1,5 @@
 //! Examples.
-pub mod ch6;
-pub mod run;
-pub mod report;
 pub mod ch2;
+pub mod ch6;
+pub mod report;
+pub mod run;

@@ -6,15 +6,22 @@ use std::path::PathBuf;
 
 fn out_dir() -> PathBuf {
     // `cargo run` sets CARGO_MANIFEST_DIR to examples/; the report goes to the workspace target.
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("target")
-    });
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("..")
+                .join("target")
+        });
     target.join("smc-report")
 }
 
 fn main() {
     let started = std::time::Instant::now();
-    eprint!("chapter 6: simulating {} controllers … ", smc_examples::ch6::SOURCES.len() + 5);
+    eprint!(
+        "chapter 6: simulating {} controllers … ",
+        smc_examples::ch6::SOURCES.len() + 5
+    );
     let _ = std::io::stderr().flush();
     let runs = smc_examples::ch6::run_all();
     eprintln!("done");
@@ -49,12 +56,20 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
-    let sections = vec![smc_examples::ch2::section::section(&runs2), smc_examples::ch6::section::section(&runs)];
+    let sections = vec![
+        smc_examples::ch2::section::section(&runs2),
+        smc_examples::ch6::section::section(&runs),
+    ];
     let dir = out_dir();
     match smc_examples::report::write(&dir, &sections) {
         Ok(()) => {
-            let index = std::fs::canonicalize(dir.join("index.html")).unwrap_or_else(|_| dir.join("index.html"));
-            println!("report: {} ({:.1} s)", index.display(), started.elapsed().as_secs_f64());
+            let index = std::fs::canonicalize(dir.join("index.html"))
+                .unwrap_or_else(|_| dir.join("index.html"));
+            println!(
+                "report: {} ({:.1} s)",
+                index.display(),
+                started.elapsed().as_secs_f64()
+            );
         }
         Err(e) => {
             eprintln!("error: cannot write the report to {}: {e}", dir.display());

@@ -2,7 +2,9 @@
 //! the declared simulation truth (RK4 sub-steps, `smc_runtime::sim`), with online metrics and a
 //! trace for plots.
 
-use smc_runtime::sim::{simulate, FnPlant, Metrics, MetricsConfig, MetricsReport, SimConfig, Status};
+use smc_runtime::sim::{
+    simulate, FnPlant, Metrics, MetricsConfig, MetricsReport, SimConfig, Status,
+};
 
 /// One controller sample as the runner sees it (f64 whatever the controller's scalar).
 #[derive(Clone, Copy, Debug, Default)]
@@ -84,9 +86,11 @@ pub fn run<const N: usize>(
     let mut trace = Trace::default();
     let faults = std::cell::Cell::new(0u64);
     let last = std::cell::Cell::new(Sample::default());
-    let truth = FnPlant(move |t: f64, x: &[f64; N], u: &[f64; 1], out: &mut [f64; N]| {
-        *out = plant(t, x, u[0]);
-    });
+    let truth = FnPlant(
+        move |t: f64, x: &[f64; N], u: &[f64; 1], out: &mut [f64; N]| {
+            *out = plant(t, x, u[0]);
+        },
+    );
     let outcome = simulate(
         &truth,
         spec.x0,
@@ -118,7 +122,10 @@ pub fn run<const N: usize>(
     let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let from20 = tail(0.2);
     let from50 = tail(0.5);
-    let tv: f64 = trace.u[from50..].windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    let tv: f64 = trace.u[from50..]
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .sum();
     let span = (n - from50) as f64 * spec.ts;
     Run {
         metrics: metrics.report(),
@@ -151,7 +158,11 @@ macro_rules! run_generated {
             |t| <$ty>::reference(t as _).map(|v| v as f64),
             move |t, x| {
                 let o = c.step(t as _, &x.map(|v| v as _));
-                $crate::run::Sample { u: o.u as f64, sigma: o.sigma as f64, fault: o.fault }
+                $crate::run::Sample {
+                    u: o.u as f64,
+                    sigma: o.sigma as f64,
+                    fault: o.fault,
+                }
             },
         )
     }};

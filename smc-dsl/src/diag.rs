@@ -19,11 +19,17 @@ pub struct SpanRange {
 impl SpanRange {
     /// A range of one token.
     pub fn single(span: Span) -> Self {
-        SpanRange { start: span, end: span }
+        SpanRange {
+            start: span,
+            end: span,
+        }
     }
     /// From `self.start` to `other.end`.
     pub fn to(self, other: SpanRange) -> Self {
-        SpanRange { start: self.start, end: other.end }
+        SpanRange {
+            start: self.start,
+            end: other.end,
+        }
     }
     /// A token stream whose first and last token carry the two ends, for `new_spanned`.
     fn tokens(&self) -> TokenStream {

@@ -39,9 +39,14 @@ pub fn compile(tokens: TokenStream, opts: CodegenOptions) -> syn::Result<Compile
     let mut diags = diag::Diagnostics::new();
     let design = design::design(&mut model, &mut diags);
     diags.finish()?;
-    let design = design.ok_or_else(|| model.span.error("the design failed without a diagnostic"))?;
+    let design =
+        design.ok_or_else(|| model.span.error("the design failed without a diagnostic"))?;
     let code = codegen::generate(&model, &design, opts).map_err(|e| model.scheme.span.error(e))?;
-    Ok(Compiled { model, design, code })
+    Ok(Compiled {
+        model,
+        design,
+        code,
+    })
 }
 
 /// Compile a description given as text (a `.smc` file: the same grammar as the macro body).

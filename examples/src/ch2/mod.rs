@@ -90,12 +90,26 @@ impl Ch2Run {
     }
     /// Mean switching gain over [from, to).
     pub fn mean_gain(&self, from: f64, to: f64) -> f64 {
-        let v: Vec<f64> = self.run.trace.t.iter().zip(&self.k).filter(|(t, _)| **t >= from && **t < to).map(|(_, k)| *k).collect();
+        let v: Vec<f64> = self
+            .run
+            .trace
+            .t
+            .iter()
+            .zip(&self.k)
+            .filter(|(t, _)| **t >= from && **t < to)
+            .map(|(_, k)| *k)
+            .collect();
         v.iter().sum::<f64>() / v.len().max(1) as f64
     }
     /// max |σ| over [from, to).
     pub fn max_abs_sigma(&self, from: f64, to: f64) -> f64 {
-        self.run.trace.t.iter().zip(&self.run.trace.sigma).filter(|(t, _)| **t >= from && **t < to).fold(0.0f64, |m, (_, s)| m.max(s.abs()))
+        self.run
+            .trace
+            .t
+            .iter()
+            .zip(&self.run.trace.sigma)
+            .filter(|(t, _)| **t >= from && **t < to)
+            .fold(0.0f64, |m, (_, s)| m.max(s.abs()))
     }
     /// Time after `at` until |σ| is back within 1.5× its level over the second before `at` (the
     /// sampled sliding band) and stays there; `None` if σ never left it.

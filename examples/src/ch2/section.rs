@@ -12,43 +12,112 @@ fn find<'a>(runs: &'a [Ch2Run], name: &str) -> Option<&'a Ch2Run> {
 pub fn section(runs: &[Ch2Run]) -> Section<'_> {
     let mut plots = Vec::new();
     let u_of = |n: &str, title: &str| {
-        find(runs, n).map(|r| line_chart(title, "t [s]", "u", &[Series { label: n, x: &r.run.trace.t, y: &r.run.trace.u }], None))
+        find(runs, n).map(|r| {
+            line_chart(
+                title,
+                "t [s]",
+                "u",
+                &[Series {
+                    label: n,
+                    x: &r.run.trace.t,
+                    y: &r.run.trace.u,
+                }],
+                None,
+            )
+        })
     };
     if let Some(svg) = u_of("VdpConventional", "conventional SMC: u(t)") {
         plots.push(("Fig. 2.4: conventional SMC, control u(t)".into(), svg));
     }
     if let Some(svg) = u_of("VdpLpf1Only", "LPF1 only: u(t)") {
-        plots.push(("Fig. 2.5(a): LPF1 in the loop without gain shaping, u(t)".into(), svg));
+        plots.push((
+            "Fig. 2.5(a): LPF1 in the loop without gain shaping, u(t)".into(),
+            svg,
+        ));
     }
     if let Some(svg) = u_of("VdpFiltering", "closed-loop filtering: u(t)") {
         plots.push(("Fig. 2.6(a): the proposed scheme, u(t)".into(), svg));
     }
-    for (n, fig) in [("VdpLpf1Only", "Fig. 2.5(b)"), ("VdpFiltering", "Fig. 2.6(b)"), ("VdpFilteringSurge", "Fig. 2.9")] {
+    for (n, fig) in [
+        ("VdpLpf1Only", "Fig. 2.5(b)"),
+        ("VdpFiltering", "Fig. 2.6(b)"),
+        ("VdpFilteringSurge", "Fig. 2.9"),
+    ] {
         if let Some(r) = find(runs, n) {
             let neg: Vec<f64> = r.eta.iter().map(|e| -e).collect();
             let svg = line_chart(
                 &format!("{n}: u_v vs −η"),
                 "t [s]",
                 "",
-                &[Series { label: "u_v", x: &r.run.trace.t, y: &r.u_v }, Series { label: "−η", x: &r.run.trace.t, y: &neg }],
+                &[
+                    Series {
+                        label: "u_v",
+                        x: &r.run.trace.t,
+                        y: &r.u_v,
+                    },
+                    Series {
+                        label: "−η",
+                        x: &r.run.trace.t,
+                        y: &neg,
+                    },
+                ],
                 None,
             );
             plots.push((format!("{fig}: LPF1 output u_v against −η ({n})"), svg));
         }
     }
-    for (n, fig) in [("VdpFiltering", "Fig. 2.7(b)"), ("VdpFilteringSurge", "Fig. 2.10(b)")] {
+    for (n, fig) in [
+        ("VdpFiltering", "Fig. 2.7(b)"),
+        ("VdpFilteringSurge", "Fig. 2.10(b)"),
+    ] {
         if let Some(r) = find(runs, n) {
-            let svg = line_chart(&format!("{n}: switching gain k(t)"), "t [s]", "k", &[Series { label: "k", x: &r.run.trace.t, y: &r.k }], None);
+            let svg = line_chart(
+                &format!("{n}: switching gain k(t)"),
+                "t [s]",
+                "k",
+                &[Series {
+                    label: "k",
+                    x: &r.run.trace.t,
+                    y: &r.k,
+                }],
+                None,
+            );
             plots.push((format!("{fig}: gain shaping by LPF2 ({n})"), svg));
         }
     }
     if let Some(r) = find(runs, "VdpFilteringSurge") {
-        let svg = line_chart("σ(t) with the surge at 2.3 s", "t [s]", "σ", &[Series { label: "σ", x: &r.run.trace.t, y: &r.run.trace.sigma }], None);
-        plots.push(("Fig. 2.10(a): σ(t), sliding recovered after the surge".into(), svg));
+        let svg = line_chart(
+            "σ(t) with the surge at 2.3 s",
+            "t [s]",
+            "σ",
+            &[Series {
+                label: "σ",
+                x: &r.run.trace.t,
+                y: &r.run.trace.sigma,
+            }],
+            None,
+        );
+        plots.push((
+            "Fig. 2.10(a): σ(t), sliding recovered after the surge".into(),
+            svg,
+        ));
     }
     if let Some(r) = find(runs, "VdpFiltering") {
-        let svg = line_chart("phase portrait: x2 against x1", "x1", "x2", &[Series { label: "x", x: &r.run.trace.x1, y: &r.run.trace.x2 }], None);
-        plots.push(("Fig. 2.8: phase portrait of the tracking under the proposed scheme".into(), svg));
+        let svg = line_chart(
+            "phase portrait: x2 against x1",
+            "x1",
+            "x2",
+            &[Series {
+                label: "x",
+                x: &r.run.trace.x1,
+                y: &r.run.trace.x2,
+            }],
+            None,
+        );
+        plots.push((
+            "Fig. 2.8: phase portrait of the tracking under the proposed scheme".into(),
+            svg,
+        ));
     }
     let mut findings = Vec::new();
     if let Some(f) = find(runs, "VdpFiltering") {
@@ -71,7 +140,11 @@ pub fn section(runs: &[Ch2Run]) -> Section<'_> {
             f.run.steady_max_abs_e1
         ));
     }
-    if let (Some(c), Some(l), Some(f)) = (find(runs, "VdpConventional"), find(runs, "VdpLpf1Only"), find(runs, "VdpFiltering")) {
+    if let (Some(c), Some(l), Some(f)) = (
+        find(runs, "VdpConventional"),
+        find(runs, "VdpLpf1Only"),
+        find(runs, "VdpFiltering"),
+    ) {
         findings.push(format!(
             "Chattering (thesis: the conventional and LPF1-only controls chatter, the proposed one is smooth): \
              <b>reproduced</b>. TV(u)/s: conventional {:.0}, LPF1 only {:.0}, proposed {:.1}.",

@@ -132,7 +132,12 @@ fn band(report: &smc_runtime::report::DesignReport, alpha: f64) -> f64 {
 macro_rules! run_one {
     ($ty:ty, $case:expr, $alpha:expr) => {{
         const R: &smc_runtime::report::DesignReport = &<$ty>::REPORT;
-        Ch6Run { name: R.name, case: $case, report: R, run: crate::run_generated!($ty, band(R, $alpha)) }
+        Ch6Run {
+            name: R.name,
+            case: $case,
+            report: R,
+            run: crate::run_generated!($ty, band(R, $alpha)),
+        }
     }};
 }
 

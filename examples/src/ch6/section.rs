@@ -9,14 +9,24 @@ fn find<'a>(runs: &'a [Ch6Run], name: &str) -> Option<&'a Ch6Run> {
     runs.iter().find(|r| r.name == name)
 }
 
-fn chart(runs: &[Ch6Run], names: &[&str], title: &str, what: &str, zoom: Option<(f64, f64)>) -> String {
+fn chart(
+    runs: &[Ch6Run],
+    names: &[&str],
+    title: &str,
+    what: &str,
+    zoom: Option<(f64, f64)>,
+) -> String {
     let series: Vec<Series> = names
         .iter()
         .filter_map(|n| find(runs, n))
         .map(|r| Series {
             label: r.name,
             x: &r.run.trace.t,
-            y: if what == "u" { &r.run.trace.u } else { &r.run.trace.sigma },
+            y: if what == "u" {
+                &r.run.trace.u
+            } else {
+                &r.run.trace.sigma
+            },
         })
         .collect();
     line_chart(title, "t [s]", what, &series, zoom)
@@ -26,22 +36,71 @@ fn chart(runs: &[Ch6Run], names: &[&str], title: &str, what: &str, zoom: Option<
 pub fn section(runs: &[Ch6Run]) -> Section<'_> {
     let mut plots = Vec::new();
     let case1 = ["Case1Zinober", "Case1New", "Case1Sat"];
-    plots.push(("Case 1: σ(t), Zinober (δ = 0.2) vs new (δ = 0.2, α = 0.1) vs sat (Fig. 6.2, 6.3)".to_string(), chart(runs, &case1, "case 1: σ(t)", "σ", None)));
-    plots.push(("Case 1: σ near the equilibrium (|σ| ≤ 0.3)".to_string(), chart(runs, &["Case1New"], "case 1, new: σ(t) zoomed", "σ", Some((-0.3, 0.3)))));
-    plots.push(("Case 1: u(t)".to_string(), chart(runs, &case1, "case 1: u(t)", "u", None)));
+    plots.push((
+        "Case 1: σ(t), Zinober (δ = 0.2) vs new (δ = 0.2, α = 0.1) vs sat (Fig. 6.2, 6.3)"
+            .to_string(),
+        chart(runs, &case1, "case 1: σ(t)", "σ", None),
+    ));
+    plots.push((
+        "Case 1: σ near the equilibrium (|σ| ≤ 0.3)".to_string(),
+        chart(
+            runs,
+            &["Case1New"],
+            "case 1, new: σ(t) zoomed",
+            "σ",
+            Some((-0.3, 0.3)),
+        ),
+    ));
+    plots.push((
+        "Case 1: u(t)".to_string(),
+        chart(runs, &case1, "case 1: u(t)", "u", None),
+    ));
     let case2a = ["Case2aSat", "Case2aNew"];
-    plots.push(("Case 2a: σ(t), new (δ = 0.25, α = 0.5) vs sat (α = 0.5) (Fig. 6.4)".to_string(), chart(runs, &case2a, "case 2a: σ(t)", "σ", Some((-0.6, 0.6)))));
-    plots.push(("Case 2a: u(t)".to_string(), chart(runs, &case2a, "case 2a: u(t)", "u", None)));
+    plots.push((
+        "Case 2a: σ(t), new (δ = 0.25, α = 0.5) vs sat (α = 0.5) (Fig. 6.4)".to_string(),
+        chart(runs, &case2a, "case 2a: σ(t)", "σ", Some((-0.6, 0.6))),
+    ));
+    plots.push((
+        "Case 2a: u(t)".to_string(),
+        chart(runs, &case2a, "case 2a: u(t)", "u", None),
+    ));
     let case2b = ["Case2bSat", "Case2bNew"];
-    plots.push(("Case 2b at T_s = 20 ms: σ(t), sat (α = 0.1) vs new (δ = 0.01) (Fig. 6.5, 6.6)".to_string(), chart(runs, &case2b, "case 2b, Ts = 20 ms: σ(t)", "σ", Some((-0.5, 0.5)))));
-    plots.push(("Case 2b at T_s = 20 ms: u(t)".to_string(), chart(runs, &case2b, "case 2b, Ts = 20 ms: u(t)", "u", None)));
+    plots.push((
+        "Case 2b at T_s = 20 ms: σ(t), sat (α = 0.1) vs new (δ = 0.01) (Fig. 6.5, 6.6)".to_string(),
+        chart(
+            runs,
+            &case2b,
+            "case 2b, Ts = 20 ms: σ(t)",
+            "σ",
+            Some((-0.5, 0.5)),
+        ),
+    ));
+    plots.push((
+        "Case 2b at T_s = 20 ms: u(t)".to_string(),
+        chart(runs, &case2b, "case 2b, Ts = 20 ms: u(t)", "u", None),
+    ));
     let fast = ["Case2bSatFast", "Case2bNewFast"];
-    plots.push(("Case 2b at T_s = 1 ms: σ(t)".to_string(), chart(runs, &fast, "case 2b, Ts = 1 ms: σ(t)", "σ", Some((-0.15, 0.15)))));
-    plots.push(("Case 2b at T_s = 1 ms: u(t)".to_string(), chart(runs, &fast, "case 2b, Ts = 1 ms: u(t)", "u", None)));
+    plots.push((
+        "Case 2b at T_s = 1 ms: σ(t)".to_string(),
+        chart(
+            runs,
+            &fast,
+            "case 2b, Ts = 1 ms: σ(t)",
+            "σ",
+            Some((-0.15, 0.15)),
+        ),
+    ));
+    plots.push((
+        "Case 2b at T_s = 1 ms: u(t)".to_string(),
+        chart(runs, &fast, "case 2b, Ts = 1 ms: u(t)", "u", None),
+    ));
 
     let mut findings = Vec::new();
     if let (Some(z), Some(n)) = (find(runs, "Case1Zinober"), find(runs, "Case1New")) {
-        let bound = z.report.derived("zinober_precision_bound").unwrap_or(f64::NAN);
+        let bound = z
+            .report
+            .derived("zinober_precision_bound")
+            .unwrap_or(f64::NAN);
         let last = z.run.trace.sigma.last().copied().unwrap_or(f64::NAN);
         findings.push(format!(
             "Case 1 (thesis: Zinober's error bound is very large, βδ/ε = 20; the new scheme enters α = 0.1): \
@@ -74,11 +133,20 @@ pub fn section(runs: &[Ch6Run]) -> Section<'_> {
             s.run.metrics.chattering_index
         ));
     }
-    if let (Some(s), Some(n), Some(sf), Some(nf)) =
-        (find(runs, "Case2bSat"), find(runs, "Case2bNew"), find(runs, "Case2bSatFast"), find(runs, "Case2bNewFast"))
-    {
-        let slope_sat = s.report.check("sampling.boundary_layer").map_or(f64::NAN, |c| c.rhs);
-        let slope_new = n.report.check("sampling.boundary_layer").map_or(f64::NAN, |c| c.rhs);
+    if let (Some(s), Some(n), Some(sf), Some(nf)) = (
+        find(runs, "Case2bSat"),
+        find(runs, "Case2bNew"),
+        find(runs, "Case2bSatFast"),
+        find(runs, "Case2bNewFast"),
+    ) {
+        let slope_sat = s
+            .report
+            .check("sampling.boundary_layer")
+            .map_or(f64::NAN, |c| c.rhs);
+        let slope_new = n
+            .report
+            .check("sampling.boundary_layer")
+            .map_or(f64::NAN, |c| c.rhs);
         findings.push(format!(
             "Case 2b (thesis: at α = 0.1 saturation chatters while the new scheme with δ = 0.01 stays smooth): \
              <b>not reproduced at T_s = 20 ms, reproduced at 1 ms</b>. Near σ = 0 the sampled loop is \

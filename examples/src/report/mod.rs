@@ -71,8 +71,16 @@ pub fn design_json(d: &DesignEntry) -> Value {
             })
         })
         .collect();
-    let matrices: serde_json::Map<String, Value> = d.matrices.iter().map(|(n, m)| (n.clone(), json!(m))).collect();
-    let derived: serde_json::Map<String, Value> = r.derived.iter().map(|x| (x.name.to_string(), num(x.value))).collect();
+    let matrices: serde_json::Map<String, Value> = d
+        .matrices
+        .iter()
+        .map(|(n, m)| (n.clone(), json!(m)))
+        .collect();
+    let derived: serde_json::Map<String, Value> = r
+        .derived
+        .iter()
+        .map(|x| (x.name.to_string(), num(x.value)))
+        .collect();
     let metrics = d.run.map_or(Value::Null, |run| {
         let m = &run.metrics;
         json!({
@@ -99,14 +107,21 @@ pub fn design_json(d: &DesignEntry) -> Value {
 
 /// The whole `report.json`.
 pub fn report_json(sections: &[Section]) -> Value {
-    let designs: Vec<Value> = sections.iter().flat_map(|s| s.designs.iter().map(design_json)).collect();
-    let findings: Vec<Value> =
-        sections.iter().map(|s| json!({ "chapter": s.chapter, "findings": s.findings })).collect();
+    let designs: Vec<Value> = sections
+        .iter()
+        .flat_map(|s| s.designs.iter().map(design_json))
+        .collect();
+    let findings: Vec<Value> = sections
+        .iter()
+        .map(|s| json!({ "chapter": s.chapter, "findings": s.findings }))
+        .collect();
     json!({ "designs": designs, "findings": findings })
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn fmt(v: f64) -> String {
@@ -149,7 +164,13 @@ fn checks_table(r: &DesignReport) -> String {
     if !r.derived.is_empty() {
         s.push_str("<p class=derived>");
         for d in r.derived {
-            let _ = write!(s, "{} = {} <small>({})</small>; ", esc(d.name), fmt(d.value), esc(d.reference));
+            let _ = write!(
+                s,
+                "{} = {} <small>({})</small>; ",
+                esc(d.name),
+                fmt(d.value),
+                esc(d.reference)
+            );
         }
         s.push_str("</p>");
     }
@@ -198,11 +219,24 @@ pub fn report_html(sections: &[Section]) -> String {
     );
     s.push_str("<ul>");
     for sec in sections {
-        let _ = write!(s, "<li><a href=\"#ch{}\">Chapter {}: {}</a></li>", sec.chapter, sec.chapter, esc(&sec.title));
+        let _ = write!(
+            s,
+            "<li><a href=\"#ch{}\">Chapter {}: {}</a></li>",
+            sec.chapter,
+            sec.chapter,
+            esc(&sec.title)
+        );
     }
     s.push_str("</ul>");
     for sec in sections {
-        let _ = write!(s, "<h2 id=\"ch{}\">Chapter {}: {}</h2><p>{}</p>", sec.chapter, sec.chapter, esc(&sec.title), sec.intro);
+        let _ = write!(
+            s,
+            "<h2 id=\"ch{}\">Chapter {}: {}</h2><p>{}</p>",
+            sec.chapter,
+            sec.chapter,
+            esc(&sec.title),
+            sec.intro
+        );
         if !sec.findings.is_empty() {
             s.push_str("<h3>Thesis vs toolkit</h3><ul>");
             for f in &sec.findings {
@@ -214,7 +248,11 @@ pub fn report_html(sections: &[Section]) -> String {
         s.push_str(&metrics_table(&sec.designs));
         s.push_str("<h3>Plots</h3>");
         for (caption, svg) in &sec.plots {
-            let _ = write!(s, "<figure>{svg}<figcaption>{}</figcaption></figure>", esc(caption));
+            let _ = write!(
+                s,
+                "<figure>{svg}<figcaption>{}</figcaption></figure>",
+                esc(caption)
+            );
         }
         s.push_str("<h3>Design reports</h3>");
         for d in &sec.designs {
@@ -237,6 +275,7 @@ pub fn report_html(sections: &[Section]) -> String {
 pub fn write(dir: &Path, sections: &[Section]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     std::fs::write(dir.join("index.html"), report_html(sections))?;
-    let json = serde_json::to_string_pretty(&report_json(sections)).map_err(std::io::Error::other)?;
+    let json =
+        serde_json::to_string_pretty(&report_json(sections)).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("report.json"), json)
 }

@@ -31,7 +31,11 @@ fn switching_call(sw: &Switching, s: Scalar) -> TokenStream {
 pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream, String> {
     let k = match m.arena.as_const(d.gain) {
         Some(k) => lit(-k, s),
-        None => return Err("a state-dependent switching gain is not supported by the classic scheme".into()),
+        None => {
+            return Err(
+                "a state-dependent switching gain is not supported by the classic scheme".into(),
+            )
+        }
     };
     let sw = switching_call(&d.switching, s);
     shell(Shell {
@@ -55,14 +59,25 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
 
 /// `pub fn reference(t) -> [T; N]`: the reference trajectory x_d(t) the law tracks (for plots,
 /// metrics and users who log the tracking error).
-pub(crate) fn reference_fn(m: &Model, s: Scalar, leaves: &[(crate::sym::Id, TokenStream)]) -> Result<TokenStream, String> {
+pub(crate) fn reference_fn(
+    m: &Model,
+    s: Scalar,
+    leaves: &[(crate::sym::Id, TokenStream)],
+) -> Result<TokenStream, String> {
     let ty = scalar_ty(s);
-    let Some(r) = &m.reference else { return Ok(TokenStream::new()) };
+    let Some(r) = &m.reference else {
+        return Ok(TokenStream::new());
+    };
     if r.model.is_some() {
         return Ok(TokenStream::new());
     }
     let n = proc_macro2::Literal::usize_unsuffixed(r.signals.len());
-    let outs: Vec<(String, crate::sym::Id)> = r.signals.iter().zip(&r.syms).map(|(&id, sym)| (sym.name.clone(), id)).collect();
+    let outs: Vec<(String, crate::sym::Id)> = r
+        .signals
+        .iter()
+        .zip(&r.syms)
+        .map(|(&id, sym)| (sym.name.clone(), id))
+        .collect();
     let body = emit_block(m, &outs, s, leaves)?;
     let names = r.syms.iter().map(|sym| format_ident!("{}", sym.name));
     let t = super::time_param(m, &r.signals);

@@ -64,7 +64,11 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
         Reaching::WorstCaseBound => (quote!(started: bool,), quote!(started: false,)),
         Reaching::Detect { .. } => (TokenStream::new(), TokenStream::new()),
     };
-    let scheme_doc = if d.lpf2.is_some() { "SMC with closed-loop filtering, thesis (2.5)–(2.9)" } else { "SMC with LPF1 only, no gain shaping" };
+    let scheme_doc = if d.lpf2.is_some() {
+        "SMC with closed-loop filtering, thesis (2.5)–(2.9)"
+    } else {
+        "SMC with LPF1 only, no gain shaping"
+    };
     shell(Shell {
         m,
         s,
@@ -78,7 +82,11 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
             k: #ty,
         },
         init: quote! { #started_init t_r: #zero, sliding: false, u_v: #zero, k: #k0, },
-        outputs: vec![("sigma".into(), d.sigma), ("u_c".into(), d.u_c), ("rho".into(), d.rho)],
+        outputs: vec![
+            ("sigma".into(), d.sigma),
+            ("u_c".into(), d.u_c),
+            ("rho".into(), d.rho),
+        ],
         law: quote! {
             #start_rule
             if !self.sliding && reached {

@@ -7,8 +7,8 @@
 mod classic;
 mod filtering;
 mod refmodel;
-mod shell;
 pub mod report;
+mod shell;
 pub(crate) mod sim;
 mod stub;
 
@@ -71,7 +71,10 @@ pub(crate) fn lit(v: f64, s: Scalar) -> TokenStream {
 
 /// `let [x1, x2, …] = *x;` (unused states bound to `_`) and the leaf mapping for the states and
 /// `t`. `used` are the expressions the bound names must cover.
-pub(crate) fn state_bindings(m: &Model, used: &[crate::sym::Id]) -> (TokenStream, Vec<(crate::sym::Id, TokenStream)>) {
+pub(crate) fn state_bindings(
+    m: &Model,
+    used: &[crate::sym::Id],
+) -> (TokenStream, Vec<(crate::sym::Id, TokenStream)>) {
     let is_used = |s: crate::sym::Id| used.iter().any(|&e| m.arena.depends_on(e, s));
     let pats = m.states.iter().map(|s| {
         if is_used(s.id) {
@@ -110,8 +113,16 @@ pub(crate) fn emit_block(
     leaves: &[(crate::sym::Id, TokenStream)],
 ) -> Result<TokenStream, String> {
     let block = emit::lower(&m.arena, outputs);
-    let leaf = |id: crate::sym::Id| leaves.iter().find(|(l, _)| *l == id).map(|(_, t)| t.clone());
+    let leaf = |id: crate::sym::Id| {
+        leaves
+            .iter()
+            .find(|(l, _)| *l == id)
+            .map(|(_, t)| t.clone())
+    };
     emit::to_tokens(&m.arena, &block, emit_scalar(scalar), &leaf).map_err(|errs| {
-        errs.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; ")
+        errs.iter()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join("; ")
     })
 }

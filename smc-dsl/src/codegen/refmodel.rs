@@ -26,16 +26,30 @@ pub struct RefModelCode {
 
 /// Generate the pieces, or empty ones for an explicit reference.
 pub fn reference_model(m: &Model, s: Scalar) -> Result<RefModelCode, String> {
-    let Some(r) = &m.reference else { return Ok(RefModelCode::default()) };
-    let Some(model) = &r.model else { return Ok(RefModelCode::default()) };
+    let Some(r) = &m.reference else {
+        return Ok(RefModelCode::default());
+    };
+    let Some(model) = &r.model else {
+        return Ok(RefModelCode::default());
+    };
     let ty = scalar_ty(s);
     let n = proc_macro2::Literal::usize_unsuffixed(r.syms.len());
     let names: Vec<_> = r.syms.iter().map(|x| format_ident!("{}", x.name)).collect();
     let init = model.init.iter().map(|v| lit(*v, s));
-    let leaves: Vec<(Id, TokenStream)> = r.syms.iter().zip(&names).map(|(x, n)| (x.id, quote!(#n))).collect();
+    let leaves: Vec<(Id, TokenStream)> = r
+        .syms
+        .iter()
+        .zip(&names)
+        .map(|(x, n)| (x.id, quote!(#n)))
+        .collect();
     let mut fleaves = leaves.clone();
     fleaves.push((m.t, quote!(t)));
-    let outs: Vec<(String, Id)> = model.rhs.iter().enumerate().map(|(i, &e)| (format!("d{i}"), e)).collect();
+    let outs: Vec<(String, Id)> = model
+        .rhs
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| (format!("d{i}"), e))
+        .collect();
     let body = emit_block(m, &outs, s, &fleaves)?;
     let ds: Vec<_> = (0..r.syms.len()).map(|i| format_ident!("d{i}")).collect();
     let used_t = model.rhs.iter().any(|&e| m.arena.depends_on(e, m.t));

@@ -10,8 +10,18 @@ use quote::{format_ident, quote};
 /// The plant right-hand side with true parameters and the disturbance `dist` substituted.
 pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
     let a = &mut m.arena;
-    let mut sub: Vec<(Id, Id)> = m.params.iter().zip(&spec.params).map(|(p, v)| (p.sym.id, a.num(*v))).collect();
-    sub.extend(m.uncertainties.iter().zip(dist).map(|(w, d)| (w.sym.id, *d)));
+    let mut sub: Vec<(Id, Id)> = m
+        .params
+        .iter()
+        .zip(&spec.params)
+        .map(|(p, v)| (p.sym.id, a.num(*v)))
+        .collect();
+    sub.extend(
+        m.uncertainties
+            .iter()
+            .zip(dist)
+            .map(|(w, d)| (w.sym.id, *d)),
+    );
     let mut out = Vec::new();
     for &r in &m.plant {
         // the disturbance itself may use parameters: substitute twice
@@ -24,13 +34,24 @@ pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>,
 /// The disturbance signals with the true parameter values substituted.
 fn true_disturbance(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
     let a = &mut m.arena;
-    let sub: Vec<(Id, Id)> = m.params.iter().zip(&spec.params).map(|(p, v)| (p.sym.id, a.num(*v))).collect();
-    dist.iter().map(|&d| a.substitute(d, &sub).map_err(|e| e.to_string())).collect()
+    let sub: Vec<(Id, Id)> = m
+        .params
+        .iter()
+        .zip(&spec.params)
+        .map(|(p, v)| (p.sym.id, a.num(*v)))
+        .collect();
+    dist.iter()
+        .map(|&d| a.substitute(d, &sub).map_err(|e| e.to_string()))
+        .collect()
 }
 
 /// `pub fn sim_disturbance(t, x) -> [f64; M]`: the true disturbance signals (surges applied), so
 /// that estimates such as u_v ≈ −η can be compared with the truth.
-fn disturbance_fn(m: &mut Model, spec: &SimSpec, surges: &[crate::ir::Surge]) -> Result<TokenStream, String> {
+fn disturbance_fn(
+    m: &mut Model,
+    spec: &SimSpec,
+    surges: &[crate::ir::Surge],
+) -> Result<TokenStream, String> {
     let nd = m.uncertainties.len();
     if nd == 0 {
         return Ok(TokenStream::new());
@@ -45,10 +66,18 @@ fn disturbance_fn(m: &mut Model, spec: &SimSpec, surges: &[crate::ir::Surge]) ->
     }
     let all: Vec<Id> = variants.iter().flatten().copied().collect();
     let (bind, leaves) = state_bindings(m, &all);
-    let t_param = if surges.is_empty() { super::time_param(m, &all) } else { quote!(t) };
+    let t_param = if surges.is_empty() {
+        super::time_param(m, &all)
+    } else {
+        quote!(t)
+    };
     let names: Vec<_> = (0..nd).map(|i| format_ident!("w{i}")).collect();
     let block = |m: &Model, v: &[Id]| -> Result<TokenStream, String> {
-        let outs: Vec<(String, Id)> = v.iter().enumerate().map(|(i, &e)| (format!("w{i}"), e)).collect();
+        let outs: Vec<(String, Id)> = v
+            .iter()
+            .enumerate()
+            .map(|(i, &e)| (format!("w{i}"), e))
+            .collect();
         let b = emit_block(m, &outs, Scalar::F64, &leaves)?;
         Ok(quote!({ #b [#(#names),*] }))
     };
@@ -75,8 +104,13 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let name = format_ident!("{}", m.name);
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
     let s = Scalar::F64;
-    let input = m.inputs.first().map(|u| (u.id, format_ident!("{}", u.name)));
-    let Some((u_id, u_name)) = input else { return Ok(TokenStream::new()) };
+    let input = m
+        .inputs
+        .first()
+        .map(|u| (u.id, format_ident!("{}", u.name)));
+    let Some((u_id, u_name)) = input else {
+        return Ok(TokenStream::new());
+    };
     let before = true_plant(&mut m, spec, &spec.disturbance)?;
     let mut all = before.clone();
     let mut afters = Vec::new();
@@ -92,16 +126,30 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         afters.push(after);
     }
     let (bind, mut leaves) = state_bindings(&m, &all);
-    let t_param = if surges.is_empty() { super::time_param(&m, &all) } else { quote!(t) };
+    let t_param = if surges.is_empty() {
+        super::time_param(&m, &all)
+    } else {
+        quote!(t)
+    };
     leaves.push((u_id, quote!(#u_name)));
-    let outs: Vec<(String, Id)> = before.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
+    let outs: Vec<(String, Id)> = before
+        .iter()
+        .enumerate()
+        .map(|(i, &r)| (format!("dx{i}"), r))
+        .collect();
     let mut body = emit_block(&m, &outs, s, &leaves)?;
-    let dx: Vec<_> = (0..m.states.len()).map(|i| format_ident!("dx{i}")).collect();
+    let dx: Vec<_> = (0..m.states.len())
+        .map(|i| format_ident!("dx{i}"))
+        .collect();
     body = quote!({ #body [#(#dx),*] });
     // surges in time order: the latest one whose time has passed is in force
     let mut chain = body;
     for (sg, after) in surges.iter().zip(&afters) {
-        let outs: Vec<(String, Id)> = after.iter().enumerate().map(|(i, &r)| (format!("dx{i}"), r)).collect();
+        let outs: Vec<(String, Id)> = after
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| (format!("dx{i}"), r))
+            .collect();
         let b = emit_block(&m, &outs, s, &leaves)?;
         let at = lit(sg.at, s);
         chain = quote!(if t >= #at { #b [#(#dx),*] } else #chain);

@@ -113,7 +113,8 @@ impl Check {
         span: SpanRange,
     ) -> Check {
         let diff = (lhs - rhs).abs();
-        let pass = diff.is_finite() && diff <= rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
+        let pass =
+            diff.is_finite() && diff <= rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
         Check {
             id: id.into(),
             reference: reference.into(),
@@ -168,11 +169,16 @@ pub struct DesignReport {
 impl DesignReport {
     /// The hard checks that failed.
     pub fn hard_failures(&self) -> impl Iterator<Item = &Check> {
-        self.checks.iter().filter(|c| !c.pass && c.severity == Severity::Hard)
+        self.checks
+            .iter()
+            .filter(|c| !c.pass && c.severity == Severity::Hard)
     }
     /// A plain-text table of the checks.
     pub fn table(&self) -> String {
-        let mut s = format!("design report: {} (chapter {}, scheme {})\n", self.name, self.chapter, self.scheme);
+        let mut s = format!(
+            "design report: {} (chapter {}, scheme {})\n",
+            self.name, self.chapter, self.scheme
+        );
         for c in &self.checks {
             s.push_str(&format!(
                 "  [{:4}] {:<22} {:<30} lhs={:<12.6} rhs={:<12.6} margin={:<12.4e} {:?}\n         {}\n",

@@ -51,7 +51,13 @@ fn sym_err(diags: &mut Diagnostics, at: SpanRange, what: &str, e: impl std::fmt:
 pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<SurfaceDynamics> {
     let n = m.states.len();
     if m.inputs.len() != 1 {
-        diags.error(m.span, format!("this scheme is single-input; found {} inputs", m.inputs.len()));
+        diags.error(
+            m.span,
+            format!(
+                "this scheme is single-input; found {} inputs",
+                m.inputs.len()
+            ),
+        );
         return None;
     }
     let u = m.inputs[0].id;
@@ -70,11 +76,17 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         }
     }
     let Some(surface) = m.surface.clone() else {
-        diags.error(m.span, "missing `surface: sigma = …` (or `surface: hurwitz [c1, …]`)");
+        diags.error(
+            m.span,
+            "missing `surface: sigma = …` (or `surface: hurwitz [c1, …]`)",
+        );
         return None;
     };
     let Some(reference) = m.reference.clone() else {
-        diags.error(m.span, "missing `reference: { x1 = f(t) }`: the trajectory to track");
+        diags.error(
+            m.span,
+            "missing `reference: { x1 = f(t) }`: the trajectory to track",
+        );
         return None;
     };
     let a = &mut m.arena;
@@ -109,7 +121,11 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
             return None;
         }
     }
-    let linear_coeffs = linear_coefficients(a, surface.in_errors, &m.errors.iter().map(|e| e.id).collect::<Vec<_>>());
+    let linear_coeffs = linear_coefficients(
+        a,
+        surface.in_errors,
+        &m.errors.iter().map(|e| e.id).collect::<Vec<_>>(),
+    );
     // σ(x, t): e_i = x_i − x_id(t)
     let mut subst = Vec::new();
     for i in 0..n {
@@ -139,7 +155,11 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         }
     }
     // parameters at their nominal values
-    let psub: Vec<(Id, Id)> = m.params.iter().map(|p| (p.sym.id, a.num(p.nominal))).collect();
+    let psub: Vec<(Id, Id)> = m
+        .params
+        .iter()
+        .map(|p| (p.sym.id, a.num(p.nominal)))
+        .collect();
     let sdot = a.substitute(sdot, &psub).ok()?;
     let sigma = a.substitute(sigma, &psub).ok()?;
     let rho = a.diff(sdot, u).ok()?;
@@ -184,7 +204,13 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     let theta = a.simplify(theta).map(|r| r.0).unwrap_or(theta);
     let rho = a.simplify(rho).map(|r| r.0).unwrap_or(rho);
     let sigma = a.simplify(sigma).map(|r| r.0).unwrap_or(sigma);
-    Some(SurfaceDynamics { sigma, theta, rho, eta_gain, linear_coeffs })
+    Some(SurfaceDynamics {
+        sigma,
+        theta,
+        rho,
+        eta_gain,
+        linear_coeffs,
+    })
 }
 
 /// Coefficients of σ in e_1…e_n when σ is linear in the errors with constant coefficients.
@@ -199,12 +225,22 @@ fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f6
 
 /// The bound β on the worst |c_j·η_j| summed, over the domain (interval arithmetic when the bounds
 /// depend on the state). Returns (β, kind).
-pub fn uncertainty_bound(m: &Model, dynamics: &SurfaceDynamics, diags: &mut Diagnostics) -> Option<(f64, CheckKind)> {
+pub fn uncertainty_bound(
+    m: &Model,
+    dynamics: &SurfaceDynamics,
+    diags: &mut Diagnostics,
+) -> Option<(f64, CheckKind)> {
     let mut beta = 0.0;
     let mut kind = CheckKind::Exact;
     for (w, c) in m.uncertainties.iter().zip(&dynamics.eta_gain) {
         let Some((b, span)) = w.bound else {
-            diags.error(w.sym.span, format!("uncertainty `{}` needs a bound `|{}| <= value`", w.sym.name, w.sym.name));
+            diags.error(
+                w.sym.span,
+                format!(
+                    "uncertainty `{}` needs a bound `|{}| <= value`",
+                    w.sym.name, w.sym.name
+                ),
+            );
             return None;
         };
         let value = match m.arena.as_const(b) {
@@ -262,7 +298,10 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         (Some(k), None) => k,
         (None, Some(eps)) => beta + eps,
         (Some(_), Some(_)) => {
-            diags.error(opts.span_of("eps"), "give either `k` or `eps` (k = β + ε), not both");
+            diags.error(
+                opts.span_of("eps"),
+                "give either `k` or `eps` (k = β + ε), not both",
+            );
             return None;
         }
         (None, None) => {
@@ -333,11 +372,25 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         Severity::Hard,
         if k_given.is_some() { opts.span_of("k") } else { opts.span_of("eps") },
     ));
-    derived.push(Derived { name: "k".into(), value: k, reference: "(6.2)".into() });
-    derived.push(Derived { name: "beta".into(), value: beta, reference: "Assumption 6.1".into() });
-    derived.push(Derived { name: "eps".into(), value: k - beta, reference: "(6.2): ε = k − β".into() });
+    derived.push(Derived {
+        name: "k".into(),
+        value: k,
+        reference: "(6.2)".into(),
+    });
+    derived.push(Derived {
+        name: "beta".into(),
+        value: beta,
+        reference: "Assumption 6.1".into(),
+    });
+    derived.push(Derived {
+        name: "eps".into(),
+        value: k - beta,
+        reference: "(6.2): ε = k − β".into(),
+    });
     smoothing_checks(&switching, k, beta, sw_span, &mut checks, &mut derived);
-    if let Some(c) = super::smoothing::sampling_check(&switching, k, rho_max, m.sample_time, sw_span) {
+    if let Some(c) =
+        super::smoothing::sampling_check(&switching, k, rho_max, m.sample_time, sw_span)
+    {
         checks.push(c);
     }
     for p in &m.params {
@@ -372,7 +425,10 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         ("theta".to_string(), m.arena.display(dynamics.theta)),
         ("rho".to_string(), m.arena.display(dynamics.rho)),
         ("u_c".to_string(), m.arena.display(u_c)),
-        ("u_s".to_string(), format!("-{k}*{}(sigma)", switching.name())),
+        (
+            "u_s".to_string(),
+            format!("-{k}*{}(sigma)", switching.name()),
+        ),
     ];
     let report = DesignReport {
         name: m.name.clone(),
@@ -382,5 +438,11 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         derived,
         laws,
     };
-    Some(ClassicDesign { sigma: dynamics.sigma, u_c, gain, switching, report })
+    Some(ClassicDesign {
+        sigma: dynamics.sigma,
+        u_c,
+        gain,
+        switching,
+        report,
+    })
 }

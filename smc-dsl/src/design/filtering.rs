@@ -64,13 +64,20 @@ pub struct FilteringDesign {
     pub report: DesignReport,
 }
 
-fn block<'a>(o: &Options<'a>, key: &str, diags: &mut Diagnostics) -> Option<(&'a [crate::ir::SchemeOption], SpanRange)> {
+fn block<'a>(
+    o: &Options<'a>,
+    key: &str,
+    diags: &mut Diagnostics,
+) -> Option<(&'a [crate::ir::SchemeOption], SpanRange)> {
     let opt = o.get(key)?;
     match &opt.value {
         OptionValue::Block(_, inner) => Some((inner.as_slice(), opt.span)),
         OptionValue::Name(n) if n == "none" => None,
         _ => {
-            diags.error(opt.span, format!("`{key}` takes a block `{{ tau: …, … }}` (or `none`)"));
+            diags.error(
+                opt.span,
+                format!("`{key}` takes a block `{{ tau: …, … }}` (or `none`)"),
+            );
             None
         }
     }
@@ -80,7 +87,11 @@ fn block<'a>(o: &Options<'a>, key: &str, diags: &mut Diagnostics) -> Option<(&'a
 /// beta_k, alpha?, reaching: worst_case_bound | detect { eps } }`.
 pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<FilteringDesign> {
     let scheme = m.scheme.clone();
-    let o = Options::new(&scheme.options, scheme.span, "scheme `closed_loop_filtering`");
+    let o = Options::new(
+        &scheme.options,
+        scheme.span,
+        "scheme `closed_loop_filtering`",
+    );
     let lpf1 = block(&o, "lpf1", diags);
     let lpf2 = block(&o, "lpf2", diags);
     let beta_k = o.positive("beta_k", diags);
@@ -96,7 +107,10 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
                 eps.map(|eps| Reaching::Detect { eps })
             }
             _ => {
-                diags.error(opt.span, "`reaching` is `worst_case_bound` or `detect { eps: … }`");
+                diags.error(
+                    opt.span,
+                    "`reaching` is `worst_case_bound` or `detect { eps: … }`",
+                );
                 None
             }
         },
@@ -132,9 +146,19 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         diags.error(m.span, "closed-loop filtering needs a bounded uncertainty: `uncertainty: { |eta| <= β0, |dot(eta)| <= βd }`");
         return None;
     };
-    let bound_of = |m: &Model, id: Option<(Id, SpanRange)>, what: &str, diags: &mut Diagnostics| -> Option<(f64, CheckKind)> {
+    let bound_of = |m: &Model,
+                    id: Option<(Id, SpanRange)>,
+                    what: &str,
+                    diags: &mut Diagnostics|
+     -> Option<(f64, CheckKind)> {
         let Some((b, span)) = id else {
-            diags.error(w.sym.span, format!("closed-loop filtering needs `{what}` for `{}` (Assumption 2.1)", w.sym.name));
+            diags.error(
+                w.sym.span,
+                format!(
+                    "closed-loop filtering needs `{what}` for `{}` (Assumption 2.1)",
+                    w.sym.name
+                ),
+            );
             return None;
         };
         match m.arena.as_const(b) {
@@ -149,7 +173,12 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         }
     };
     let (beta0, k0_kind) = bound_of(m, w.bound, &format!("|{}| <= β0", w.sym.name), diags)?;
-    let (beta_d, kd_kind) = bound_of(m, w.rate_bound, &format!("|dot({})| <= βd", w.sym.name), diags)?;
+    let (beta_d, kd_kind) = bound_of(
+        m,
+        w.rate_bound,
+        &format!("|dot({})| <= βd", w.sym.name),
+        diags,
+    )?;
     let (rho_min, rho_max, rho_kind) = match m.arena.as_const(dynamics.rho) {
         Some(r) => (r.abs(), r.abs(), CheckKind::Exact),
         None => match eval_over_domain(m, dynamics.rho) {
@@ -160,15 +189,37 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
             }
         },
     };
-    let bound_kind = if k0_kind == CheckKind::Exact && kd_kind == CheckKind::Exact { CheckKind::Exact } else { CheckKind::Interval };
+    let bound_kind = if k0_kind == CheckKind::Exact && kd_kind == CheckKind::Exact {
+        CheckKind::Exact
+    } else {
+        CheckKind::Interval
+    };
     let gamma1_min = 2.0 * (2.0 * beta0 + beta_d * tau1);
     let gamma1 = gamma1_given.unwrap_or(gamma1_min);
     let k0 = beta0 + beta_k;
     let mut checks = Vec::new();
     let mut derived = Vec::new();
-    checks.push(Check::greater("control.rho", "(2.3): ρ = (D_en σ)·b ≠ 0", "|ρ|_min > 0", rho_min, 0.0, rho_kind, Severity::Hard, m.plant_span));
+    checks.push(Check::greater(
+        "control.rho",
+        "(2.3): ρ = (D_en σ)·b ≠ 0",
+        "|ρ|_min > 0",
+        rho_min,
+        0.0,
+        rho_kind,
+        Severity::Hard,
+        m.plant_span,
+    ));
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least("thm2.1.tau", "Theorem 2.1 (2.10)", "τ2 ≥ τ1", g.tau, tau1, CheckKind::Exact, Severity::Hard, *span));
+        checks.push(Check::at_least(
+            "thm2.1.tau",
+            "Theorem 2.1 (2.10)",
+            "τ2 ≥ τ1",
+            g.tau,
+            tau1,
+            CheckKind::Exact,
+            Severity::Hard,
+            *span,
+        ));
     }
     let g1_span = l1_span_of(lpf1, "gamma", lpf1_span);
     checks.push(Check::at_least(
@@ -194,8 +245,26 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         o.span_of("beta_k"),
     ));
     if alpha_given.is_some() {
-        checks.push(Check::at_least("thm2.1.beta_k", "Theorem 2.1 (2.10)", "βk ≥ αβ0 for the given α", beta_k, alpha * beta0, bound_kind, Severity::Hard, o.span_of("beta_k")));
-        checks.push(Check::greater("thm2.1.alpha_gt_1", "Theorem 2.1 (2.10)", "α > 1", alpha, 1.0, CheckKind::Exact, Severity::Hard, o.span_of("alpha")));
+        checks.push(Check::at_least(
+            "thm2.1.beta_k",
+            "Theorem 2.1 (2.10)",
+            "βk ≥ αβ0 for the given α",
+            beta_k,
+            alpha * beta0,
+            bound_kind,
+            Severity::Hard,
+            o.span_of("beta_k"),
+        ));
+        checks.push(Check::greater(
+            "thm2.1.alpha_gt_1",
+            "Theorem 2.1 (2.10)",
+            "α > 1",
+            alpha,
+            1.0,
+            CheckKind::Exact,
+            Severity::Hard,
+            o.span_of("alpha"),
+        ));
     }
     checks.push(Check::greater(
         "thm2.2.gamma1_gt_beta0",
@@ -208,32 +277,93 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         g1_span,
     ));
     let ts = m.sample_time;
-    checks.push(Check::at_least("remark2.4.tau1", "Remark 2.4", "τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)", tau1, 10.0 * ts, CheckKind::Exact, Severity::Soft, lpf1_span));
+    checks.push(Check::at_least(
+        "remark2.4.tau1",
+        "Remark 2.4",
+        "τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)",
+        tau1,
+        10.0 * ts,
+        CheckKind::Exact,
+        Severity::Soft,
+        lpf1_span,
+    ));
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least("remark2.4.tau2", "Remark 2.4", "τ2 ≥ 10·T_s", g.tau, 10.0 * ts, CheckKind::Exact, Severity::Soft, *span));
+        checks.push(Check::at_least(
+            "remark2.4.tau2",
+            "Remark 2.4",
+            "τ2 ≥ 10·T_s",
+            g.tau,
+            10.0 * ts,
+            CheckKind::Exact,
+            Severity::Soft,
+            *span,
+        ));
     }
     if gamma1_given.is_none() {
-        derived.push(Derived { name: "gamma1".into(), value: gamma1, reference: "chosen: the smallest γ1 of Theorem 2.1, 2(2β0 + βdτ1)".into() });
+        derived.push(Derived {
+            name: "gamma1".into(),
+            value: gamma1,
+            reference: "chosen: the smallest γ1 of Theorem 2.1, 2(2β0 + βdτ1)".into(),
+        });
     } else {
-        derived.push(Derived { name: "gamma1".into(), value: gamma1, reference: "(2.6)".into() });
+        derived.push(Derived {
+            name: "gamma1".into(),
+            value: gamma1,
+            reference: "(2.6)".into(),
+        });
     }
-    derived.push(Derived { name: "gamma1_min".into(), value: gamma1_min, reference: "Theorem 2.1: 2(2β0 + βdτ1)".into() });
-    derived.push(Derived { name: "alpha_max".into(), value: alpha_max, reference: "Theorem 2.1: βk/β0".into() });
-    derived.push(Derived { name: "beta0".into(), value: beta0, reference: "Assumption 2.1".into() });
-    derived.push(Derived { name: "beta_d".into(), value: beta_d, reference: "Assumption 2.1".into() });
-    derived.push(Derived { name: "k0".into(), value: k0, reference: "(2.7): k_s = β0 + βk before t_r, k(t_r) = β0 + βk".into() });
-    derived.push(Derived { name: "rho_min".into(), value: rho_min, reference: "(2.3)".into() });
+    derived.push(Derived {
+        name: "gamma1_min".into(),
+        value: gamma1_min,
+        reference: "Theorem 2.1: 2(2β0 + βdτ1)".into(),
+    });
+    derived.push(Derived {
+        name: "alpha_max".into(),
+        value: alpha_max,
+        reference: "Theorem 2.1: βk/β0".into(),
+    });
+    derived.push(Derived {
+        name: "beta0".into(),
+        value: beta0,
+        reference: "Assumption 2.1".into(),
+    });
+    derived.push(Derived {
+        name: "beta_d".into(),
+        value: beta_d,
+        reference: "Assumption 2.1".into(),
+    });
+    derived.push(Derived {
+        name: "k0".into(),
+        value: k0,
+        reference: "(2.7): k_s = β0 + βk before t_r, k(t_r) = β0 + βk".into(),
+    });
+    derived.push(Derived {
+        name: "rho_min".into(),
+        value: rho_min,
+        reference: "(2.3)".into(),
+    });
     // reaching bound (§2.3 A) for the simulated initial state, when there is one
     if let Some(sim) = &m.simulate {
-        let mut env: Vec<(Id, f64)> = m.states.iter().zip(&sim.x0).map(|(s, v)| (s.id, *v)).collect();
+        let mut env: Vec<(Id, f64)> = m
+            .states
+            .iter()
+            .zip(&sim.x0)
+            .map(|(s, v)| (s.id, *v))
+            .collect();
         env.push((m.t, 0.0));
         if let Some(r) = &m.reference {
             if let Some(model) = &r.model {
                 env.extend(r.syms.iter().zip(&model.init).map(|(s, v)| (s.id, *v)));
             }
         }
-        if let Ok(s0) = m.arena.eval(dynamics.sigma, &|id| env.iter().find(|(s, _)| *s == id).map(|(_, v)| *v)) {
-            derived.push(Derived { name: "sigma0".into(), value: s0, reference: "σ(e(0), 0) of the simulated initial state".into() });
+        if let Ok(s0) = m.arena.eval(dynamics.sigma, &|id| {
+            env.iter().find(|(s, _)| *s == id).map(|(_, v)| *v)
+        }) {
+            derived.push(Derived {
+                name: "sigma0".into(),
+                value: s0,
+                reference: "σ(e(0), 0) of the simulated initial state".into(),
+            });
             derived.push(Derived {
                 name: "t_r_bound".into(),
                 value: s0.abs() / (beta_k * rho_min),
@@ -246,9 +376,21 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
     let t21 = tau1 * ((beta0 + k1 + gamma1) / (gamma1 - beta0)).ln();
     let excursion = tau1 * rho_max * (beta0 + k1 + gamma1);
     let t32 = (excursion + tau1 * (beta0 + k1 + gamma1)) / ((gamma1 - beta0) * rho_min);
-    derived.push(Derived { name: "recovery_t2_minus_t1".into(), value: t21, reference: "Theorem 2.2: τ1 ln((β0 + k(t1) + γ1)/(γ1 − β0)) at k(t1) = β0 + βk".into() });
-    derived.push(Derived { name: "recovery_excursion".into(), value: excursion, reference: "(2.36): |σ(t2)| ≤ τ1ρmax(β0 + k(t1) + γ1) at k(t1) = β0 + βk".into() });
-    derived.push(Derived { name: "recovery_t3_minus_t2".into(), value: t32, reference: "(2.34): t3 − t2 ≤ (σ(t2) + τ1(β0 + k(t1) + γ1))/((γ1 − β0)|ρ|min)".into() });
+    derived.push(Derived {
+        name: "recovery_t2_minus_t1".into(),
+        value: t21,
+        reference: "Theorem 2.2: τ1 ln((β0 + k(t1) + γ1)/(γ1 − β0)) at k(t1) = β0 + βk".into(),
+    });
+    derived.push(Derived {
+        name: "recovery_excursion".into(),
+        value: excursion,
+        reference: "(2.36): |σ(t2)| ≤ τ1ρmax(β0 + k(t1) + γ1) at k(t1) = β0 + βk".into(),
+    });
+    derived.push(Derived {
+        name: "recovery_t3_minus_t2".into(),
+        value: t32,
+        reference: "(2.34): t3 − t2 ≤ (σ(t2) + τ1(β0 + k(t1) + γ1))/((γ1 − β0)|ρ|min)".into(),
+    });
     let u_c = {
         let a = &mut m.arena;
         let q = a.div(dynamics.theta, dynamics.rho);
@@ -260,10 +402,24 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         ("theta".to_string(), m.arena.display(dynamics.theta)),
         ("rho".to_string(), m.arena.display(dynamics.rho)),
         ("u_c".to_string(), m.arena.display(u_c)),
-        ("u".to_string(), "u_c + k_s*u_s + u_v, u_s = -sign(sigma*rho)".to_string()),
+        (
+            "u".to_string(),
+            "u_c + k_s*u_s + u_v, u_s = -sign(sigma*rho)".to_string(),
+        ),
     ];
-    let scheme_name = if shaping.is_some() { "closed_loop_filtering" } else { "closed_loop_filtering/lpf1_only" };
-    let report = DesignReport { name: m.name.clone(), chapter: 2, scheme: scheme_name.into(), checks, derived, laws };
+    let scheme_name = if shaping.is_some() {
+        "closed_loop_filtering"
+    } else {
+        "closed_loop_filtering/lpf1_only"
+    };
+    let report = DesignReport {
+        name: m.name.clone(),
+        chapter: 2,
+        scheme: scheme_name.into(),
+        checks,
+        derived,
+        laws,
+    };
     Some(FilteringDesign {
         sigma: dynamics.sigma,
         u_c,
@@ -280,5 +436,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
 }
 
 fn l1_span_of(opts: &[crate::ir::SchemeOption], key: &str, default: SpanRange) -> SpanRange {
-    opts.iter().find(|o| o.key == key).map_or(default, |o| o.span)
+    opts.iter()
+        .find(|o| o.key == key)
+        .map_or(default, |o| o.span)
 }

@@ -18,7 +18,10 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
     let m = coeffs.len();
     if m == 0 {
         // σ = e_1 alone: the sliding dynamics has order zero, trivially stable.
-        return RouthResult { hurwitz: true, min_first_column: f64::INFINITY };
+        return RouthResult {
+            hurwitz: true,
+            min_first_column: f64::INFINITY,
+        };
     }
     // descending coefficients p[0] = 1, p[1] = a_{m-1}, …, p[m] = a_0
     let mut p = vec![1.0];
@@ -30,7 +33,10 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
     for _ in 2..=m {
         let (a, b) = (&rows[rows.len() - 2], &rows[rows.len() - 1]);
         if b[0] == 0.0 || !b[0].is_finite() {
-            return RouthResult { hurwitz: false, min_first_column: 0.0f64.min(b[0]) };
+            return RouthResult {
+                hurwitz: false,
+                min_first_column: 0.0f64.min(b[0]),
+            };
         }
         let mut next = Vec::new();
         for j in 0..a.len().saturating_sub(1) {
@@ -45,7 +51,10 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
         rows.push(next);
     }
     let min = first.iter().copied().fold(f64::INFINITY, f64::min);
-    RouthResult { hurwitz: min > 0.0 && min.is_finite(), min_first_column: min }
+    RouthResult {
+        hurwitz: min > 0.0 && min.is_finite(),
+        min_first_column: min,
+    }
 }
 
 #[cfg(test)]

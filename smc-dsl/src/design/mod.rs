@@ -40,7 +40,13 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "" => None,
         other => {
-            diags.error(m.scheme.span, format!("unknown scheme `{other}`; expected one of: {}", SCHEMES.join(", ")));
+            diags.error(
+                m.scheme.span,
+                format!(
+                    "unknown scheme `{other}`; expected one of: {}",
+                    SCHEMES.join(", ")
+                ),
+            );
             None
         }
     }?;

@@ -15,7 +15,12 @@ pub struct Options<'a> {
 impl<'a> Options<'a> {
     /// Wrap a block; `at` is where errors about missing options point, `what` names the block.
     pub fn new(opts: &'a [SchemeOption], at: SpanRange, what: &str) -> Self {
-        Options { opts, at, what: what.to_string(), used: RefCell::new(Vec::new()) }
+        Options {
+            opts,
+            at,
+            what: what.to_string(),
+            used: RefCell::new(Vec::new()),
+        }
     }
 
     /// The raw option.
@@ -27,7 +32,10 @@ impl<'a> Options<'a> {
 
     /// Where an option was written (or the block, if absent).
     pub fn span_of(&self, key: &str) -> SpanRange {
-        self.opts.iter().find(|o| o.key == key).map_or(self.at, |o| o.span)
+        self.opts
+            .iter()
+            .find(|o| o.key == key)
+            .map_or(self.at, |o| o.span)
     }
 
     /// An optional number.
@@ -36,7 +44,10 @@ impl<'a> Options<'a> {
         match &o.value {
             OptionValue::Num(v) => Some(*v),
             _ => {
-                diags.error(o.span, format!("`{key}` of {} must be a constant number", self.what));
+                diags.error(
+                    o.span,
+                    format!("`{key}` of {} must be a constant number", self.what),
+                );
                 None
             }
         }
@@ -48,7 +59,10 @@ impl<'a> Options<'a> {
         if v > 0.0 {
             Some(v)
         } else {
-            diags.error(self.span_of(key), format!("`{key}` of {} must be positive, found {v}", self.what));
+            diags.error(
+                self.span_of(key),
+                format!("`{key}` of {} must be positive, found {v}", self.what),
+            );
             None
         }
     }
@@ -56,7 +70,10 @@ impl<'a> Options<'a> {
     /// A required number that must be > 0.
     pub fn positive(&self, key: &str, diags: &mut Diagnostics) -> Option<f64> {
         if self.opts.iter().all(|o| o.key != key) {
-            diags.error(self.at, format!("{} needs `{key}: value` (a positive number)", self.what));
+            diags.error(
+                self.at,
+                format!("{} needs `{key}: value` (a positive number)", self.what),
+            );
             return None;
         }
         self.optional_positive(key, diags)
@@ -74,7 +91,11 @@ impl<'a> Options<'a> {
                         "unknown option `{}` for {}{}",
                         o.key,
                         self.what,
-                        if known.is_empty() { String::new() } else { format!("; known here: {}", known.join(", ")) }
+                        if known.is_empty() {
+                            String::new()
+                        } else {
+                            format!("; known here: {}", known.join(", "))
+                        }
                     ),
                 );
             }

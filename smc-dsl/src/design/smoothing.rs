@@ -63,7 +63,9 @@ impl Switching {
             }
             Switching::Sat { alpha } => (s / alpha).clamp(-1.0, 1.0),
             Switching::Zinober { delta, .. } => s / (s.abs() + delta),
-            Switching::NewFractional { delta, delta1, .. } => (s.abs() + delta1) * s / ((s.abs() + delta) * (s.abs() + delta)),
+            Switching::NewFractional { delta, delta1, .. } => {
+                (s.abs() + delta1) * s / ((s.abs() + delta) * (s.abs() + delta))
+            }
         }
     }
 }
@@ -72,20 +74,31 @@ impl Switching {
 pub const SWITCHING_NAMES: &[&str] = &["sign", "sat", "zinober", "new_fractional"];
 
 /// Parse the `switching:` option.
-pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Diagnostics) -> Option<(Switching, SpanRange)> {
-    let Some(opt) = opt else { return Some((Switching::Sign, at)) };
+pub fn parse_switching(
+    opt: Option<&SchemeOption>,
+    at: SpanRange,
+    diags: &mut Diagnostics,
+) -> Option<(Switching, SpanRange)> {
+    let Some(opt) = opt else {
+        return Some((Switching::Sign, at));
+    };
     let (name, inner): (&str, &[SchemeOption]) = match &opt.value {
         OptionValue::Name(n) => (n.as_str(), &[]),
         OptionValue::Block(n, inner) => (n.as_str(), inner.as_slice()),
         _ => {
-            diags.error(opt.span, format!("`switching` takes one of {}", SWITCHING_NAMES.join(", ")));
+            diags.error(
+                opt.span,
+                format!("`switching` takes one of {}", SWITCHING_NAMES.join(", ")),
+            );
             return None;
         }
     };
     let o = Options::new(inner, opt.span, &format!("switching function `{name}`"));
     let sw = match name {
         "sign" => Some(Switching::Sign),
-        "sat" => o.positive("alpha", diags).map(|alpha| Switching::Sat { alpha }),
+        "sat" => o
+            .positive("alpha", diags)
+            .map(|alpha| Switching::Sat { alpha }),
         "zinober" => {
             let delta = o.positive("delta", diags);
             let alpha = o.optional_positive("alpha", diags);
@@ -113,7 +126,11 @@ pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Di
                             return None;
                         }
                     }
-                    Some(Switching::NewFractional { delta, delta1, alpha })
+                    Some(Switching::NewFractional {
+                        delta,
+                        delta1,
+                        alpha,
+                    })
                 }
                 _ => None,
             }
@@ -121,7 +138,10 @@ pub fn parse_switching(opt: Option<&SchemeOption>, at: SpanRange, diags: &mut Di
         other => {
             diags.error(
                 opt.span,
-                format!("unknown switching function `{other}`; expected one of {}", SWITCHING_NAMES.join(", ")),
+                format!(
+                    "unknown switching function `{other}`; expected one of {}",
+                    SWITCHING_NAMES.join(", ")
+                ),
             );
             // its options cannot be judged without knowing the function: no "unknown option" on top
             return None;
@@ -146,7 +166,13 @@ pub fn max_slope(sw: &Switching) -> Option<f64> {
 /// σ_{k+1} ≈ (1 − T_s·|ρ|·k·s′(0))·σ_k, which oscillates without decaying (chattering) once
 /// T_s·|ρ|·k·s′(0) > 2. The thesis' claims of smoothness are continuous-time; this says whether
 /// they survive the chosen sample time.
-pub fn sampling_check(sw: &Switching, k: f64, rho_max: f64, ts: f64, span: SpanRange) -> Option<Check> {
+pub fn sampling_check(
+    sw: &Switching,
+    k: f64,
+    rho_max: f64,
+    ts: f64,
+    span: SpanRange,
+) -> Option<Check> {
     let slope = max_slope(sw)?;
     Some(Check::at_least(
         "sampling.boundary_layer",
@@ -161,7 +187,14 @@ pub fn sampling_check(sw: &Switching, k: f64, rho_max: f64, ts: f64, span: SpanR
 }
 
 /// Checks and derived quantities of a switching function with gain `k` against a bound `beta`.
-pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, checks: &mut Vec<Check>, derived: &mut Vec<Derived>) {
+pub fn smoothing_checks(
+    sw: &Switching,
+    k: f64,
+    beta: f64,
+    span: SpanRange,
+    checks: &mut Vec<Check>,
+    derived: &mut Vec<Derived>,
+) {
     match *sw {
         Switching::Sign => {}
         Switching::Sat { alpha } => {
@@ -175,11 +208,19 @@ pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, chec
                 Severity::Hard,
                 span,
             ));
-            derived.push(Derived { name: "precision_bound".into(), value: alpha, reference: "(6.6): |σ| ≤ α".into() });
+            derived.push(Derived {
+                name: "precision_bound".into(),
+                value: alpha,
+                reference: "(6.6): |σ| ≤ α".into(),
+            });
         }
         Switching::Zinober { delta, alpha } => {
             let eps = k - beta;
-            let bound = if eps > 0.0 { beta * delta / eps } else { f64::INFINITY };
+            let bound = if eps > 0.0 {
+                beta * delta / eps
+            } else {
+                f64::INFINITY
+            };
             derived.push(Derived {
                 name: "zinober_precision_bound".into(),
                 value: bound,
@@ -198,7 +239,11 @@ pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, chec
                 ));
             }
         }
-        Switching::NewFractional { delta, delta1, alpha } => {
+        Switching::NewFractional {
+            delta,
+            delta1,
+            alpha,
+        } => {
             checks.push(Check::at_least(
                 "prop6.1.P1",
                 "Proposition 6.1 P1",
@@ -267,9 +312,21 @@ pub fn smoothing_checks(sw: &Switching, k: f64, beta: f64, span: SpanRange, chec
                 Severity::Hard,
                 span,
             ));
-            derived.push(Derived { name: "delta1".into(), value: delta1, reference: "(6.9)".into() });
-            derived.push(Derived { name: "slope_at_zero".into(), value: expected, reference: "(6.13): −kδ1/δ²".into() });
-            derived.push(Derived { name: "precision_bound".into(), value: alpha, reference: "Proposition 6.1: |σ| ≤ α".into() });
+            derived.push(Derived {
+                name: "delta1".into(),
+                value: delta1,
+                reference: "(6.9)".into(),
+            });
+            derived.push(Derived {
+                name: "slope_at_zero".into(),
+                value: expected,
+                reference: "(6.13): −kδ1/δ²".into(),
+            });
+            derived.push(Derived {
+                name: "precision_bound".into(),
+                value: alpha,
+                reference: "Proposition 6.1: |σ| ≤ α".into(),
+            });
         }
     }
 }

@@ -204,6 +204,9 @@ pub struct Model {
 impl Model {
     /// The nominal value of each parameter as a substitution environment.
     pub fn param_value(&self, id: Id) -> Option<f64> {
-        self.params.iter().find(|p| p.sym.id == id).map(|p| p.nominal)
+        self.params
+            .iter()
+            .find(|p| p.sym.id == id)
+            .map(|p| p.nominal)
     }
 }

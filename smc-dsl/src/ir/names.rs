@@ -77,7 +77,11 @@ impl Names {
     pub fn list(&self, kinds: &[NameKind]) -> Vec<&str> {
         self.order
             .iter()
-            .filter(|n| self.map.get(n.as_str()).is_some_and(|e| kinds.contains(&e.kind)))
+            .filter(|n| {
+                self.map
+                    .get(n.as_str())
+                    .is_some_and(|e| kinds.contains(&e.kind))
+            })
             .map(|s| s.as_str())
             .collect()
     }

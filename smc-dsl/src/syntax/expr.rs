@@ -78,11 +78,16 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, 
         if input.peek(Token![%]) {
             let p: Token![%] = input.parse()?;
             let span = lhs.span.to(SpanRange::single(p.span));
-            lhs = Expr { kind: ExprKind::Percent(Box::new(lhs)), span };
+            lhs = Expr {
+                kind: ExprKind::Percent(Box::new(lhs)),
+                span,
+            };
             height += 1;
             continue;
         }
-        let Some((op, lbp, rbp)) = peek_binop(input) else { break };
+        let Some((op, lbp, rbp)) = peek_binop(input) else {
+            break;
+        };
         if lbp < min_bp {
             break;
         }
@@ -90,7 +95,10 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, 
         let _: proc_macro2::Punct = input.parse()?;
         let (rhs, h_rhs) = parse_bp(input, rbp, depth + 1)?;
         let span = lhs.span.to(rhs.span);
-        lhs = Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span };
+        lhs = Expr {
+            kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+            span,
+        };
         height = height.max(h_rhs) + 1;
     }
     Ok((lhs, height))
@@ -104,7 +112,13 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
         let m: Token![-] = input.parse()?;
         let (inner, h) = parse_bp(input, UNARY_BP, depth + 1)?;
         let span = SpanRange::single(m.span).to(inner.span);
-        return Ok((Expr { kind: ExprKind::Neg(Box::new(inner)), span }, h + 1));
+        return Ok((
+            Expr {
+                kind: ExprKind::Neg(Box::new(inner)),
+                span,
+            },
+            h + 1,
+        ));
     }
     if input.peek(Token![+]) {
         let _: Token![+] = input.parse()?;
@@ -117,8 +131,17 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
             return Err(input.error("expected the closing `|` of an absolute value `|x|`"));
         }
         let close: Token![|] = input.parse()?;
-        let span = SpanRange { start: open.span, end: close.span };
-        return Ok((Expr { kind: ExprKind::Abs(Box::new(inner)), span }, h + 1));
+        let span = SpanRange {
+            start: open.span,
+            end: close.span,
+        };
+        return Ok((
+            Expr {
+                kind: ExprKind::Abs(Box::new(inner)),
+                span,
+            },
+            h + 1,
+        ));
     }
     if input.peek(syn::LitInt) || input.peek(syn::LitFloat) {
         return parse_number(input).map(|e| (e, 1));
@@ -128,7 +151,10 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
         let paren = syn::parenthesized!(content in input);
         let (inner, h) = parse_bp(&content, 0, depth + 1)?;
         expect_end(&content, "a closing `)`")?;
-        let span = SpanRange { start: paren.span.open(), end: paren.span.close() };
+        let span = SpanRange {
+            start: paren.span.open(),
+            end: paren.span.close(),
+        };
         return Ok((Expr { span, ..inner }, h));
     }
     if input.peek(syn::token::Bracket) {
@@ -145,8 +171,17 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
             }
             let _: Token![,] = content.parse()?;
         }
-        let span = SpanRange { start: br.span.open(), end: br.span.close() };
-        return Ok((Expr { kind: ExprKind::List(items), span }, h + 1));
+        let span = SpanRange {
+            start: br.span.open(),
+            end: br.span.close(),
+        };
+        return Ok((
+            Expr {
+                kind: ExprKind::List(items),
+                span,
+            },
+            h + 1,
+        ));
     }
     if input.peek(Ident::peek_any) {
         let name = Ident::parse_any(input)?;
@@ -164,11 +199,26 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
                 }
                 let _: Token![,] = content.parse()?;
             }
-            let span = SpanRange { start: name.span(), end: paren.span.close() };
-            return Ok((Expr { kind: ExprKind::Call(name, args), span }, h + 1));
+            let span = SpanRange {
+                start: name.span(),
+                end: paren.span.close(),
+            };
+            return Ok((
+                Expr {
+                    kind: ExprKind::Call(name, args),
+                    span,
+                },
+                h + 1,
+            ));
         }
         let span = SpanRange::single(name.span());
-        return Ok((Expr { kind: ExprKind::Var(name), span }, 1));
+        return Ok((
+            Expr {
+                kind: ExprKind::Var(name),
+                span,
+            },
+            1,
+        ));
     }
     if let Some((tt, _)) = input.cursor().token_tree() {
         if let proc_macro2::TokenTree::Group(g) = &tt {
@@ -181,7 +231,9 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
         }
         return Err(syn::Error::new(
             tt.span(),
-            format!("expected an expression (a number, a name, `f(x)`, `(…)` or `|x|`), found `{tt}`"),
+            format!(
+                "expected an expression (a number, a name, `f(x)`, `(…)` or `|x|`), found `{tt}`"
+            ),
         ));
     }
     Err(input.error("expected an expression, found the end of the input"))
@@ -190,10 +242,18 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
 fn parse_number(input: ParseStream) -> syn::Result<Expr> {
     let (text, suffix, span) = if input.peek(syn::LitInt) {
         let l: syn::LitInt = input.parse()?;
-        (l.base10_digits().to_string(), l.suffix().to_string(), l.span())
+        (
+            l.base10_digits().to_string(),
+            l.suffix().to_string(),
+            l.span(),
+        )
     } else {
         let l: syn::LitFloat = input.parse()?;
-        (l.base10_digits().to_string(), l.suffix().to_string(), l.span())
+        (
+            l.base10_digits().to_string(),
+            l.suffix().to_string(),
+            l.span(),
+        )
     };
     if !suffix.is_empty() {
         return Err(syn::Error::new(
@@ -202,9 +262,10 @@ fn parse_number(input: ParseStream) -> syn::Result<Expr> {
         ));
     }
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => {
-            Ok(Expr { kind: ExprKind::Num(v), span: SpanRange::single(span) })
-        }
+        Ok(v) if v.is_finite() => Ok(Expr {
+            kind: ExprKind::Num(v),
+            span: SpanRange::single(span),
+        }),
         _ => Err(syn::Error::new(
             span,
             format!("number `{text}` is not a finite f64; use a value below 1.8e308"),

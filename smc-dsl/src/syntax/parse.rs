@@ -35,9 +35,18 @@ pub fn parse_description(tokens: TokenStream) -> syn::Result<Description> {
     let mut entries = Vec::new();
     let mut whole = None::<SpanRange>;
     for chunk in split_top_level(rest) {
-        let Some(first) = chunk.clone().into_iter().next() else { continue };
-        let last = chunk.clone().into_iter().last().unwrap_or_else(|| first.clone());
-        let span = SpanRange { start: first.span(), end: last.span() };
+        let Some(first) = chunk.clone().into_iter().next() else {
+            continue;
+        };
+        let last = chunk
+            .clone()
+            .into_iter()
+            .last()
+            .unwrap_or_else(|| first.clone());
+        let span = SpanRange {
+            start: first.span(),
+            end: last.span(),
+        };
         whole = Some(whole.map_or(span, |w| w.to(span)));
         match parse_entry.parse2(chunk) {
             Ok(e) => entries.push(e),
@@ -45,7 +54,11 @@ pub fn parse_description(tokens: TokenStream) -> syn::Result<Description> {
         }
     }
     diags.finish()?;
-    Ok(Description { docs, entries, span: whole.unwrap_or_default() })
+    Ok(Description {
+        docs,
+        entries,
+        span: whole.unwrap_or_default(),
+    })
 }
 
 /// Deepest nesting of `( )`, `[ ]`, `{ }` groups accepted in a description.
@@ -105,7 +118,11 @@ fn doc_text(a: &syn::Attribute) -> Option<String> {
         return None;
     }
     if let syn::Meta::NameValue(nv) = &a.meta {
-        if let syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }) = &nv.value {
+        if let syn::Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Str(s),
+            ..
+        }) = &nv.value
+        {
             return Some(s.value().trim().to_string());
         }
     }
@@ -160,7 +177,11 @@ fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
         "surface" => Item::Surface(parse_surface(input)?),
         "scheme" => {
             let name = Ident::parse_any(input)?;
-            let opts = if input.peek(syn::token::Brace) { parse_braced(input, parse_opt)? } else { Vec::new() };
+            let opts = if input.peek(syn::token::Brace) {
+                parse_braced(input, parse_opt)?
+            } else {
+                Vec::new()
+            };
             Item::Scheme(name, opts)
         }
         "simulate" => Item::Simulate(parse_braced(input, parse_opt)?),
@@ -184,7 +205,10 @@ fn parse_ident_list(input: ParseStream) -> syn::Result<Vec<Ident>> {
 }
 
 /// Parse `{ item, item, … }` with `item` parsed by `f`.
-fn parse_braced<T>(input: ParseStream, f: fn(ParseStream) -> syn::Result<T>) -> syn::Result<Vec<T>> {
+fn parse_braced<T>(
+    input: ParseStream,
+    f: fn(ParseStream) -> syn::Result<T>,
+) -> syn::Result<Vec<T>> {
     let content;
     syn::braced!(content in input);
     let mut out = Vec::new();
@@ -210,21 +234,29 @@ fn parse_equation(input: ParseStream) -> syn::Result<Equation> {
         (false, head.clone())
     };
     if !input.peek(Token![=]) || input.peek(Token![==]) {
-        return Err(input.error(format!("expected `=` after `{}`; write `dot(x) = …` or `name = …`", head)));
+        return Err(input.error(format!(
+            "expected `=` after `{}`; write `dot(x) = …` or `name = …`",
+            head
+        )));
     }
     let _: Token![=] = input.parse()?;
     let rhs = parse_expr(input)?;
     let span = SpanRange::single(head.span()).to(rhs.span);
-    Ok(Equation { is_derivative, name, rhs, span })
+    Ok(Equation {
+        is_derivative,
+        name,
+        rhs,
+        span,
+    })
 }
 
 fn parse_interval(input: ParseStream) -> syn::Result<(Expr, Expr)> {
     let content;
     syn::bracketed!(content in input);
     let lo = parse_expr(&content)?;
-    let _: Token![,] = content.parse().map_err(|e| {
-        syn::Error::new(e.span(), "an interval is written `[lo, hi]`")
-    })?;
+    let _: Token![,] = content
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), "an interval is written `[lo, hi]`"))?;
     let hi = parse_expr(&content)?;
     expect_end(&content, "`]` after `[lo, hi`")?;
     Ok((lo, hi))
@@ -258,12 +290,21 @@ fn parse_param(input: ParseStream) -> syn::Result<ParamDecl> {
     if let Some(e) = &nominal {
         span = span.to(e.span);
     }
-    Ok(ParamDecl { name, nominal, interval, tolerance, span })
+    Ok(ParamDecl {
+        name,
+        nominal,
+        interval,
+        tolerance,
+        span,
+    })
 }
 
 fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
     let open: Token![|] = input.parse().map_err(|e| {
-        syn::Error::new(e.span(), "a bound is written `|eta| <= value` or `|dot(eta)| <= value`")
+        syn::Error::new(
+            e.span(),
+            "a bound is written `|eta| <= value` or `|dot(eta)| <= value`",
+        )
     })?;
     let head = Ident::parse_any(input)?;
     let (derivative, name) = if head == "dot" && input.peek(syn::token::Paren) {
@@ -276,7 +317,12 @@ fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
         (false, head)
     };
     let _: Token![|] = input.parse().map_err(|e| {
-        syn::Error::new(e.span(), format!("expected the closing `|` of `|{name}|`; a bound is written `|{name}| <= value`"))
+        syn::Error::new(
+            e.span(),
+            format!(
+                "expected the closing `|` of `|{name}|`; a bound is written `|{name}| <= value`"
+            ),
+        )
     })?;
     if !input.peek(Token![<=]) && !input.peek(Token![<]) {
         return Err(input.error("expected `<=` after `|…|`; a bound is written `|eta| <= value`"));
@@ -288,7 +334,12 @@ fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
     }
     let bound = parse_expr(input)?;
     let span = SpanRange::single(open.span).to(bound.span);
-    Ok(BoundDecl { name, derivative, bound, span })
+    Ok(BoundDecl {
+        name,
+        derivative,
+        bound,
+        span,
+    })
 }
 
 fn parse_surface(input: ParseStream) -> syn::Result<SurfaceDecl> {
@@ -297,7 +348,9 @@ fn parse_surface(input: ParseStream) -> syn::Result<SurfaceDecl> {
         let e = parse_expr(input)?;
         return match e.kind {
             ExprKind::List(items) => Ok(SurfaceDecl::Hurwitz(items, e.span)),
-            _ => Err(e.span.error("`hurwitz` takes the coefficient list `[c1, …, c_{n-1}]`")),
+            _ => Err(e
+                .span
+                .error("`hurwitz` takes the coefficient list `[c1, …, c_{n-1}]`")),
         };
     }
     if !input.peek(Token![=]) {
@@ -312,7 +365,10 @@ fn parse_surface(input: ParseStream) -> syn::Result<SurfaceDecl> {
 
 fn parse_reference(input: ParseStream) -> syn::Result<ReferenceDecl> {
     if input.peek(syn::token::Brace) {
-        return Ok(ReferenceDecl::Explicit(parse_braced(input, parse_equation)?));
+        return Ok(ReferenceDecl::Explicit(parse_braced(
+            input,
+            parse_equation,
+        )?));
     }
     let head = Ident::parse_any(input)?;
     if head != "model" {
@@ -326,7 +382,10 @@ fn parse_reference(input: ParseStream) -> syn::Result<ReferenceDecl> {
     if input.peek(Ident::peek_any) {
         let w = Ident::parse_any(input)?;
         if w != "with" {
-            return Err(syn::Error::new(w.span(), "expected `with { … }` after the reference model"));
+            return Err(syn::Error::new(
+                w.span(),
+                "expected `with { … }` after the reference model",
+            ));
         }
         with = parse_braced(input, parse_with_item)?;
     }
@@ -347,13 +406,21 @@ fn parse_with_item(input: ParseStream) -> syn::Result<Equation> {
     let _: Token![=] = input.parse()?;
     let rhs = parse_expr(input)?;
     let span = SpanRange::single(name.span()).to(rhs.span);
-    Ok(Equation { is_derivative, name, rhs, span })
+    Ok(Equation {
+        is_derivative,
+        name,
+        rhs,
+        span,
+    })
 }
 
 fn parse_opt(input: ParseStream) -> syn::Result<Opt> {
     let key = Ident::parse_any(input)?;
     if !input.peek(Token![:]) {
-        return Err(syn::Error::new(key.span(), format!("expected `{key}: value`")));
+        return Err(syn::Error::new(
+            key.span(),
+            format!("expected `{key}: value`"),
+        ));
     }
     let _: Token![:] = input.parse()?;
     let value = if input.peek(syn::token::Brace) {

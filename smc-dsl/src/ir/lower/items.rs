@@ -2,7 +2,6 @@
 
 use super::*;
 
-
 impl Cx {
     pub(super) fn lower_params(&mut self, decls: Option<&Vec<ast::ParamDecl>>) -> Vec<Param> {
         let mut out = Vec::new();
@@ -33,15 +32,24 @@ impl Cx {
                 if let Some(v) = self.constant(expr, &ctx) {
                     let half = if pct { nom.abs() * v / 100.0 } else { v };
                     if half.is_nan() || half < 0.0 {
-                        self.diags.error(tol.span, format!("tolerance of `{n}` must be non-negative, found {v}"));
+                        self.diags.error(
+                            tol.span,
+                            format!("tolerance of `{n}` must be non-negative, found {v}"),
+                        );
                     } else if interval.is_some() {
-                        self.diags.error(tol.span, format!("`{n}` has both `+-` and `in [..]`; give one of them"));
+                        self.diags.error(
+                            tol.span,
+                            format!("`{n}` has both `+-` and `in [..]`; give one of them"),
+                        );
                     } else {
                         interval = Some(Interval::new(nom - half, nom + half));
                     }
                 }
             } else if let (Some(tol), None) = (&d.tolerance, nominal) {
-                self.diags.error(tol.span, format!("`+-` needs a nominal value: write `{n} = value +- tolerance`"));
+                self.diags.error(
+                    tol.span,
+                    format!("`+-` needs a nominal value: write `{n} = value +- tolerance`"),
+                );
             }
             let nominal = match (nominal, interval) {
                 (Some(v), _) => v,
@@ -62,28 +70,53 @@ impl Cx {
             let span = SpanRange::single(d.name.span());
             let id = self.declare_one(&n, NameKind::Param, span);
             self.param_values.push((id, nominal));
-            out.push(Param { sym: Symbol { name: n, id, span }, nominal, interval });
+            out.push(Param {
+                sym: Symbol { name: n, id, span },
+                nominal,
+                interval,
+            });
         }
         out
     }
 
-    pub(super) fn lower_bounds(&mut self, decls: Option<&Vec<ast::BoundDecl>>, mut us: Vec<Uncertainty>) -> Vec<Uncertainty> {
+    pub(super) fn lower_bounds(
+        &mut self,
+        decls: Option<&Vec<ast::BoundDecl>>,
+        mut us: Vec<Uncertainty>,
+    ) -> Vec<Uncertainty> {
         for b in decls.into_iter().flatten() {
             let n = b.name.to_string();
-            let Some(idx) = us.iter().position(|u| u.sym.name == n) else { continue };
+            let Some(idx) = us.iter().position(|u| u.sym.name == n) else {
+                continue;
+            };
             let allowed = [NameKind::State, NameKind::Time, NameKind::Param];
-            let Some(id) = self.expr(&b.bound, &allowed, &format!("the bound on `{n}`")) else { continue };
+            let Some(id) = self.expr(&b.bound, &allowed, &format!("the bound on `{n}`")) else {
+                continue;
+            };
             let params = self.param_values.clone();
-            if let Ok(v) = self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
+            if let Ok(v) = self.arena.eval(id, &|s| {
+                params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)
+            }) {
                 if v.is_nan() || v <= 0.0 {
-                    let what = if b.derivative { format!("|dot({n})|") } else { format!("|{n}|") };
+                    let what = if b.derivative {
+                        format!("|dot({n})|")
+                    } else {
+                        format!("|{n}|")
+                    };
                     self.diags.error(b.bound.span, format!("the bound on {what} must be positive, found {v}; a bound is a number > 0"));
                     continue;
                 }
             }
-            let slot = if b.derivative { &mut us[idx].rate_bound } else { &mut us[idx].bound };
+            let slot = if b.derivative {
+                &mut us[idx].rate_bound
+            } else {
+                &mut us[idx].bound
+            };
             if slot.is_some() {
-                self.diags.error(b.span, format!("`{n}` already has this bound; give each bound once"));
+                self.diags.error(
+                    b.span,
+                    format!("`{n}` already has this bound; give each bound once"),
+                );
             }
             *slot = Some((id, b.bound.span));
         }
@@ -99,29 +132,58 @@ impl Cx {
         let zero = self.arena.num(0.0);
         let mut rhs: Vec<Option<Id>> = vec![None; states.len()];
         let Some((eqs, span)) = plant else {
-            self.diags.error(whole, "missing `plant: { dot(x1) = …, … }`: one equation per state");
+            self.diags.error(
+                whole,
+                "missing `plant: { dot(x1) = …, … }`: one equation per state",
+            );
             return (vec![zero; states.len()], whole);
         };
-        let allowed = [NameKind::State, NameKind::Input, NameKind::Param, NameKind::Uncertainty, NameKind::Time];
+        let allowed = [
+            NameKind::State,
+            NameKind::Input,
+            NameKind::Param,
+            NameKind::Uncertainty,
+            NameKind::Time,
+        ];
         for eq in eqs {
             let n = eq.name.to_string();
             let Some(idx) = states.iter().position(|s| s.name == n) else {
-                self.diags.error(eq.span, format!("`{n}` is not a state; the plant gives `dot(state) = …` for each of: {}", names_of(states)));
+                self.diags.error(
+                    eq.span,
+                    format!(
+                        "`{n}` is not a state; the plant gives `dot(state) = …` for each of: {}",
+                        names_of(states)
+                    ),
+                );
                 continue;
             };
             if !eq.is_derivative {
-                self.diags.error(eq.span, format!("write `dot({n}) = …`: plant equations give the time derivative of a state"));
+                self.diags.error(
+                    eq.span,
+                    format!(
+                        "write `dot({n}) = …`: plant equations give the time derivative of a state"
+                    ),
+                );
                 continue;
             }
             if rhs[idx].is_some() {
-                self.diags.error(eq.span, format!("duplicate equation for `dot({n})`; give each state one equation"));
+                self.diags.error(
+                    eq.span,
+                    format!("duplicate equation for `dot({n})`; give each state one equation"),
+                );
                 continue;
             }
             rhs[idx] = Some(self.expr(&eq.rhs, &allowed, "the plant").unwrap_or(zero));
         }
         for (i, r) in rhs.iter().enumerate() {
             if r.is_none() {
-                self.diags.error(span, format!("the plant has no equation for `dot({})`; add `dot({}) = …`", states[i].name, states[i].name));
+                self.diags.error(
+                    span,
+                    format!(
+                        "the plant has no equation for `dot({})`; add `dot({}) = …`",
+                        states[i].name, states[i].name
+                    ),
+                );
             }
         }
         (rhs.into_iter().map(|r| r.unwrap_or(zero)).collect(), span)
@@ -136,16 +198,26 @@ impl Cx {
     ) -> Option<Reference> {
         let eqs = match r {
             ast::ReferenceDecl::Explicit(eqs) => eqs,
-            ast::ReferenceDecl::Model { equations, with } => return self.lower_reference_model(equations, with, span, states, syms),
+            ast::ReferenceDecl::Model { equations, with } => {
+                return self.lower_reference_model(equations, with, span, states, syms)
+            }
         };
         let mut given: Vec<Option<Id>> = vec![None; states.len()];
         // written but failed to lower (already reported): no "missing" error on top
         let mut written = vec![false; states.len()];
         for eq in eqs {
             let n = eq.name.to_string();
-            let idx = states.iter().position(|s| s.name == n || format!("{}d", s.name) == n);
+            let idx = states
+                .iter()
+                .position(|s| s.name == n || format!("{}d", s.name) == n);
             let Some(idx) = idx else {
-                self.diags.error(eq.span, format!("`{n}` is not a state; the reference gives `state = f(t)` for states {}", names_of(states)));
+                self.diags.error(
+                    eq.span,
+                    format!(
+                        "`{n}` is not a state; the reference gives `state = f(t)` for states {}",
+                        names_of(states)
+                    ),
+                );
                 continue;
             };
             if eq.is_derivative {
@@ -170,14 +242,25 @@ impl Cx {
                 (None, _) => match self.arena.diff(signals[i - 1], t) {
                     Ok(d) => d,
                     Err(e) => {
-                        self.diags.error(span, format!("cannot differentiate the reference of `{}`: {e}", states[i - 1].name));
+                        self.diags.error(
+                            span,
+                            format!(
+                                "cannot differentiate the reference of `{}`: {e}",
+                                states[i - 1].name
+                            ),
+                        );
                         return None;
                     }
                 },
             };
             signals.push(s);
         }
-        Some(Reference { syms, signals, model: None, span })
+        Some(Reference {
+            syms,
+            signals,
+            model: None,
+            span,
+        })
     }
 
     /// `model { dot(x1d) = …, … } with { mud = 1, x1d(0) = 2, … }`: the parameters of `with` are
@@ -196,12 +279,20 @@ impl Cx {
             let n = w.name.to_string();
             if w.is_derivative {
                 let Some(i) = syms.iter().position(|s| s.name == n) else {
-                    self.diags.error(w.span, format!("`{n}(0)` is not a reference state; initial values are given for {}", names_of(&syms)));
+                    self.diags.error(
+                        w.span,
+                        format!(
+                            "`{n}(0)` is not a reference state; initial values are given for {}",
+                            names_of(&syms)
+                        ),
+                    );
                     continue;
                 };
                 init[i] = self.constant(&w.rhs, "an initial reference value");
             } else {
-                let Some(v) = self.constant(&w.rhs, "a reference-model parameter") else { continue };
+                let Some(v) = self.constant(&w.rhs, "a reference-model parameter") else {
+                    continue;
+                };
                 let id = self.declare_one(&n, NameKind::Param, w.span);
                 self.param_values.push((id, v));
                 let num = self.arena.num(v);
@@ -213,24 +304,44 @@ impl Cx {
         for eq in equations {
             let n = eq.name.to_string();
             let Some(i) = syms.iter().position(|s| s.name == n) else {
-                self.diags.error(eq.span, format!("`{n}` is not a reference state; the model gives `dot(x_d) = …` for {}", names_of(&syms)));
+                self.diags.error(
+                    eq.span,
+                    format!(
+                        "`{n}` is not a reference state; the model gives `dot(x_d) = …` for {}",
+                        names_of(&syms)
+                    ),
+                );
                 continue;
             };
             if !eq.is_derivative {
-                self.diags.error(eq.span, format!("a reference model equation is written `dot({n}) = …`"));
+                self.diags.error(
+                    eq.span,
+                    format!("a reference model equation is written `dot({n}) = …`"),
+                );
                 continue;
             }
-            let Some(e) = self.expr(&eq.rhs, &allowed, "the reference model") else { continue };
+            let Some(e) = self.expr(&eq.rhs, &allowed, "the reference model") else {
+                continue;
+            };
             rhs[i] = self.arena.substitute(e, &local).ok();
         }
         let mut ok = true;
         for (i, s) in syms.iter().enumerate() {
             if rhs[i].is_none() {
-                self.diags.error(span, format!("the reference model has no equation for `dot({})`", s.name));
+                self.diags.error(
+                    span,
+                    format!("the reference model has no equation for `dot({})`", s.name),
+                );
                 ok = false;
             }
             if init[i].is_none() {
-                self.diags.error(span, format!("the reference model needs `{}(0) = value` in `with {{ … }}`", s.name));
+                self.diags.error(
+                    span,
+                    format!(
+                        "the reference model needs `{}(0) = value` in `with {{ … }}`",
+                        s.name
+                    ),
+                );
                 ok = false;
             }
         }
@@ -238,21 +349,46 @@ impl Cx {
             return None;
         }
         let signals = syms.iter().map(|s| s.id).collect();
-        let model = ReferenceModel { rhs: rhs.into_iter().flatten().collect(), init: init.into_iter().flatten().collect() };
-        Some(Reference { syms, signals, model: Some(model), span })
+        let model = ReferenceModel {
+            rhs: rhs.into_iter().flatten().collect(),
+            init: init.into_iter().flatten().collect(),
+        };
+        Some(Reference {
+            syms,
+            signals,
+            model: Some(model),
+            span,
+        })
     }
 
-    pub(super) fn lower_surface(&mut self, s: &ast::SurfaceDecl, span: SpanRange, errors: &[Symbol]) -> Option<Surface> {
+    pub(super) fn lower_surface(
+        &mut self,
+        s: &ast::SurfaceDecl,
+        span: SpanRange,
+        errors: &[Symbol],
+    ) -> Option<Surface> {
         match s {
             ast::SurfaceDecl::Expr(e) => {
-                let id = self.expr(e, &[NameKind::Error, NameKind::Time, NameKind::Param], "the surface")?;
-                Some(Surface { in_errors: id, span: e.span })
+                let id = self.expr(
+                    e,
+                    &[NameKind::Error, NameKind::Time, NameKind::Param],
+                    "the surface",
+                )?;
+                Some(Surface {
+                    in_errors: id,
+                    span: e.span,
+                })
             }
             ast::SurfaceDecl::Hurwitz(cs, lspan) => {
                 if cs.len() + 1 != errors.len() {
                     self.diags.error(
                         *lspan,
-                        format!("`hurwitz` needs n-1 = {} coefficients [c1, …] for {} states, found {}", errors.len().saturating_sub(1), errors.len(), cs.len()),
+                        format!(
+                            "`hurwitz` needs n-1 = {} coefficients [c1, …] for {} states, found {}",
+                            errors.len().saturating_sub(1),
+                            errors.len(),
+                            cs.len()
+                        ),
                     );
                     return None;
                 }
@@ -263,7 +399,10 @@ impl Cx {
                     let term = self.arena.mul(k, e.id);
                     sigma = self.arena.add(sigma, term);
                 }
-                Some(Surface { in_errors: sigma, span })
+                Some(Surface {
+                    in_errors: sigma,
+                    span,
+                })
             }
         }
     }
@@ -273,18 +412,27 @@ impl Cx {
         for o in opts {
             let key = o.key.to_string();
             if out.iter().any(|p| p.key == key) {
-                self.diags.error(o.span, format!("duplicate option `{key}`; give each option once"));
+                self.diags.error(
+                    o.span,
+                    format!("duplicate option `{key}`; give each option once"),
+                );
                 continue;
             }
             let value = match &o.value {
-                OptValue::Block(n, inner) => OptionValue::Block(n.to_string(), self.lower_opts(inner)),
+                OptValue::Block(n, inner) => {
+                    OptionValue::Block(n.to_string(), self.lower_opts(inner))
+                }
                 OptValue::Bare(inner) => OptionValue::Block(String::new(), self.lower_opts(inner)),
                 OptValue::Expr(e) => match self.option_expr(e) {
                     Some(v) => v,
                     None => continue,
                 },
             };
-            out.push(SchemeOption { key, value, span: o.span });
+            out.push(SchemeOption {
+                key,
+                value,
+                span: o.span,
+            });
         }
         out
     }
@@ -305,31 +453,57 @@ impl Cx {
         }
         let id = self.expr(e, ALL_KINDS, "a scheme option")?;
         let params = self.param_values.clone();
-        match self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
+        match self.arena.eval(id, &|s| {
+            params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)
+        }) {
             Ok(v) if v.is_finite() => Some(OptionValue::Num(v)),
             Ok(v) => {
-                self.diags.error(e.span, format!("option evaluates to {v}; it must be finite"));
+                self.diags.error(
+                    e.span,
+                    format!("option evaluates to {v}; it must be finite"),
+                );
                 None
             }
             Err(_) => Some(OptionValue::Expr(id)),
         }
     }
 
-    pub(super) fn lower_domain(&mut self, decls: Option<&Vec<ast::ParamDecl>>) -> Vec<(Id, Interval)> {
+    pub(super) fn lower_domain(
+        &mut self,
+        decls: Option<&Vec<ast::ParamDecl>>,
+    ) -> Vec<(Id, Interval)> {
         let mut out = Vec::new();
         for d in decls.into_iter().flatten() {
             let n = d.name.to_string();
-            let Some(entry) = self.names.get(&n).copied().filter(|e| matches!(e.kind, NameKind::State | NameKind::Time)) else {
-                self.diags.error(d.span, format!("`{n}` is not a state or `t`; a domain bounds states: `x1 in [lo, hi]`"));
+            let Some(entry) = self
+                .names
+                .get(&n)
+                .copied()
+                .filter(|e| matches!(e.kind, NameKind::State | NameKind::Time))
+            else {
+                self.diags.error(
+                    d.span,
+                    format!(
+                        "`{n}` is not a state or `t`; a domain bounds states: `x1 in [lo, hi]`"
+                    ),
+                );
                 continue;
             };
             let Some((lo, hi)) = &d.interval else {
                 self.diags.error(d.span, format!("write `{n} in [lo, hi]`"));
                 continue;
             };
-            let (Some(l), Some(h)) = (self.constant(lo, "a domain bound"), self.constant(hi, "a domain bound")) else { continue };
+            let (Some(l), Some(h)) = (
+                self.constant(lo, "a domain bound"),
+                self.constant(hi, "a domain bound"),
+            ) else {
+                continue;
+            };
             if l > h {
-                self.diags.error(lo.span.to(hi.span), format!("domain of `{n}` is empty: [{l}, {h}]"));
+                self.diags.error(
+                    lo.span.to(hi.span),
+                    format!("domain of `{n}` is empty: [{l}, {h}]"),
+                );
                 continue;
             }
             out.push((entry.id, Interval::new(l, h)));
@@ -367,12 +541,18 @@ impl Cx {
                             spec.x0[i] = self.constant(it, "an initial state").unwrap_or(0.0);
                         }
                     }
-                    _ => self.diags.error(e.span, format!("`x0` is a list of {} initial values `[…]`", states.len())),
+                    _ => self.diags.error(
+                        e.span,
+                        format!("`x0` is a list of {} initial values `[…]`", states.len()),
+                    ),
                 },
                 ("t_end", Some(e)) => {
                     let v = self.constant(e, "`t_end`").unwrap_or(1.0);
                     if !(v > 0.0 && v <= 1e6) {
-                        self.diags.error(e.span, format!("`t_end` must be in (0, 1e6] seconds, found {v}"));
+                        self.diags.error(
+                            e.span,
+                            format!("`t_end` must be in (0, 1e6] seconds, found {v}"),
+                        );
                     } else {
                         spec.t_end = v;
                     }
@@ -380,7 +560,10 @@ impl Cx {
                 ("substeps", Some(e)) => {
                     let v = self.constant(e, "`substeps`").unwrap_or(1.0);
                     if !(1.0..=1000.0).contains(&v) || v.fract() != 0.0 {
-                        self.diags.error(e.span, format!("`substeps` must be an integer in 1..=1000, found {v}"));
+                        self.diags.error(
+                            e.span,
+                            format!("`substeps` must be an integer in 1..=1000, found {v}"),
+                        );
                     } else {
                         spec.substeps = v as u32;
                     }
@@ -392,7 +575,8 @@ impl Cx {
                             spec.surges.push(s);
                         }
                     } else {
-                        self.diags.error(o.span, "write `surge: { at: time, eta: signal }`");
+                        self.diags
+                            .error(o.span, "write `surge: { at: time, eta: signal }`");
                     }
                 }
                 (k, Some(e)) => {
@@ -412,7 +596,9 @@ impl Cx {
                         self.diags.error(o.span, format!("unknown simulation setting `{k}`; expected x0, t_end, substeps, band, surge, an uncertainty or a parameter name"));
                     }
                 }
-                (k, None) => self.diags.error(o.span, format!("`{k}` takes a value, not a block")),
+                (k, None) => self
+                    .diags
+                    .error(o.span, format!("`{k}` takes a value, not a block")),
             }
         }
         spec
@@ -430,11 +616,18 @@ impl Cx {
             if k == "at" {
                 at = self.constant(e, "the surge time");
             } else if let Some(i) = us.iter().position(|u| u.sym.name == k) {
-                if let Some(id) = self.expr(e, &[NameKind::State, NameKind::Time, NameKind::Param], "a disturbance signal") {
+                if let Some(id) = self.expr(
+                    e,
+                    &[NameKind::State, NameKind::Time, NameKind::Param],
+                    "a disturbance signal",
+                ) {
                     disturbance.push((i, id));
                 }
             } else {
-                self.diags.error(o.span, format!("unknown surge setting `{k}`; expected `at` or an uncertainty name"));
+                self.diags.error(
+                    o.span,
+                    format!("unknown surge setting `{k}`; expected `at` or an uncertainty name"),
+                );
             }
         }
         match at {
@@ -450,5 +643,8 @@ impl Cx {
 }
 
 fn names_of(s: &[Symbol]) -> String {
-    s.iter().map(|s| format!("`{}`", s.name)).collect::<Vec<_>>().join(", ")
+    s.iter()
+        .map(|s| format!("`{}`", s.name))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

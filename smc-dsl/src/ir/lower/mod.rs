@@ -57,7 +57,9 @@ struct Slots<'a> {
 }
 
 /// Names the generated code uses itself.
-const RESERVED: &[&str] = &["t", "pi", "x", "u_c", "u_s", "sigma", "deg", "dot", "self", "fault"];
+const RESERVED: &[&str] = &[
+    "t", "pi", "x", "u_c", "u_s", "sigma", "deg", "dot", "self", "fault",
+];
 
 const ALL_KINDS: &[NameKind] = &[
     NameKind::State,
@@ -74,7 +76,10 @@ impl Cx {
     fn lower(&mut self, desc: &ast::Description) -> Option<Model> {
         let slots = self.collect_slots(desc);
         let Some(name) = slots.name else {
-            self.diags.error(desc.span, "missing `name: TypeName`; every controller needs a type name");
+            self.diags.error(
+                desc.span,
+                "missing `name: TypeName`; every controller needs a type name",
+            );
             return None;
         };
         let scalar = match slots.scalar.map(|s| s.to_string()) {
@@ -83,7 +88,10 @@ impl Cx {
             Some(s) if s == "f32" => Scalar::F32,
             Some(s) => {
                 let span = SpanRange::single(slots.scalar.map_or(name.span(), |i| i.span()));
-                self.diags.error(span, format!("unknown scalar type `{s}`; use `f32` or `f64`"));
+                self.diags.error(
+                    span,
+                    format!("unknown scalar type `{s}`; use `f32` or `f64`"),
+                );
                 Scalar::F64
             }
         };
@@ -94,22 +102,37 @@ impl Cx {
             self.diags.error(span, "`states: []` is empty; list the plant states in chain order, e.g. `states: [x1, x2]`");
         }
         if slots.states.is_none() {
-            self.diags.error(SpanRange::single(name.span()), "missing `states: [x1, …]`: the plant states in chain order");
+            self.diags.error(
+                SpanRange::single(name.span()),
+                "missing `states: [x1, …]`: the plant states in chain order",
+            );
         }
         let inputs = self.declare_list(slots.inputs, NameKind::Input);
         if slots.inputs.is_none() {
-            self.diags.error(SpanRange::single(name.span()), "missing `input: u`: the control input");
+            self.diags.error(
+                SpanRange::single(name.span()),
+                "missing `input: u`: the control input",
+            );
         }
         let errors: Vec<Symbol> = (1..=states.len())
             .map(|i| {
                 let n = format!("e{i}");
                 let id = self.arena.sym(&n);
                 let span = states[i - 1].span;
-                let _ = self.names.declare(&n, NameEntry { kind: NameKind::Error, id, span });
+                let _ = self.names.declare(
+                    &n,
+                    NameEntry {
+                        kind: NameKind::Error,
+                        id,
+                        span,
+                    },
+                );
                 Symbol { name: n, id, span }
             })
             .collect();
-        let sigma_span = slots.surface.map_or(SpanRange::single(name.span()), |s| s.1);
+        let sigma_span = slots
+            .surface
+            .map_or(SpanRange::single(name.span()), |s| s.1);
         self.declare_one("sigma", NameKind::Sigma, sigma_span);
         let uncertainties: Vec<Uncertainty> = slots
             .uncertainty
@@ -122,7 +145,11 @@ impl Cx {
                     let n = b.name.to_string();
                     let span = SpanRange::single(b.name.span());
                     let id = self.declare_one(&n, NameKind::Uncertainty, span);
-                    out.push(Uncertainty { sym: Symbol { name: n, id, span }, bound: None, rate_bound: None });
+                    out.push(Uncertainty {
+                        sym: Symbol { name: n, id, span },
+                        bound: None,
+                        rate_bound: None,
+                    });
                 }
                 out
             })
@@ -133,8 +160,19 @@ impl Cx {
             .map(|s| {
                 let n = format!("{}d", s.name);
                 let id = self.arena.sym(&n);
-                let _ = self.names.declare(&n, NameEntry { kind: NameKind::Reference, id, span: s.span });
-                Symbol { name: n, id, span: s.span }
+                let _ = self.names.declare(
+                    &n,
+                    NameEntry {
+                        kind: NameKind::Reference,
+                        id,
+                        span: s.span,
+                    },
+                );
+                Symbol {
+                    name: n,
+                    id,
+                    span: s.span,
+                }
             })
             .collect();
 
@@ -157,17 +195,34 @@ impl Cx {
 
         let uncertainties = self.lower_bounds(slots.uncertainty, uncertainties);
         let (plant, plant_span) = self.lower_plant(slots.plant, &states, desc.span);
-        let reference = slots.reference.and_then(|(r, span)| self.lower_reference(r, span, &states, ref_syms));
-        let surface = slots.surface.and_then(|(s, span)| self.lower_surface(s, span, &errors));
+        let reference = slots
+            .reference
+            .and_then(|(r, span)| self.lower_reference(r, span, &states, ref_syms));
+        let surface = slots
+            .surface
+            .and_then(|(s, span)| self.lower_surface(s, span, &errors));
         let scheme = match slots.scheme {
-            Some((n, opts, span)) => SchemeDecl { name: n.to_string(), options: self.lower_opts(opts), span },
+            Some((n, opts, span)) => SchemeDecl {
+                name: n.to_string(),
+                options: self.lower_opts(opts),
+                span,
+            },
             None => {
-                self.diags.error(desc.span, "missing `scheme: name { … }`; e.g. `scheme: classic { switching: sign }`");
-                SchemeDecl { name: String::new(), options: Vec::new(), span: desc.span }
+                self.diags.error(
+                    desc.span,
+                    "missing `scheme: name { … }`; e.g. `scheme: classic { switching: sign }`",
+                );
+                SchemeDecl {
+                    name: String::new(),
+                    options: Vec::new(),
+                    span: desc.span,
+                }
             }
         };
         let domain = self.lower_domain(slots.domain);
-        let simulate = slots.simulate.map(|s| self.lower_simulate(s, &states, &params, &uncertainties));
+        let simulate = slots
+            .simulate
+            .map(|s| self.lower_simulate(s, &states, &params, &uncertainties));
 
         Some(Model {
             name: name.to_string(),
@@ -200,7 +255,10 @@ impl Cx {
         for e in &desc.entries {
             let key = e.key.to_string();
             if let Some((_, _prev)) = seen.iter().find(|(k, _)| *k == key) {
-                self.diags.error(e.span, format!("duplicate entry `{key}`; give each entry once"));
+                self.diags.error(
+                    e.span,
+                    format!("duplicate entry `{key}`; give each entry once"),
+                );
                 continue;
             }
             seen.push((key, e.span));
@@ -225,22 +283,42 @@ impl Cx {
 
     fn declare_one(&mut self, name: &str, kind: NameKind, span: SpanRange) -> Id {
         let id = self.arena.sym(name);
-        let user = !matches!(kind, NameKind::Time | NameKind::Sigma | NameKind::Error | NameKind::Reference);
-        if user && (RESERVED.contains(&name) || name.starts_with("__") || Arena::func_by_name(name).is_some()) {
+        let user = !matches!(
+            kind,
+            NameKind::Time | NameKind::Sigma | NameKind::Error | NameKind::Reference
+        );
+        if user
+            && (RESERVED.contains(&name)
+                || name.starts_with("__")
+                || Arena::func_by_name(name).is_some())
+        {
             self.diags.error(span, format!("`{name}` is reserved (generated code or a function uses it); choose another name"));
         }
         if let Err(prev) = self.names.declare(name, NameEntry { kind, id, span }) {
-            let what = if prev.kind == NameKind::Time || prev.kind == NameKind::Sigma || prev.kind == NameKind::Error {
-                format!("`{name}` is reserved for the {}; choose another name", prev.kind.describe())
+            let what = if prev.kind == NameKind::Time
+                || prev.kind == NameKind::Sigma
+                || prev.kind == NameKind::Error
+            {
+                format!(
+                    "`{name}` is reserved for the {}; choose another name",
+                    prev.kind.describe()
+                )
             } else {
-                format!("duplicate name `{name}`: it is already declared as a {}; names must be unique", prev.kind.describe())
+                format!(
+                    "duplicate name `{name}`: it is already declared as a {}; names must be unique",
+                    prev.kind.describe()
+                )
             };
             self.diags.error(span, what);
         }
         id
     }
 
-    fn declare_list(&mut self, list: Option<&Vec<proc_macro2::Ident>>, kind: NameKind) -> Vec<Symbol> {
+    fn declare_list(
+        &mut self,
+        list: Option<&Vec<proc_macro2::Ident>>,
+        kind: NameKind,
+    ) -> Vec<Symbol> {
         let mut out = Vec::new();
         for i in list.into_iter().flatten() {
             let n = i.to_string();
@@ -257,7 +335,12 @@ impl Cx {
         if self.arena.is_poison(id) {
             if !self.size_reported {
                 self.size_reported = true;
-                let err = self.arena.check().err().map(|e| e.to_string()).unwrap_or_default();
+                let err = self
+                    .arena
+                    .check()
+                    .err()
+                    .map(|e| e.to_string())
+                    .unwrap_or_default();
                 self.diags.error(e.span, format!("in {ctx}: {err}"));
             }
             return None;
@@ -334,7 +417,10 @@ impl Cx {
                 let fname = f.to_string();
                 if fname == "deg" {
                     if ids.len() != 1 {
-                        self.diags.error(e.span, format!("`deg` takes 1 argument (degrees), found {}", ids.len()));
+                        self.diags.error(
+                            e.span,
+                            format!("`deg` takes 1 argument (degrees), found {}", ids.len()),
+                        );
                         return None;
                     }
                     let k = self.arena.num(std::f64::consts::PI / 180.0);
@@ -343,11 +429,19 @@ impl Cx {
                 self.call_named(&fname, &ids, e.span)
             }
             ExprKind::List(_) => {
-                self.diags.error(e.span, format!("a list `[…]` is not allowed in {ctx}; write a single expression"));
+                self.diags.error(
+                    e.span,
+                    format!("a list `[…]` is not allowed in {ctx}; write a single expression"),
+                );
                 None
             }
             ExprKind::Percent(_) => {
-                self.diags.error(e.span, format!("`%` is only allowed after `+-` in a parameter tolerance, not in {ctx}"));
+                self.diags.error(
+                    e.span,
+                    format!(
+                        "`%` is only allowed after `+-` in a parameter tolerance, not in {ctx}"
+                    ),
+                );
                 None
             }
         }
@@ -364,7 +458,11 @@ impl Cx {
         if args.len() != arity {
             self.diags.error(
                 span,
-                format!("`{fname}` takes {arity} argument{}, found {}", if arity == 1 { "" } else { "s" }, args.len()),
+                format!(
+                    "`{fname}` takes {arity} argument{}, found {}",
+                    if arity == 1 { "" } else { "s" },
+                    args.len()
+                ),
             );
             return None;
         }
@@ -381,14 +479,20 @@ impl Cx {
     fn constant(&mut self, e: &ast::Expr, ctx: &str) -> Option<f64> {
         let id = self.expr(e, &[NameKind::Param], ctx)?;
         let params = self.param_values.clone();
-        match self.arena.eval(id, &|s| params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)) {
+        match self.arena.eval(id, &|s| {
+            params.iter().find(|(p, _)| *p == s).map(|(_, v)| *v)
+        }) {
             Ok(v) if v.is_finite() => Some(v),
             Ok(v) => {
-                self.diags.error(e.span, format!("{ctx} evaluates to {v}; it must be a finite number"));
+                self.diags.error(
+                    e.span,
+                    format!("{ctx} evaluates to {v}; it must be a finite number"),
+                );
                 None
             }
             Err(err) => {
-                self.diags.error(e.span, format!("{ctx} must be a constant: {err}"));
+                self.diags
+                    .error(e.span, format!("{ctx} must be a constant: {err}"));
                 None
             }
         }
