@@ -21,7 +21,13 @@ fn report_json_and_html_are_complete() {
             assert!(["exact", "interval", "sampled"].contains(&c["kind"].as_str().unwrap()));
         }
         let m = &d["metrics"];
-        for k in ["reaching_time", "max_abs_sigma_after_reach", "rms_error_after_reach", "chattering_index", "recovery_time"] {
+        for k in [
+            "reaching_time",
+            "max_abs_sigma_after_reach",
+            "rms_error_after_reach",
+            "chattering_index",
+            "recovery_time",
+        ] {
             assert!(m.get(k).is_some(), "metric {k} missing");
         }
         assert!(m["chattering_index"].is_number());
@@ -29,7 +35,12 @@ fn report_json_and_html_are_complete() {
     let html = smc_examples::report::report_html(&sections);
     assert!(html.starts_with("<!doctype html>") && html.ends_with("</html>"));
     assert!(html.contains("id=\"ch6\"") && html.matches("<svg").count() >= 6);
-    assert!(!html.contains("http://") || html.matches("http://").count() == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(), "no external resources");
+    assert!(
+        !html.contains("http://")
+            || html.matches("http://").count()
+                == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(),
+        "no external resources"
+    );
     let dir = std::env::temp_dir().join(format!("smc-report-test-{}", std::process::id()));
     smc_examples::report::write(&dir, &sections).unwrap();
     assert!(dir.join("index.html").exists() && dir.join("report.json").exists());

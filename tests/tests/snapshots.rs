@@ -7,7 +7,9 @@
 use smc_dsl::{CodegenOptions, Scalar};
 
 fn generated(source: &str, scalar: Scalar) -> String {
-    let opts = CodegenOptions { scalar: Some(scalar) };
+    let opts = CodegenOptions {
+        scalar: Some(scalar),
+    };
     let compiled = match smc_dsl::compile_str(source, opts) {
         Ok(c) => c,
         Err(e) => panic!("a chapter-6 description failed to compile: {e}"),
@@ -20,7 +22,11 @@ fn generated(source: &str, scalar: Scalar) -> String {
 
 #[test]
 fn ch6_generated_code() {
-    assert_eq!(smc_examples::ch6::SOURCES.len(), 12, "every §6.4 controller is snapshotted");
+    assert_eq!(
+        smc_examples::ch6::SOURCES.len(),
+        12,
+        "every §6.4 controller is snapshotted"
+    );
     for &(name, source) in smc_examples::ch6::SOURCES {
         for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
             let code = generated(source, scalar);
