@@ -7,6 +7,7 @@
 //! the one `codegen::sim` emits (true parameters, declared disturbance, surges).
 
 use crate::codegen::sim::true_plant;
+use crate::design::filtering::Reaching;
 use crate::design::smoothing::Switching;
 use crate::design::Design;
 use crate::ir::Model;
@@ -47,10 +48,39 @@ pub struct Output {
     pub sigma: f64,
     /// Compensation control u_c.
     pub u_c: f64,
-    /// Switching control u_s = −k·s(σ).
+    /// Switching control u_s = −k·s(σ) (k_s·u_s for closed-loop filtering).
     pub u_s: f64,
+    /// LPF1 output u_v (closed-loop filtering; 0 otherwise).
+    pub u_v: f64,
     /// A measurement or the result was not finite.
     pub fault: bool,
+}
+
+/// The law after σ and u_c: what differs between the schemes.
+#[derive(Debug, Clone)]
+enum Law {
+    /// u = u_c − k·s(σ).
+    Classic { gain: f64, switching: Switching },
+    /// Chapter 2: u = u_c + k_s·u_s + u_v with the two filters (exact ZOH coefficients).
+    Filtering {
+        rho: Id,
+        k0: f64,
+        tr_factor: f64,
+        reaching: Reaching,
+        lpf1: (f64, f64),
+        lpf2: Option<(f64, f64, f64)>,
+    },
+}
+
+/// The controller's memory (what the generated struct holds).
+#[derive(Debug, Clone, Default)]
+struct Memory {
+    xd: Vec<f64>,
+    started: bool,
+    t_r: f64,
+    sliding: bool,
+    u_v: f64,
+    k: f64,
 }
 
 /// The plant truth in force from `at` on.
@@ -66,8 +96,8 @@ pub struct Interpreter {
     model: Model,
     sigma: Id,
     u_c: Id,
-    gain: f64,
-    switching: Switching,
+    law: Law,
+    memory: Memory,
     input: Option<Id>,
     /// Base truth first, then the surges in time order.
     phases: Vec<Phase>,
@@ -77,15 +107,51 @@ impl Interpreter {
     /// Build from a compiled description. The plant truth is built when `simulate:` is present.
     pub fn new(c: &Compiled) -> Result<Self, InterpError> {
         let mut model = c.model.clone();
-        #[allow(irrefutable_let_patterns)]
-        let Design::Classic(d) = &c.design
-        else {
-            return Err(InterpError::Unsupported(c.design.report().scheme.clone()));
+        let zoh =
+            |tau: f64, gamma: f64, ts: f64| ((-ts / tau).exp(), -(-ts / tau).exp_m1() * gamma);
+        let (sigma, u_c, law) = match &c.design {
+            Design::Classic(d) => {
+                let gain = model.arena.as_const(d.gain).ok_or_else(|| {
+                    InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
+                })?;
+                (
+                    d.sigma,
+                    d.u_c,
+                    Law::Classic {
+                        gain,
+                        switching: d.switching,
+                    },
+                )
+            }
+            Design::Filtering(d) => {
+                let ts = model.sample_time;
+                let law = Law::Filtering {
+                    rho: d.rho,
+                    k0: d.k0,
+                    tr_factor: 1.0 / (d.beta_k * d.rho_min),
+                    reaching: d.reaching,
+                    lpf1: zoh(d.tau1, d.gamma1, ts),
+                    lpf2: d.lpf2.map(|g| {
+                        let (a, b) = zoh(g.tau, g.gamma * g.kg, ts);
+                        (a, b, g.q)
+                    }),
+                };
+                (d.sigma, d.u_c, law)
+            }
         };
-        let gain = model
-            .arena
-            .as_const(d.gain)
-            .ok_or_else(|| InterpError::NonConstantGain(model.arena.display(d.gain).to_string()))?;
+        let memory = Memory {
+            xd: model
+                .reference
+                .as_ref()
+                .and_then(|r| r.model.as_ref())
+                .map(|m| m.init.clone())
+                .unwrap_or_default(),
+            k: match &law {
+                Law::Filtering { k0, .. } => *k0,
+                Law::Classic { .. } => 0.0,
+            },
+            ..Memory::default()
+        };
         let input = model.inputs.first().map(|u| u.id);
         let mut phases = Vec::new();
         if let Some(spec) = model.simulate.clone() {
@@ -110,10 +176,10 @@ impl Interpreter {
         }
         Ok(Interpreter {
             model,
-            sigma: d.sigma,
-            u_c: d.u_c,
-            gain,
-            switching: d.switching,
+            sigma,
+            u_c,
+            law,
+            memory,
             input,
             phases,
         })
@@ -151,6 +217,11 @@ impl Interpreter {
             if let Some(i) = m.states.iter().position(|s| s.id == id) {
                 return x.get(i).copied();
             }
+            if let Some(r) = &m.reference {
+                if let Some(i) = r.syms.iter().position(|s| s.id == id) {
+                    return self.memory.xd.get(i).copied();
+                }
+            }
             m.param_value(id)
         };
         m.arena
@@ -169,33 +240,141 @@ impl Interpreter {
         }
     }
 
-    /// One controller sample at `t` for the measured state `x`, with the generated code's fault
-    /// rule: a non-finite `t`, `x` or result gives `u = 0` and `fault = true`.
+    /// One controller sample at `t` for `x` evaluated on a copy of the controller's memory (the
+    /// controller does not advance): for probing and for comparing with generated code.
     pub fn control(&self, t: f64, x: &[f64]) -> Result<Output, InterpError> {
+        self.clone().step(t, x)
+    }
+
+    /// One controller sample at `t` for the measured state `x`, advancing the controller's memory
+    /// (reference model, filters, phase) exactly as the generated `step` does, with its fault
+    /// rule: a non-finite `t`, `x` or result gives `u = 0` and `fault = true`.
+    pub fn step(&mut self, t: f64, x: &[f64]) -> Result<Output, InterpError> {
         self.check_len(x)?;
+        let fault = Output {
+            fault: true,
+            ..Output::default()
+        };
         if !t.is_finite() || !x.iter().all(|v| v.is_finite()) {
-            return Ok(Output {
-                fault: true,
-                ..Output::default()
-            });
+            return Ok(fault);
         }
         let sigma = self.eval(self.sigma, t, x, 0.0)?;
         let u_c = self.eval(self.u_c, t, x, 0.0)?;
-        let u_s = -self.gain * self.switching.eval(sigma);
-        let u = u_c + u_s;
-        if !u.is_finite() {
-            return Ok(Output {
-                fault: true,
-                ..Output::default()
-            });
+        let (u, u_s, u_v, u_sw) = match self.law.clone() {
+            Law::Classic { gain, switching } => {
+                let u_s = -gain * switching.eval(sigma);
+                (u_c + u_s, u_s, 0.0, 0.0)
+            }
+            Law::Filtering {
+                rho,
+                k0,
+                tr_factor,
+                reaching,
+                ..
+            } => {
+                let rho = self.eval(rho, t, x, 0.0)?;
+                let mem = &mut self.memory;
+                let reached = match reaching {
+                    Reaching::WorstCaseBound => {
+                        if !mem.started {
+                            mem.started = true;
+                            mem.t_r = t + sigma.abs() * tr_factor;
+                        }
+                        t >= mem.t_r
+                    }
+                    Reaching::Detect { eps } => {
+                        let r = sigma.abs() <= eps;
+                        if r && !mem.sliding {
+                            mem.t_r = t;
+                        }
+                        r
+                    }
+                };
+                if !mem.sliding && reached {
+                    mem.sliding = true;
+                    mem.u_v = 0.0;
+                    mem.k = k0;
+                }
+                let u_sw = -Switching::Sign.eval(sigma * rho);
+                let (k_s, u_v) = if mem.sliding {
+                    (mem.k, mem.u_v)
+                } else {
+                    (k0, 0.0)
+                };
+                (u_c + k_s * u_sw + u_v, k_s * u_sw, u_v, u_sw)
+            }
+        };
+        if !(u.is_finite() && sigma.is_finite() && u_c.is_finite()) {
+            return Ok(fault);
         }
+        if let Law::Filtering { lpf1, lpf2, .. } = &self.law {
+            let mem = &mut self.memory;
+            if mem.sliding {
+                mem.u_v = lpf1.0 * mem.u_v + lpf1.1 * u_sw;
+                if let Some((a, b, q)) = lpf2 {
+                    mem.k = a * mem.k + b * sigma.abs().powf(*q);
+                }
+            }
+        }
+        self.advance_reference(t)?;
         Ok(Output {
             u,
             sigma,
             u_c,
             u_s,
+            u_v,
             fault: false,
         })
+    }
+
+    /// One RK4 step of the reference model over [t, t + T_s] (as the generated code does).
+    fn advance_reference(&mut self, t: f64) -> Result<(), InterpError> {
+        let Some(model) = self.model.reference.as_ref().and_then(|r| r.model.clone()) else {
+            return Ok(());
+        };
+        let syms: Vec<Id> = self
+            .model
+            .reference
+            .as_ref()
+            .map(|r| r.syms.iter().map(|s| s.id).collect())
+            .unwrap_or_default();
+        let h = self.model.sample_time;
+        let psi = |me: &Self, t: f64, xd: &[f64]| -> Result<Vec<f64>, InterpError> {
+            let env = |id: Id| -> Option<f64> {
+                if id == me.model.t {
+                    return Some(t);
+                }
+                if let Some(i) = syms.iter().position(|s| *s == id) {
+                    return xd.get(i).copied();
+                }
+                me.model.param_value(id)
+            };
+            model
+                .rhs
+                .iter()
+                .map(|&e| {
+                    me.model
+                        .arena
+                        .eval(e, &env)
+                        .map_err(|e| InterpError::Eval(e.to_string()))
+                })
+                .collect()
+        };
+        let x0 = self.memory.xd.clone();
+        let axpy =
+            |c: f64, k: &[f64]| -> Vec<f64> { x0.iter().zip(k).map(|(a, b)| a + c * b).collect() };
+        let k1 = psi(self, t, &x0)?;
+        let k2 = psi(self, t + 0.5 * h, &axpy(0.5 * h, &k1))?;
+        let k3 = psi(self, t + 0.5 * h, &axpy(0.5 * h, &k2))?;
+        let k4 = psi(self, t + h, &axpy(h, &k3))?;
+        let next: Vec<f64> = x0
+            .iter()
+            .zip(k1.iter().zip(&k2))
+            .zip(k3.iter().zip(&k4))
+            .map(|((x, (a, b)), (c, d))| x + h / 6.0 * (a + 2.0 * b + 2.0 * c + d))
+            .collect();
+        self.memory.xd = next;
+        Ok(())
     }
 
     /// The tracking error e1 = x1 − x1d(t) (0 when there is no reference).

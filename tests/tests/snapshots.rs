@@ -1,4 +1,4 @@
-//! Snapshots of the code generated for every chapter-6 controller, for f32 and for f64.
+//! Snapshots of the code generated for every chapter-6 and chapter-2 controller, f32 and f64.
 //!
 //! A snapshot changes only when codegen changes; reviewing the diff is how a change to the
 //! emitted code (a lost constant fold, a redundant evaluation, a relative path) is caught.
@@ -12,7 +12,7 @@ fn generated(source: &str, scalar: Scalar) -> String {
     };
     let compiled = match smc_dsl::compile_str(source, opts) {
         Ok(c) => c,
-        Err(e) => panic!("a chapter-6 description failed to compile: {e}"),
+        Err(e) => panic!("an example description failed to compile: {e}"),
     };
     match smc_dsl::format_code(&compiled.code) {
         Ok(s) => s,
@@ -28,6 +28,21 @@ fn ch6_generated_code() {
         "every §6.4 controller is snapshotted"
     );
     for &(name, source) in smc_examples::ch6::SOURCES {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}
+
+#[test]
+fn ch2_generated_code() {
+    assert_eq!(
+        smc_examples::ch2::SOURCES.len(),
+        4,
+        "every §2.5 controller is snapshotted"
+    );
+    for &(name, source) in smc_examples::ch2::SOURCES {
         for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
             let code = generated(source, scalar);
             insta::assert_snapshot!(format!("{name}_{tag}"), code);

@@ -14,8 +14,7 @@ pub mod section;
 #[doc(hidden)]
 macro_rules! ch2 {
     ($(#[$doc:meta])* $name:ident, scheme: { $($scheme:tt)* }, simulate: { $($sim:tt)* }) => {
-        ::smc_macros::controller! {
-            $(#[$doc])*
+        $crate::ch2!(@emit $(#[$doc])* $name {
             name: $name,
             scalar: f64,
             sample_time: 1e-3,
@@ -29,6 +28,13 @@ macro_rules! ch2 {
             surface: sigma = e1 + e2,
             scheme: $($scheme)*,
             simulate: { x0: [1.5, 0], t_end: 5, substeps: 4, $($sim)* },
+        });
+    };
+    (@emit $(#[$doc:meta])* $name:ident { $($body:tt)* }) => {
+        ::smc_macros::controller! { $(#[$doc])* $($body)* }
+        impl $name {
+            /// The description this controller was generated from (for snapshots and the CLI).
+            pub const SOURCE: &'static str = stringify!($($body)*);
         }
     };
 }
@@ -53,6 +59,14 @@ ch2!(/// §2.5 case 2 with the disturbance surge at t1 = 2.3 s (Figs. 2.9–2.10
     scheme: { closed_loop_filtering { lpf1: { tau: 0.1 }, lpf2: { tau: 0.1, gamma: 25, q: 0.5 }, beta_k: 20 } },
     simulate: { eta: 10*sin(5*pi*t) + 5*sin(2*sqrt(t + 1)),
                 surge: { at: 2.3, eta: 10*sin(5*pi*t + pi/2) + 5*sin(2*sqrt(t + 1) + pi/2) } });
+
+/// Every chapter-2 controller: (name, description source).
+pub const SOURCES: &[(&str, &str)] = &[
+    ("VdpConventional", VdpConventional::SOURCE),
+    ("VdpLpf1Only", VdpLpf1Only::SOURCE),
+    ("VdpFiltering", VdpFiltering::SOURCE),
+    ("VdpFilteringSurge", VdpFilteringSurge::SOURCE),
+];
 
 /// A chapter-2 run with the filter signals the thesis plots.
 pub struct Ch2Run {

@@ -55,8 +55,13 @@ fn run_n<const N: usize>(
         }
     });
     let last_sigma = Cell::new(f64::NAN);
+    let last_error = Cell::new(f64::NAN);
+    // the controller has memory (filters, a reference model): step a copy of the interpreter;
+    // the tracking error is read before the step, against the reference at t_k
+    let mut ctl = ip.clone();
     let controller = |t: f64, _k: u64, y: &[f64; N]| -> [f64; 1] {
-        match ip.control(t, y) {
+        last_error.set(ctl.tracking_error(t, y).unwrap_or(f64::NAN));
+        match ctl.step(t, y) {
             Ok(o) => {
                 last_sigma.set(if o.fault { f64::NAN } else { o.sigma });
                 [o.u]
@@ -84,7 +89,7 @@ fn run_n<const N: usize>(
         controller,
         |r| {
             let s = last_sigma.get();
-            let e = ip.tracking_error(r.t, &r.x).unwrap_or(f64::NAN);
+            let e = last_error.get();
             metrics.update(r.t, s, e, &r.u);
             trace.t.push(r.t);
             trace.sigma.push(s);
