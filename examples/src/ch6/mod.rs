@@ -164,4 +164,5 @@ pub fn run_all() -> Vec<Ch6Run> {
     ]
 }
 
+pub mod hand;
 pub mod section;

@@ -213,6 +213,32 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     })
 }
 
+/// |ρ|min and |ρ|max over the domain (exact for a constant ρ, interval arithmetic otherwise).
+pub fn rho_bounds(
+    m: &Model,
+    dynamics: &SurfaceDynamics,
+    diags: &mut Diagnostics,
+) -> Option<(f64, f64, CheckKind)> {
+    match m.arena.as_const(dynamics.rho) {
+        Some(r) => Some((r.abs(), r.abs(), CheckKind::Exact)),
+        None => match eval_over_domain(m, dynamics.rho) {
+            Ok(iv) => Some((iv.mig(), iv.mag(), CheckKind::Interval)),
+            Err(msg) => {
+                diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
+                None
+            }
+        },
+    }
+}
+
+/// The compensation control u_c = −θ/ρ (2.3), simplified.
+pub fn compensation(m: &mut Model, dynamics: &SurfaceDynamics) -> Id {
+    let a = &mut m.arena;
+    let q = a.div(dynamics.theta, dynamics.rho);
+    let n = a.neg(q);
+    a.simplify(n).map(|r| r.0).unwrap_or(n)
+}
+
 /// Coefficients of σ in e_1…e_n when σ is linear in the errors with constant coefficients.
 fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f64>> {
     let mut cs = Vec::new();
@@ -342,16 +368,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         }),
     }
     // ρ ≠ 0
-    let (rho_min, rho_max, rho_kind) = match m.arena.as_const(dynamics.rho) {
-        Some(r) => (r.abs(), r.abs(), CheckKind::Exact),
-        None => match eval_over_domain(m, dynamics.rho) {
-            Ok(iv) => (iv.mig(), iv.mag(), CheckKind::Interval),
-            Err(msg) => {
-                diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
-                return None;
-            }
-        },
-    };
+    let (rho_min, rho_max, rho_kind) = rho_bounds(m, &dynamics, diags)?;
     checks.push(Check::greater(
         "control.rho",
         "(2.3): ρ = (D_en σ)·b ≠ 0",
@@ -413,12 +430,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
             });
         }
     }
-    let u_c = {
-        let a = &mut m.arena;
-        let q = a.div(dynamics.theta, dynamics.rho);
-        let n = a.neg(q);
-        a.simplify(n).map(|r| r.0).unwrap_or(n)
-    };
+    let u_c = compensation(m, &dynamics);
     let gain = m.arena.num(k);
     let laws = vec![
         ("sigma".to_string(), m.arena.display(dynamics.sigma)),

@@ -6,7 +6,7 @@
 //! (2.34)–(2.36) as functions of k(t1), and Remark 2.4 (τ ≥ 10 T_s).
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
-use super::classic::{eval_over_domain, surface_dynamics};
+use super::classic::{compensation, eval_over_domain, rho_bounds, surface_dynamics};
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -179,16 +179,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         &format!("|dot({})| <= βd", w.sym.name),
         diags,
     )?;
-    let (rho_min, rho_max, rho_kind) = match m.arena.as_const(dynamics.rho) {
-        Some(r) => (r.abs(), r.abs(), CheckKind::Exact),
-        None => match eval_over_domain(m, dynamics.rho) {
-            Ok(iv) => (iv.mig(), iv.mag(), CheckKind::Interval),
-            Err(msg) => {
-                diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
-                return None;
-            }
-        },
-    };
+    let (rho_min, rho_max, rho_kind) = rho_bounds(m, &dynamics, diags)?;
     let bound_kind = if k0_kind == CheckKind::Exact && kd_kind == CheckKind::Exact {
         CheckKind::Exact
     } else {
@@ -391,12 +382,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         value: t32,
         reference: "(2.34): t3 − t2 ≤ (σ(t2) + τ1(β0 + k(t1) + γ1))/((γ1 − β0)|ρ|min)".into(),
     });
-    let u_c = {
-        let a = &mut m.arena;
-        let q = a.div(dynamics.theta, dynamics.rho);
-        let n = a.neg(q);
-        a.simplify(n).map(|r| r.0).unwrap_or(n)
-    };
+    let u_c = compensation(m, &dynamics);
     let laws = vec![
         ("sigma".to_string(), m.arena.display(dynamics.sigma)),
         ("theta".to_string(), m.arena.display(dynamics.theta)),
