@@ -277,3 +277,17 @@ fn builder_writes_modules_and_reports_rendered_errors() {
         Err(smc_dsl::build::BuildError::Read { .. })
     ));
 }
+
+/// The shipped `.smc` descriptions check, generate and simulate.
+#[test]
+fn shipped_descriptions_work_with_every_command() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/smc");
+    for f in ["vdp_filtering.smc", "ch6_case1_new.smc"] {
+        let path = format!("{dir}/{f}");
+        for cmd in ["check", "gen", "sim"] {
+            let (mut out, mut err) = (Vec::new(), Vec::new());
+            let code = smc_dsl::cli::run(["smc", cmd, path.as_str()], &mut out, &mut err);
+            assert_eq!(code, 0, "smc {cmd} {f}: {}", String::from_utf8_lossy(&err));
+        }
+    }
+}
