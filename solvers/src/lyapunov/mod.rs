@@ -1,6 +1,6 @@
 //! Continuous Lyapunov equation `AᵀX + XA + Q = 0` by Bartels–Stewart.
 //!
-//! `A = Z T Zᵀ` (real Schur form, [`schur`]), then `TᵀY + YT = −ZᵀQZ` is solved
+//! `A = Z T Zᵀ` (real Schur form, computed in the private `schur` module), then `TᵀY + YT = −ZᵀQZ` is solved
 //! block by block (1×1 and 2×2 diagonal blocks of `T`, each a Sylvester
 //! equation of size ≤ 4 solved by Gaussian elimination with complete
 //! pivoting) and `X = Z Y Zᵀ`. The cost is O(n³) for any `n`; there is no size
