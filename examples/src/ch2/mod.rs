@@ -149,7 +149,8 @@ macro_rules! run_ch2 {
             t_end: <$ty>::SIM_T_END,
             substeps: <$ty>::SIM_SUBSTEPS,
             x0: <$ty>::SIM_X0,
-            band: 0.01,
+            // above the ≈ 0.012 sampled-data chattering of |σ| at T_s = 1 ms in sliding
+            band: 0.02,
             surge: <$ty>::SIM_SURGES.first().copied(),
         };
         let mut c = <$ty>::new();
