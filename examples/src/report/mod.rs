@@ -57,8 +57,10 @@ fn kind(k: CheckKind) -> &'static str {
     }
 }
 
-/// The JSON of one design.
-pub fn design_json(d: &DesignEntry) -> Value {
+/// The JSON of one design, in the section of `chapter` (a baseline such as the conventional SMC
+/// of chapter 2 is reported in the chapter that compares with it; `scheme_chapter` is where its
+/// scheme comes from).
+pub fn design_json(d: &DesignEntry, chapter: u32) -> Value {
     let r = d.report;
     let checks: Vec<Value> = r
         .checks
@@ -100,7 +102,7 @@ pub fn design_json(d: &DesignEntry) -> Value {
         })
     });
     json!({
-        "name": r.name, "label": d.label, "chapter": r.chapter, "scheme": r.scheme,
+        "name": r.name, "label": d.label, "chapter": chapter, "scheme_chapter": r.chapter, "scheme": r.scheme,
         "checks": checks, "derived": derived, "matrices": matrices, "metrics": metrics,
     })
 }
