@@ -111,7 +111,7 @@ pub fn design_json(d: &DesignEntry, chapter: u32) -> Value {
 pub fn report_json(sections: &[Section]) -> Value {
     let designs: Vec<Value> = sections
         .iter()
-        .flat_map(|s| s.designs.iter().map(design_json))
+        .flat_map(|s| s.designs.iter().map(|d| design_json(d, s.chapter)))
         .collect();
     let findings: Vec<Value> = sections
         .iter()
