@@ -7,6 +7,7 @@
 //! without gain shaping (Fig. 2.5), the proposed scheme (Figs. 2.6–2.8) and the proposed scheme
 //! with the disturbance surge at t = 2.3 s (Figs. 2.9–2.10).
 
+pub mod hand;
 pub mod section;
 
 /// One chapter-2 controller: plant, reference model, bounds and surface of §2.5.
