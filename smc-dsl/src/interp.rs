@@ -138,6 +138,9 @@ impl Interpreter {
                 };
                 (d.sigma, d.u_c, law)
             }
+            Design::Integral(_) => {
+                return Err(InterpError::Unsupported("integral".into()));
+            }
         };
         let memory = Memory {
             xd: model

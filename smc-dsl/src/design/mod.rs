@@ -4,6 +4,7 @@ pub mod checks;
 pub mod classic;
 pub mod filtering;
 pub mod hurwitz;
+pub mod integral;
 pub mod options;
 pub mod smoothing;
 
@@ -12,7 +13,7 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering"];
+pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "integral"];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
@@ -21,6 +22,8 @@ pub enum Design {
     Classic(classic::ClassicDesign),
     /// SMC with closed-loop filtering (chapter 2).
     Filtering(filtering::FilteringDesign),
+    /// Integral sliding-mode control (chapter 4).
+    Integral(integral::IntegralDesign),
 }
 
 impl Design {
@@ -29,6 +32,7 @@ impl Design {
         match self {
             Design::Classic(d) => &d.report,
             Design::Filtering(d) => &d.report,
+            Design::Integral(d) => &d.report,
         }
     }
 }
@@ -38,6 +42,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
     let d = match m.scheme.name.as_str() {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
+        "integral" => integral::design_integral(m, diags).map(Design::Integral),
         "" => None,
         other => {
             diags.error(

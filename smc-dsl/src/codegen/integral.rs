@@ -1,0 +1,108 @@
+//! Code for integral sliding-mode control (chapter 4): the integral surface (4.4) with its
+//! integrator state, κ (4.10), the per-sample gain β (4.5) and the unit vector or its saturation.
+//!
+//! Discretisation of (4.4): σ_k = H e_k − H e_0 − z_k with z_{k+1} = z_k + T_s·H(f + Bκ)(e_k),
+//! the left rectangle rule (forward Euler). The controller knows only e_k at sample k and holds
+//! u_k over the interval (ZOH), so the integrand at e_k is what it can use without predicting
+//! e_{k+1}; σ_0 = 0 exactly, and the O(T_s) drift per step is a bounded perturbation of σ̇ that
+//! the switching term absorbs (α > 0 covers it when β's margin does).
+
+use super::shell::{shell, Shell};
+use super::{lit, scalar_ty};
+use crate::design::integral::{IntegralDesign, SurfaceForm};
+use crate::ir::{Model, Scalar};
+use proc_macro2::TokenStream;
+use quote::quote;
+
+/// The controller.
+pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStream, String> {
+    let ty = scalar_ty(s);
+    let zero = lit(0.0, s);
+    let one = lit(1.0, s);
+    let ts = lit(m.sample_time, s);
+    // u_s = −β·ν/|ν| with ν = (HB)ᵀσ (m = 1), 0 at σ = 0; or −β·sign(HB)·sat(σ/φ)
+    let switch = match d.phi {
+        None => quote! {
+            let nu = hb * sigma;
+            let unit = if nu > #zero { #one } else if nu < #zero { -#one } else { #zero };
+        },
+        Some(phi) => {
+            let inv = lit(1.0 / phi, s);
+            quote! {
+                let q = sigma * #inv;
+                let q = if q > #one { #one } else if q < -#one { -#one } else { q };
+                let sg = if hb > #zero { #one } else if hb < #zero { -#one } else { #zero };
+                let unit = sg * q;
+            }
+        }
+    };
+    let (sigma_stmt, fields, init, post, outputs) = match d.form {
+        SurfaceForm::Integral => (
+            quote! {
+                if !self.started {
+                    // σ(0) = 0: remember H e(0) at the first sample (4.4)
+                    self.started = true;
+                    self.s0 = s_lin;
+                }
+                let sigma = s_lin - self.s0 - self.z;
+            },
+            quote!(started: bool, s0: #ty, z: #ty,),
+            quote!(started: false, s0: #zero, z: #zero,),
+            quote!(self.z += #ts * drift;),
+            vec![
+                ("s_lin".to_string(), d.s_lin),
+                ("drift".to_string(), d.drift),
+                ("u_c".to_string(), d.kappa),
+                ("hb".to_string(), d.hb),
+                ("beta".to_string(), d.beta),
+            ],
+        ),
+        SurfaceForm::Linear => (
+            TokenStream::new(),
+            TokenStream::new(),
+            TokenStream::new(),
+            TokenStream::new(),
+            vec![
+                ("sigma".to_string(), d.s_lin),
+                ("u_c".to_string(), d.kappa),
+                ("hb".to_string(), d.hb),
+                ("beta".to_string(), d.beta),
+            ],
+        ),
+    };
+    let doc = match d.form {
+        SurfaceForm::Integral => "integral sliding-mode control, thesis (4.4), (4.5), (4.10)",
+        SurfaceForm::Linear => "conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4 baseline)",
+    };
+    let items = match d.form {
+        SurfaceForm::Integral => quote! {
+            /// The integrator state z = ∫H(f + Bκ) of (4.4).
+            pub fn integral_state(&self) -> #ty {
+                self.z
+            }
+        },
+        SurfaceForm::Linear => TokenStream::new(),
+    };
+    shell(Shell {
+        m,
+        s,
+        report: &d.report,
+        scheme_doc: doc,
+        fields,
+        init,
+        outputs,
+        law: quote! {
+            #sigma_stmt
+            #switch
+            let u_s = -beta * unit;
+            let u = u_c + u_s;
+        },
+        post,
+        out_fields: quote! {
+            /// The gain β(e, t) of (4.5) at this sample.
+            pub beta: #ty,
+        },
+        out_values: quote!(beta,),
+        items,
+    })
+}
