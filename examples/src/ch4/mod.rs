@@ -124,6 +124,14 @@ impl Ch4Run {
             None => Some(0.0),
         }
     }
+    /// First time ‖e‖ ≤ `eps` (None if never).
+    pub fn first_below(&self, eps: f64) -> Option<f64> {
+        self.t
+            .iter()
+            .zip(&self.e)
+            .find(|(_, e)| e[0].hypot(e[1]) <= eps)
+            .map(|(t, _)| *t)
+    }
     /// max |σ| over [from, to].
     pub fn max_sigma(&self, from: f64, to: f64) -> f64 {
         self.t
