@@ -56,8 +56,24 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
+    eprint!("chapter 4: simulating 5 controllers … ");
+    let _ = std::io::stderr().flush();
+    let runs4 = smc_examples::ch4::run_all();
+    eprintln!("done");
+    for r in &runs4 {
+        println!(
+            "ch4  {:<12} max‖e‖ [10,20]={:<8.4} first ‖e‖≤0.1 at {:<7} ‖e(end)‖={:<9.2e} faults={} hard checks: {}",
+            r.name,
+            r.max_norm(10.0, 20.0),
+            r.first_below(0.1).map_or("-".into(), |t| format!("{t:.2}")),
+            r.e.last().map_or(f64::NAN, |e| e[0].hypot(e[1])),
+            r.faults,
+            if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
+        );
+    }
     let sections = vec![
         smc_examples::ch2::section::section(&runs2),
+        smc_examples::ch4::section::section(&runs4),
         smc_examples::ch6::section::section(&runs),
     ];
     let dir = out_dir();
