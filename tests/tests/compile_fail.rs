@@ -11,6 +11,7 @@ fn ui() {
         "entries",
         "functions",
         "limits",
+        "lmi",
         "multi",
         "names",
         "plant",

@@ -173,6 +173,8 @@ fn step_never_allocates_and_outputs_stay_finite() {
                 ch6::Case2bSat,
                 ch6::Case2bZinober,
                 ch6::Case2bNew,
+                smc_examples::ch4::IsmcCase1,
+                smc_examples::ch4::LinearCase1,
             );
             run!(
                 tallies[1].1,

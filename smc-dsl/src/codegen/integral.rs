@@ -48,7 +48,14 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
             },
             quote!(started: bool, s0: #ty, z: #ty,),
             quote!(started: false, s0: #zero, z: #zero,),
-            quote!(self.z += #ts * drift;),
+            // a non-finite integrand (states far outside the domain) leaves z as it was, so one
+            // bad sample does not latch every later sample into a fault
+            quote! {
+                let z = self.z + #ts * drift;
+                if <#ty as ::smc_runtime::Real>::is_finite(z) {
+                    self.z = z;
+                }
+            },
             vec![
                 ("s_lin".to_string(), d.s_lin),
                 ("drift".to_string(), d.drift),
