@@ -9,6 +9,7 @@
 //! The bounds |w_i| ≤ 1 give β_u = ‖E‖_F·√2 ≥ √2‖E‖, the thesis' β_u, for both cases. α = 0.5
 //! is our choice (the thesis does not give α).
 
+pub mod hand;
 pub mod section;
 
 /// One chapter-4 controller: plant, bounds and domain of §4.4.

@@ -729,14 +729,10 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 });
             }
             // the thesis' reading NNᵀ = I, for comparison with its printed P
-            if let Ok(th) = riccati_inequality_lmi(
-                &fm,
-                &bm,
-                rs,
-                rhos,
-                &[DMatrix::identity(n, n)],
-                &opts,
-            ) {
+            let t0 = std::time::Instant::now();
+            let th = riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts);
+            solver_seconds += t0.elapsed().as_secs_f64();
+            if let Ok(th) = th {
                 if let Some(pth) = th.p {
                     let pth = pth * q;
                     derived.push(Derived {
