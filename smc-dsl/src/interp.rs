@@ -70,6 +70,14 @@ enum Law {
         lpf1: (f64, f64),
         lpf2: Option<(f64, f64, f64)>,
     },
+    /// Chapter 4: σ = He − He(0) − z (integral) or He (linear), u = κ − β·unit.
+    Integral {
+        drift: Id,
+        hb: Id,
+        beta: Id,
+        phi: Option<f64>,
+        integral: bool,
+    },
 }
 
 /// The controller's memory (what the generated struct holds).
@@ -81,6 +89,8 @@ struct Memory {
     sliding: bool,
     u_v: f64,
     k: f64,
+    s0: f64,
+    z: f64,
 }
 
 /// The plant truth in force from `at` on.
@@ -138,9 +148,17 @@ impl Interpreter {
                 };
                 (d.sigma, d.u_c, law)
             }
-            Design::Integral(_) => {
-                return Err(InterpError::Unsupported("integral".into()));
-            }
+            Design::Integral(d) => (
+                d.s_lin,
+                d.kappa,
+                Law::Integral {
+                    drift: d.drift,
+                    hb: d.hb,
+                    beta: d.beta,
+                    phi: d.phi,
+                    integral: d.form == crate::design::integral::SurfaceForm::Integral,
+                },
+            ),
         };
         let memory = Memory {
             xd: model
@@ -151,7 +169,7 @@ impl Interpreter {
                 .unwrap_or_default(),
             k: match &law {
                 Law::Filtering { k0, .. } => *k0,
-                Law::Classic { .. } => 0.0,
+                Law::Classic { .. } | Law::Integral { .. } => 0.0,
             },
             ..Memory::default()
         };
@@ -261,8 +279,9 @@ impl Interpreter {
         if !t.is_finite() || !x.iter().all(|v| v.is_finite()) {
             return Ok(fault);
         }
-        let sigma = self.eval(self.sigma, t, x, 0.0)?;
+        let mut sigma = self.eval(self.sigma, t, x, 0.0)?;
         let u_c = self.eval(self.u_c, t, x, 0.0)?;
+        let mut drift_now = 0.0;
         let (u, u_s, u_v, u_sw) = match self.law.clone() {
             Law::Classic { gain, switching } => {
                 let u_s = -gain * switching.eval(sigma);
@@ -306,6 +325,31 @@ impl Interpreter {
                 };
                 (u_c + k_s * u_sw + u_v, k_s * u_sw, u_v, u_sw)
             }
+            Law::Integral {
+                drift,
+                hb,
+                beta,
+                phi,
+                integral,
+            } => {
+                let hb = self.eval(hb, t, x, 0.0)?;
+                let beta = self.eval(beta, t, x, 0.0)?;
+                if integral {
+                    drift_now = self.eval(drift, t, x, 0.0)?;
+                    let mem = &mut self.memory;
+                    if !mem.started {
+                        mem.started = true;
+                        mem.s0 = sigma;
+                    }
+                    sigma = sigma - mem.s0 - mem.z;
+                }
+                let unit = match phi {
+                    None => Switching::Sign.eval(hb * sigma),
+                    Some(p) => Switching::Sign.eval(hb) * (sigma / p).clamp(-1.0, 1.0),
+                };
+                let u_s = -beta * unit;
+                (u_c + u_s, u_s, 0.0, 0.0)
+            }
         };
         if !(u.is_finite() && sigma.is_finite() && u_c.is_finite()) {
             return Ok(fault);
@@ -317,6 +361,12 @@ impl Interpreter {
                 if let Some((a, b, q)) = lpf2 {
                     mem.k = a * mem.k + b * sigma.abs().powf(*q);
                 }
+            }
+        }
+        if let Law::Integral { integral: true, .. } = &self.law {
+            let z = self.memory.z + self.model.sample_time * drift_now;
+            if z.is_finite() {
+                self.memory.z = z;
             }
         }
         self.advance_reference(t)?;
