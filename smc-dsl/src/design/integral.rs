@@ -884,3 +884,7 @@ fn flag(
         span,
     )
 }
+
+#[cfg(test)]
+#[path = "integral_tests.rs"]
+mod tests;

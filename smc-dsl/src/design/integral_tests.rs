@@ -1,0 +1,109 @@
+//! Unit tests of the chapter-4 design: extraction of f, B, E and the roles, the NNᵀ bound, the
+//! LMI and its errors.
+
+use crate::design::Design;
+use crate::{compile_str, CodegenOptions};
+
+fn src(plant: &str, unc: &str, scheme: &str) -> String {
+    format!(
+        "name: C, sample_time: 0.001, states: [x1, x2], input: u, plant: {{ {plant} }}, \
+         uncertainty: {{ {unc} }}, domain: {{ x1 in [-2, 2], x2 in [-2, 2] }}, scheme: integral {{ {scheme} }},"
+    )
+}
+
+const PLANT: &str = "dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2, \
+                     dot(x2) = -2*x1 - 4*x2 + (1 + db)*u + eta + sin(x1)*w1 + cos(x1)*w2";
+const UNC: &str = "|db| <= 0.2, |eta| <= 1, |w1| <= 1, |w2| <= 1";
+const SCHEME: &str = "H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta, input_uncertainty: db";
+
+fn err_of(s: &str) -> String {
+    match compile_str(s, CodegenOptions::default()) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e
+            .into_iter()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join("\n"),
+    }
+}
+
+#[test]
+fn section_4_4_design_is_certified() {
+    let c = compile_str(&src(PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
+    let Design::Integral(d) = &c.design else {
+        panic!("not integral")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    let p = d.p.clone().expect("P");
+    // P satisfies (4.15) with the exact NNᵀ = [[1, −½], [−½, ¼]] too
+    let w = nalgebra::dmatrix![1.0, -0.5; -0.5, 0.25];
+    let pt = solvers::lmi::riccati::RiccatiPoint {
+        g: nalgebra::dmatrix![0.0, 1.0; -2.0, -4.0],
+        b: nalgebra::dmatrix![0.0; 1.0],
+        r: 0.1,
+        w,
+    };
+    let res = solvers::lmi::riccati::riccati_residual(&p, &pt, 1.2);
+    assert!(res.symmetric_eigen().eigenvalues.max() < 0.0);
+}
+
+#[test]
+fn nn_bound_dominates_the_exact_value() {
+    let c = compile_str(&src(PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
+    let Design::Integral(d) = &c.design else {
+        panic!()
+    };
+    let b = d
+        .report
+        .derived
+        .iter()
+        .find(|x| x.name == "sigma_max_N_bound")
+        .unwrap()
+        .value;
+    assert!(b >= 1.25f64.sqrt() && b < 1.25f64.sqrt() * 1.001, "{b}");
+}
+
+#[test]
+fn rho_too_small_reports_the_smallest_feasible_rho() {
+    let e = err_of(&src(PLANT, UNC, &SCHEME.replace("rho: 1.2", "rho: 0.5")));
+    assert!(e.contains("not certified feasible"), "{e}");
+    assert!(e.contains("smallest ρ the toolkit certifies for r = 0.1 is 1.13"), "{e}");
+}
+
+#[test]
+fn matched_role_is_checked() {
+    let e = err_of(&src(
+        "dot(x1) = x2 + eta, dot(x2) = -2*x1 - 4*x2 + u",
+        "|eta| <= 1",
+        "H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta",
+    ));
+    assert!(e.contains("plant.matched"), "{e}");
+}
+
+#[test]
+fn hb_zero_is_an_error() {
+    let e = err_of(&src(
+        "dot(x1) = x2, dot(x2) = -2*x1 - 4*x2 + u",
+        "|eta| <= 1",
+        "H: [1, 0], r: 0.1, rho: 1.2, alpha: 0.5",
+    ));
+    assert!(e.contains("hb.invertible"), "{e}");
+}
+
+#[test]
+fn unknown_role_and_multi_input_are_errors() {
+    let e = err_of(&src(PLANT, UNC, &SCHEME.replace("matched: eta", "matched: nope")));
+    assert!(e.contains("`matched` must name one declared uncertainty"), "{e}");
+    let e = err_of(&src(PLANT, UNC, &SCHEME.replace("alpha: 0.5, ", "")));
+    assert!(e.contains("alpha"), "{e}");
+}
+
+#[test]
+fn linear_surface_needs_no_lmi() {
+    let c = compile_str(
+        &src(PLANT, UNC, "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear"),
+        CodegenOptions::default(),
+    )
+    .expect("compiles");
+    assert!(c.design.report().checks.iter().all(|c| c.id != "eq4.15"));
+}
