@@ -34,7 +34,10 @@ fn design_numbers_of_section_4_4() {
     // but N = (I − b(Hb)⁻¹H)E has NNᵀ = [[1, −½], [−½, ¼]] (σ_max = √1.25, not 1): the
     // printed P violates (4.15) for the true N, the toolkit's P satisfies it
     let smax = derived("sigma_max_N_bound");
-    assert!(smax >= 1.25f64.sqrt() && smax < 1.25f64.sqrt() + 1e-3, "{smax}");
+    assert!(
+        smax >= 1.25f64.sqrt() && smax < 1.25f64.sqrt() + 1e-3,
+        "{smax}"
+    );
     assert!(derived("thesis_P_residual_max_eig") > 0.0);
     let (p11, p12, p22) = (derived("P11"), derived("P12"), derived("P22"));
     assert!((p11 - 6.557).abs() < 0.01 && (p12 - 0.778).abs() < 0.01 && (p22 - 0.274).abs() < 0.01);
@@ -64,7 +67,12 @@ fn closed_loop_claims_of_section_4_4() {
         // the integral surface starts at σ(0) = 0 and stays in the boundary layer; the linear
         // one starts at He(0) = 1.5 and reaches it
         let from = if r.name.starts_with("Ismc") { 0.0 } else { 2.0 };
-        assert!(r.max_sigma(from, 60.0) < 0.02, "{}: {}", r.name, r.max_sigma(from, 60.0));
+        assert!(
+            r.max_sigma(from, 60.0) < 0.02,
+            "{}: {}",
+            r.name,
+            r.max_sigma(from, 60.0)
+        );
     }
     let (i1, l1, i0, i2, l2) = (
         get("IsmcCase1"),
@@ -83,6 +91,9 @@ fn closed_loop_claims_of_section_4_4() {
     assert!(l1.first_below(0.1).unwrap() > i1.first_below(0.1).unwrap());
     // case 2 (w ∈ L2 ∩ L∞): e → 0 (Fig. 4.3); the linear surface is slower (Fig. 4.4)
     let end2 = i2.max_norm(50.0, 60.0);
-    assert!(end2 < 0.2 * i2.max_norm(10.0, 20.0), "ISMC case 2 tail {end2}");
+    assert!(
+        end2 < 0.2 * i2.max_norm(10.0, 20.0),
+        "ISMC case 2 tail {end2}"
+    );
     assert!(l2.max_norm(50.0, 60.0) > 1.5 * end2);
 }

@@ -16,7 +16,12 @@ macro_rules! compare {
             let t = k as f64 * ts;
             let g = gen.step(t, &x);
             let i = ip.step(t, &x).expect("evaluates");
-            for (a, b) in [(g.u, i.u), (g.sigma, i.sigma), (g.u_s, i.u_s), (g.u_c, i.u_c)] {
+            for (a, b) in [
+                (g.u, i.u),
+                (g.sigma, i.sigma),
+                (g.u_s, i.u_s),
+                (g.u_c, i.u_c),
+            ] {
                 worst = worst.max((a - b).abs() / (1.0 + a.abs()));
             }
             assert_eq!(g.fault, i.fault);

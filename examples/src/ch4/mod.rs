@@ -144,7 +144,14 @@ impl Ch4Run {
 }
 
 /// RK4 of the true plant over one sample with u held (ZOH), `substeps` steps.
-fn rk4(f: fn(f64, &[f64; 2], f64) -> [f64; 2], t: f64, x: [f64; 2], u: f64, ts: f64, n: u32) -> [f64; 2] {
+fn rk4(
+    f: fn(f64, &[f64; 2], f64) -> [f64; 2],
+    t: f64,
+    x: [f64; 2],
+    u: f64,
+    ts: f64,
+    n: u32,
+) -> [f64; 2] {
     let h = ts / f64::from(n);
     let mut x = x;
     for k in 0..n {

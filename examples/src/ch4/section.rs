@@ -27,8 +27,16 @@ pub fn section(runs: &[Ch4Run]) -> Section<'_> {
                 "t [s]",
                 "e",
                 &[
-                    Series { label: "e1", x: &r.t, y: &a },
-                    Series { label: "e2", x: &r.t, y: &b },
+                    Series {
+                        label: "e1",
+                        x: &r.t,
+                        y: &a,
+                    },
+                    Series {
+                        label: "e2",
+                        x: &r.t,
+                        y: &b,
+                    },
                 ],
                 None,
             );
@@ -46,8 +54,16 @@ pub fn section(runs: &[Ch4Run]) -> Section<'_> {
                 "t [s]",
                 "e1",
                 &[
-                    Series { label: "ISMC", x: &a.t, y: &ya },
-                    Series { label: "linear surface", x: &b.t, y: &yb },
+                    Series {
+                        label: "ISMC",
+                        x: &a.t,
+                        y: &ya,
+                    },
+                    Series {
+                        label: "linear surface",
+                        x: &b.t,
+                        y: &yb,
+                    },
                 ],
                 None,
             );

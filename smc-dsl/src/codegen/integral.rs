@@ -79,7 +79,9 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
     };
     let doc = match d.form {
         SurfaceForm::Integral => "integral sliding-mode control, thesis (4.4), (4.5), (4.10)",
-        SurfaceForm::Linear => "conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4 baseline)",
+        SurfaceForm::Linear => {
+            "conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4 baseline)"
+        }
     };
     let items = match d.form {
         SurfaceForm::Integral => quote! {

@@ -149,11 +149,7 @@ fn is_zero(m: &Model, e: Id) -> (bool, CheckKind) {
 /// The LMI is monotone in W (the −W/(2ρ²) term), so a P certified at W̄ is certified for all e.
 pub fn nn_bound(m: &Model, w: &[Vec<Id>]) -> Result<(DMatrix<f64>, f64, bool), String> {
     let n = w.len();
-    let consts: Option<Vec<f64>> = w
-        .iter()
-        .flatten()
-        .map(|&e| m.arena.as_const(e))
-        .collect();
+    let consts: Option<Vec<f64>> = w.iter().flatten().map(|&e| m.arena.as_const(e)).collect();
     if let Some(c) = consts {
         let wm = DMatrix::from_row_slice(n, n, &c);
         let l = wm.clone().symmetric_eigen().eigenvalues.max();
@@ -659,7 +655,13 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             solver_seconds += t0.elapsed().as_secs_f64();
             let sol = match sol {
                 Ok(s) => s,
-                Err(e) => return err(diags, scheme.span, format!("the Riccati LMI (4.15) could not be set up: {e}")),
+                Err(e) => {
+                    return err(
+                        diags,
+                        scheme.span,
+                        format!("the Riccati LMI (4.15) could not be set up: {e}"),
+                    )
+                }
             };
             let rho_span = o.span_of("rho");
             if !sol.certified {
@@ -814,10 +816,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         reference: "min |HB| over the domain".into(),
     });
     let sigma_law = match form {
-        SurfaceForm::Integral => format!(
-            "H e - H e(0) - integral of {}",
-            m.arena.display(drift)
-        ),
+        SurfaceForm::Integral => format!("H e - H e(0) - integral of {}", m.arena.display(drift)),
         SurfaceForm::Linear => m.arena.display(s_lin),
     };
     let sw = match phi {

@@ -67,7 +67,10 @@ fn nn_bound_dominates_the_exact_value() {
 fn rho_too_small_reports_the_smallest_feasible_rho() {
     let e = err_of(&src(PLANT, UNC, &SCHEME.replace("rho: 1.2", "rho: 0.5")));
     assert!(e.contains("not certified feasible"), "{e}");
-    assert!(e.contains("smallest ρ the toolkit certifies for r = 0.1 is 1.13"), "{e}");
+    assert!(
+        e.contains("smallest ρ the toolkit certifies for r = 0.1 is 1.13"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -92,8 +95,15 @@ fn hb_zero_is_an_error() {
 
 #[test]
 fn unknown_role_and_multi_input_are_errors() {
-    let e = err_of(&src(PLANT, UNC, &SCHEME.replace("matched: eta", "matched: nope")));
-    assert!(e.contains("`matched` must name one declared uncertainty"), "{e}");
+    let e = err_of(&src(
+        PLANT,
+        UNC,
+        &SCHEME.replace("matched: eta", "matched: nope"),
+    ));
+    assert!(
+        e.contains("`matched` must name one declared uncertainty"),
+        "{e}"
+    );
     let e = err_of(&src(PLANT, UNC, &SCHEME.replace("alpha: 0.5, ", "")));
     assert!(e.contains("alpha"), "{e}");
 }
@@ -101,7 +111,11 @@ fn unknown_role_and_multi_input_are_errors() {
 #[test]
 fn linear_surface_needs_no_lmi() {
     let c = compile_str(
-        &src(PLANT, UNC, "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear"),
+        &src(
+            PLANT,
+            UNC,
+            "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear",
+        ),
         CodegenOptions::default(),
     )
     .expect("compiles");
