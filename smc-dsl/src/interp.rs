@@ -138,6 +138,11 @@ impl Interpreter {
                 };
                 (d.sigma, d.u_c, law)
             }
+            Design::Hinf(_) => {
+                return Err(InterpError::Unsupported(
+                    "the chapter-3 `hinf` scheme (use the generated controller)".into(),
+                ))
+            }
         };
         let memory = Memory {
             xd: model

@@ -6,6 +6,7 @@
 
 mod classic;
 mod filtering;
+mod hinf;
 mod refmodel;
 pub mod report;
 mod shell;
@@ -33,6 +34,7 @@ pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStre
     let mut out = match d {
         Design::Classic(c) => classic::controller(m, c, scalar)?,
         Design::Filtering(f) => filtering::controller(m, f, scalar)?,
+        Design::Hinf(h) => hinf::controller(m, h, scalar)?,
     };
     if let Some(spec) = &m.simulate {
         out.extend(sim::simulation_truth(m, spec)?);

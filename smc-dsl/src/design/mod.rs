@@ -3,6 +3,7 @@
 pub mod checks;
 pub mod classic;
 pub mod filtering;
+pub mod hinf;
 pub mod hurwitz;
 pub mod options;
 pub mod smoothing;
@@ -12,7 +13,7 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering"];
+pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "hinf"];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
@@ -21,6 +22,8 @@ pub enum Design {
     Classic(classic::ClassicDesign),
     /// SMC with closed-loop filtering (chapter 2).
     Filtering(filtering::FilteringDesign),
+    /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
+    Hinf(hinf::HinfDesign),
 }
 
 impl Design {
@@ -29,6 +32,7 @@ impl Design {
         match self {
             Design::Classic(d) => &d.report,
             Design::Filtering(d) => &d.report,
+            Design::Hinf(d) => &d.report,
         }
     }
 }
@@ -38,6 +42,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
     let d = match m.scheme.name.as_str() {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
+        "hinf" => hinf::design_hinf(m, diags).map(Design::Hinf),
         "" => None,
         other => {
             diags.error(

@@ -1,0 +1,1 @@
+//! The chapter-3 section of the thesis report (filled in below).

@@ -1,0 +1,491 @@
+//! Nonlinear H∞ sliding surface for cascaded systems (thesis chapter 3, (3.8)–(3.17), (3.34)).
+//!
+//! From the cascaded form (3.1) (extracted by [`cascade`]) the design solves the Riccati
+//! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1), with the
+//! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]), and
+//! derives symbolically
+//!
+//! - σ1 = (1/r1)B1ᵀPe1 + ζ (3.9)/(3.26) with ζ from Assumption 3.4,
+//! - σ = σ1 + φ(x2), φ(x2) = x2 (3.8),
+//! - u_c = −Γ⁻¹[D_tσ1 + D_x1dσ1·ẋ1d + S(f1 + B1φ) + (D_x2φ)f2 + SC1C1ᵀSᵀσ/(4ρm²)] (3.16) — the
+//!   thesis prints "D_x2 f2"; its proof (3.19) and Example 1 (3.41) use (D_x2φ)f2, which is what is
+//!   generated,
+//! - u_s = −ψ/(1 − ε_b2)·Γᵀσ/(‖Γᵀσ‖ + ε e^{−νt}) (3.34), ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ.
+
+pub mod bound;
+pub mod cascade;
+
+use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::options::Options;
+use crate::diag::{Diagnostics, SpanRange};
+use crate::ir::{Model, OptionValue};
+use crate::sym::{Arena, Id};
+use nalgebra::DMatrix;
+use solvers::interval::Interval;
+use solvers::lmi::riccati::{min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint};
+use solvers::riccati::thesis::{scalar_bound, solve_thesis_riccati};
+
+/// The designed chapter-3 controller (expressions in the states and `t`, one per input).
+#[derive(Clone, Debug)]
+pub struct HinfDesign {
+    /// σ (3.8), one per input.
+    pub sigma: Vec<Id>,
+    /// u_c (3.16).
+    pub u_c: Vec<Id>,
+    /// u_s (3.34).
+    pub u_s: Vec<Id>,
+    /// The static P of (3.25).
+    pub p: DMatrix<f64>,
+    /// The bound w̄ with C1C1ᵀ ⪯ w̄I over the domain.
+    pub w_bar: f64,
+    /// The extracted cascaded form.
+    pub cascade: cascade::Cascade,
+    /// Design report.
+    pub report: DesignReport,
+}
+
+fn simp(a: &mut Arena, e: Id) -> Id {
+    a.simplify(e).map(|r| r.0).unwrap_or(e)
+}
+
+/// The interval a symbol ranges over in the declared domain.
+fn domain_of(m: &Model, s: Id) -> Option<Interval> {
+    m.domain.iter().find(|d| d.0 == s).map(|d| d.1)
+}
+
+/// Interval enclosure over the whole domain (uncertainty symbols over their ± bound).
+fn enclose(m: &Model, e: Id, extra: &[(Id, Interval)]) -> Result<Interval, String> {
+    let env = |s: Id| {
+        extra
+            .iter()
+            .find(|p| p.0 == s)
+            .map(|p| p.1)
+            .or_else(|| domain_of(m, s))
+    };
+    m.arena.eval_interval(e, &env).map_err(|x| x.to_string())
+}
+
+/// Design the `hinf` scheme.
+pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign> {
+    let scheme_span = m.scheme.span;
+    let opts_owned = m.scheme.options.clone();
+    let o = Options::new(&opts_owned, scheme_span, "scheme `hinf`");
+    let r1_opt = o.get("r1");
+    let rho1 = o.positive("rho1", diags);
+    let rho0 = o.positive("rho0", diags);
+    let delta = o.positive("delta", diags);
+    let eps = o.positive("eps", diags);
+    let nu = o.positive("nu", diags);
+    let eps_b2_user = o.optional_num("eps_b2", diags);
+    let phi2_user = o.optional_positive("phi2", diags);
+    o.finish(diags);
+    let r1 = match r1_opt.map(|o| &o.value) {
+        Some(OptionValue::Num(v)) if *v > 0.0 => Some(*v),
+        Some(OptionValue::Num(v)) => {
+            diags.error(o.span_of("r1"), format!("`r1` of scheme `hinf` must be positive, found {v}"));
+            None
+        }
+        Some(_) => {
+            diags.error(o.span_of("r1"), "a state-dependent `r1` (thesis Example 2) is not supported yet by the generated controller; give a positive constant");
+            None
+        }
+        None => {
+            diags.error(scheme_span, "scheme `hinf` needs `r1: value` (the weight r1 > 0 of (3.9))");
+            None
+        }
+    };
+    let (r1, rho1, rho0, delta, eps, nu) = (r1?, rho1?, rho0?, delta?, eps?, nu?);
+    let c = cascade::extract(m, diags)?;
+    let Some(reference) = m.reference.clone() else {
+        diags.error(m.span, "scheme `hinf` needs `reference: { x11 = f(t), … }`: the trajectory x1d of (3.2)");
+        return None;
+    };
+    if reference.model.is_some() {
+        diags.error(reference.span, "scheme `hinf` takes an explicit reference x1d(t) for now; a reference-model ODE (3.2) is not supported yet");
+        return None;
+    }
+    let Some(g1) = c.g1.clone() else {
+        diags.error(m.plant_span, "f1 (the x1 equations without x2 and η1) must be linear in x1 with constant coefficients: the static-P design takes g1 = G1·e1 (Remark 3.1)");
+        return None;
+    };
+    let (n, mm) = (c.x1.len(), c.x2.len());
+    let mut checks = Vec::new();
+    let mut derived = Vec::new();
+    let span = scheme_span;
+    let a = &mut m.arena;
+    let zero = a.num(0.0);
+
+    // --- W = C1 C1ᵀ and its sound bound over the domain
+    let mut w = vec![vec![zero; n]; n];
+    for i in 0..n {
+        for j in 0..n {
+            let mut s = zero;
+            for k in 0..c.eta1.len() {
+                let t = a.mul(c.c1[i][k], c.c1[j][k]);
+                s = a.add(s, t);
+            }
+            w[i][j] = simp(a, s);
+        }
+    }
+    let mut vars: Vec<Id> = Vec::new();
+    for row in &w {
+        for &e in row {
+            for s in m.arena.free_syms(e) {
+                if !vars.contains(&s) {
+                    vars.push(s);
+                }
+            }
+        }
+    }
+    let mut boxes = Vec::new();
+    for &v in &vars {
+        match domain_of(m, v) {
+            Some(b) if b.is_finite() => boxes.push(b),
+            _ => {
+                let name = m.arena.sym_name(v).unwrap_or("?").to_string();
+                diags.error(m.span, format!("C1·C1ᵀ depends on `{name}`: declare its range in `domain: {{ {name} in [lo, hi] }}` so that the Riccati inequality (3.25) can be certified over it"));
+                return None;
+            }
+        }
+    }
+    let t0 = std::time::Instant::now();
+    let eb = match bound::lambda_max_bound(&mut m.arena, &w, &vars, &boxes, 2e-5, 40_000) {
+        Ok(b) => b,
+        Err(e) => {
+            diags.error(m.plant_span, format!("bounding λmax(C1·C1ᵀ) over the domain: {e}"));
+            return None;
+        }
+    };
+    let w_bar = eb.upper;
+    derived.push(Derived { name: "w_bar".into(), value: w_bar, reference: format!("sound bound λmax(C1C1ᵀ) ≤ w̄ over the domain (branch and bound, {} cells; largest value found {:.9})", eb.cells, eb.sampled) });
+    // --- P from (3.25) with W = w̄(1 + 1e-6)·I: the stabilising solution of the equation, so
+    // R(P; w̄I) = −(1e-6·w̄)P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w̄I) on the domain.
+    let b1 = c.b1.clone();
+    let w_design = scalar_bound(n, w_bar * (1.0 + 1e-6));
+    let care = solve_thesis_riccati(&g1, &b1, r1, rho1, &w_design);
+    let p = match care {
+        Ok(s) if s.status.is_stabilising() => s.x,
+        other => {
+            let status = match &other {
+                Ok(s) => format!("{:?} (residual {:.2e})", s.status, s.residual),
+                Err(e) => e.to_string(),
+            };
+            let search = min_feasible_rho(
+                &g1,
+                &b1,
+                r1,
+                &[scalar_bound(n, w_bar)],
+                &RhoSearch { lo: 1e-3, hi: 1e4, rel_tol: 1e-3, max_steps: 40 },
+                &RiccatiLmiOptions::default(),
+            );
+            let hint = match search {
+                Ok(r) => match r.rho {
+                    Some(rho) => format!("the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4} (LMI status at ρ1 = {rho1}: infeasible); raise `rho1` to at least that, or lower `r1`"),
+                    None => format!("no ρ1 ≤ 1e4 is feasible for r1 = {r1}: lower `r1`"),
+                },
+                Err(e) => format!("the ρ1 bisection failed: {e}"),
+            };
+            diags.error(o.span_of("rho1"), format!("the Riccati inequality (3.25) has no solution P ≻ 0 for ρ1 = {rho1}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: CARE status {status}; {hint}"));
+            return None;
+        }
+    };
+    let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let ev = p.clone().symmetric_eigenvalues();
+    checks.push(Check::greater("riccati.P_pos", "Remark 3.1", "λmin(P) > 0", ev.min(), 0.0, CheckKind::Exact, Severity::Hard, span));
+    let res = riccati_residual(
+        &p,
+        &RiccatiPoint { g: g1.clone(), b: b1.clone(), r: r1, w: scalar_bound(n, w_bar) },
+        rho1,
+    );
+    let lam = res.symmetric_eigenvalues().max();
+    checks.push(Check::greater(
+        "riccati.3.25",
+        "(3.25) with Ṗ = 0",
+        "−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there",
+        -lam,
+        0.0,
+        CheckKind::Interval,
+        Severity::Hard,
+        span,
+    ));
+    for i in 0..n {
+        for j in 0..n {
+            derived.push(Derived { name: format!("P[{}][{}]", i + 1, j + 1), value: p[(i, j)], reference: "(3.25) stabilising solution".into() });
+        }
+    }
+    derived.push(Derived { name: "riccati_ms".into(), value: solve_ms, reference: "time to bound C1C1ᵀ and solve (3.25), ms".into() });
+    checks.push(Check::greater("thm3.2.rho0", "Theorem 3.2", "ρ0 > ρ1", rho0, rho1, CheckKind::Exact, Severity::Hard, o.span_of("rho0")));
+    let rho_m = (rho0 * rho0 - rho1 * rho1).max(0.0).sqrt();
+    derived.push(Derived { name: "rho_m".into(), value: rho_m, reference: "ρm = √(ρ0² − ρ1²) (3.16)".into() });
+
+    // --- ε_b2 ≥ ‖ΔB2‖ and φ2 ≥ ‖η2‖ over the domain
+    let mut unc_boxes: Vec<(Id, Interval)> = Vec::new();
+    for u in &m.uncertainties {
+        let Some((b, bspan)) = u.bound else { continue };
+        match enclose(m, b, &[]) {
+            Ok(iv) if iv.is_finite() => unc_boxes.push((u.sym.id, Interval::new(-iv.hi, iv.hi))),
+            _ => {
+                diags.error(bspan, format!("the bound on `{}` must be bounded over `domain`", u.sym.name));
+                return None;
+            }
+        }
+    }
+    for &k in c.delta_b.iter().chain(c.eta2.iter().flatten()) {
+        if m.uncertainties[k].bound.is_none() {
+            diags.error(m.uncertainties[k].sym.span, format!("`{}` needs a bound `|{}| <= …` (Assumptions 3.1/3.2)", m.uncertainties[k].sym.name, m.uncertainties[k].sym.name));
+            return None;
+        }
+    }
+    let mut mags = vec![vec![0.0; mm]; mm];
+    for r in 0..mm {
+        for q in 0..mm {
+            match enclose(m, c.delta_b2[r][q], &unc_boxes) {
+                Ok(iv) => mags[r][q] = iv.mag(),
+                Err(e) => {
+                    diags.error(m.plant_span, format!("bounding ΔB2: {e}"));
+                    return None;
+                }
+            }
+        }
+    }
+    let n1 = (0..mm).map(|q| (0..mm).map(|r| mags[r][q]).sum::<f64>()).fold(0.0, f64::max);
+    let ninf = (0..mm).map(|r| mags[r].iter().sum::<f64>()).fold(0.0, f64::max);
+    let eb2_bound = (n1 * ninf).sqrt();
+    let eps_b2 = match eps_b2_user {
+        Some(v) => {
+            checks.push(Check::at_least("ass3.1.eps_b2", "Assumption 3.1", "ε_b2 ≥ ‖ΔB2‖ over the domain (√(‖ΔB2‖₁‖ΔB2‖∞) with interval entries)", v, eb2_bound, CheckKind::Interval, Severity::Hard, o.span_of("eps_b2")));
+            v
+        }
+        None => eb2_bound,
+    };
+    derived.push(Derived { name: "eps_b2".into(), value: eps_b2, reference: "Assumption 3.1".into() });
+    checks.push(Check::greater("ass3.1.lt1", "Assumption 3.1", "1 > ε_b2", 1.0, eps_b2, CheckKind::Interval, Severity::Hard, m.plant_span));
+    let mut phi2_sq = 0.0;
+    for &k in c.eta2.iter().flatten() {
+        let b = unc_boxes.iter().find(|p| p.0 == m.uncertainties[k].sym.id).map_or(0.0, |p| p.1.hi);
+        phi2_sq += b * b;
+    }
+    let phi2_bound = phi2_sq.sqrt();
+    let phi2 = match phi2_user {
+        Some(v) => {
+            checks.push(Check::at_least("ass3.2.phi2", "Assumption 3.2", "φ2 ≥ ‖η2‖ (√Σ bound²)", v, phi2_bound, CheckKind::Interval, Severity::Hard, o.span_of("phi2")));
+            v
+        }
+        None => phi2_bound,
+    };
+    derived.push(Derived { name: "phi2".into(), value: phi2, reference: "Assumption 3.2".into() });
+
+    // --- Γ = (D_x2 φ) B2 = B2, full rank over the domain (Assumption 3.3)
+    let a = &mut m.arena;
+    let gamma = c.b2.clone();
+    let det = if mm == 1 {
+        gamma[0][0]
+    } else {
+        let p1 = a.mul(gamma[0][0], gamma[1][1]);
+        let p2 = a.mul(gamma[0][1], gamma[1][0]);
+        a.sub(p1, p2)
+    };
+    let det = simp(a, det);
+    let det_iv = match enclose(m, det, &[]) {
+        Ok(iv) => iv,
+        Err(e) => {
+            diags.error(m.plant_span, format!("bounding det Γ: {e}"));
+            return None;
+        }
+    };
+    checks.push(Check::greater("ass3.3.gamma", "Assumption 3.3", "min |det Γ| over the domain > 0, Γ = (D_x2 φ)B2", det_iv.mig(), 0.0, CheckKind::Interval, Severity::Hard, m.plant_span));
+
+    // --- σ1 = B1ᵀPe1/r1 + ζ, ζ = (B1ᵀB1)⁻¹B1ᵀ(f1(0) + G1x1d − ẋ1d)
+    let a = &mut m.arena;
+    let t = m.t;
+    let x1d: Vec<Id> = c.x1.iter().map(|&i| reference.signals[i]).collect();
+    let mut dx1d = Vec::with_capacity(n);
+    for &s in &x1d {
+        let d = a.diff(s, t).ok()?;
+        dx1d.push(d);
+    }
+    let x1_zero: Vec<(Id, Id)> = c.x1.iter().map(|&i| (m.states[i].id, zero)).collect();
+    let mut v = Vec::with_capacity(n);
+    for r in 0..n {
+        let mut s = a.substitute(c.f1[r], &x1_zero).ok()?;
+        for q in 0..n {
+            let k = a.num(g1[(r, q)]);
+            let term = a.mul(k, x1d[q]);
+            s = a.add(s, term);
+        }
+        s = a.sub(s, dx1d[r]);
+        v.push(simp(a, s));
+    }
+    let btb = b1.transpose() * &b1;
+    let Some(btb_inv) = btb.try_inverse() else {
+        diags.error(m.plant_span, "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)");
+        return None;
+    };
+    let pinv = btb_inv * b1.transpose();
+    let mut zeta = Vec::with_capacity(mm);
+    for k in 0..mm {
+        let mut s = zero;
+        for r in 0..n {
+            let kk = a.num(pinv[(k, r)]);
+            let term = a.mul(kk, v[r]);
+            s = a.add(s, term);
+        }
+        zeta.push(simp(a, s));
+    }
+    let mut residual_ok = true;
+    let mut residual_symbolic = true;
+    for r in 0..n {
+        let mut s = v[r];
+        for k in 0..mm {
+            let kk = a.num(-b1[(r, k)]);
+            let term = a.mul(kk, zeta[k]);
+            s = a.add(s, term);
+        }
+        match cascade::is_zero(a, s) {
+            Some(sym) => residual_symbolic &= sym,
+            None => residual_ok = false,
+        }
+    }
+    let kind = if residual_symbolic { CheckKind::Exact } else { CheckKind::Sampled };
+    checks.push(Check::at_least("ass3.4.zeta", "Assumption 3.4", "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)", if residual_ok { 0.0 } else { -1.0 }, 0.0, kind, Severity::Hard, reference.span));
+    let e1: Vec<Id> = c.x1.iter().zip(&x1d).map(|(&i, &d)| a.sub(m.states[i].id, d)).collect();
+    let bp = b1.transpose() * &p / r1;
+    let mut sigma1 = Vec::with_capacity(mm);
+    for k in 0..mm {
+        let mut s = zeta[k];
+        for q in 0..n {
+            let kk = a.num(bp[(k, q)]);
+            let term = a.mul(kk, e1[q]);
+            s = a.add(s, term);
+        }
+        sigma1.push(simp(a, s));
+    }
+    let sigma: Vec<Id> = (0..mm).map(|k| {
+        let s = a.add(sigma1[k], m.states[c.x2[k]].id);
+        simp(a, s)
+    }).collect();
+    // --- u_c (3.16)
+    let rho_m2 = 4.0 * rho_m * rho_m;
+    // SC1 (m × l), S = D_x1 σ1
+    let mut s_mat = vec![vec![zero; n]; mm];
+    for k in 0..mm {
+        for (q, &i) in c.x1.iter().enumerate() {
+            let d = a.diff(sigma1[k], m.states[i].id).ok()?;
+            s_mat[k][q] = simp(a, d);
+        }
+    }
+    let l = c.eta1.len();
+    let mut sc = vec![vec![zero; l]; mm];
+    for k in 0..mm {
+        for j in 0..l {
+            let mut s = zero;
+            for q in 0..n {
+                let term = a.mul(s_mat[k][q], c.c1[q][j]);
+                s = a.add(s, term);
+            }
+            sc[k][j] = s;
+        }
+    }
+    let mut bracket = Vec::with_capacity(mm);
+    for k in 0..mm {
+        let mut s = a.diff(sigma1[k], t).ok()?;
+        for q in 0..n {
+            let term = a.mul(s_mat[k][q], c.f1_phi[q]);
+            s = a.add(s, term);
+        }
+        s = a.add(s, c.f2[k]);
+        // (SC1C1ᵀSᵀσ)_k / (4ρm²)
+        for k2 in 0..mm {
+            let mut dot = zero;
+            for j in 0..l {
+                let term = a.mul(sc[k][j], sc[k2][j]);
+                dot = a.add(dot, term);
+            }
+            let coef = a.num(1.0 / rho_m2);
+            let term = a.mul(dot, sigma[k2]);
+            let term = a.mul(coef, term);
+            s = a.add(s, term);
+        }
+        bracket.push(s);
+    }
+    let ginv: Vec<Vec<Id>> = if mm == 1 {
+        let one = a.num(1.0);
+        vec![vec![a.div(one, gamma[0][0])]]
+    } else {
+        let n01 = a.neg(gamma[0][1]);
+        let n10 = a.neg(gamma[1][0]);
+        vec![
+            vec![a.div(gamma[1][1], det), a.div(n01, det)],
+            vec![a.div(n10, det), a.div(gamma[0][0], det)],
+        ]
+    };
+    let mut u_c = Vec::with_capacity(mm);
+    for k in 0..mm {
+        let mut s = zero;
+        for q in 0..mm {
+            let term = a.mul(ginv[k][q], bracket[q]);
+            s = a.add(s, term);
+        }
+        let s = a.neg(s);
+        u_c.push(simp(a, s));
+    }
+    // --- u_s (3.34)
+    let mut uc_sq = zero;
+    for &x in &u_c {
+        let sq = a.powi(x, 2);
+        uc_sq = a.add(uc_sq, sq);
+    }
+    let uc_norm = if mm == 1 { a.abs(u_c[0]) } else { a.sqrt(uc_sq) };
+    let kb = a.num(eps_b2);
+    let psi0 = a.num((1.0 + eps_b2) * phi2 + delta);
+    let psi = a.mul(kb, uc_norm);
+    let psi = a.add(psi, psi0);
+    let gts: Vec<Id> = (0..mm)
+        .map(|k| {
+            let mut s = zero;
+            for q in 0..mm {
+                let term = a.mul(gamma[q][k], sigma[q]);
+                s = a.add(s, term);
+            }
+            simp(a, s)
+        })
+        .collect();
+    let gts_norm = if mm == 1 {
+        a.abs(gts[0])
+    } else {
+        let mut s = zero;
+        for &g in &gts {
+            let sq = a.powi(g, 2);
+            s = a.add(s, sq);
+        }
+        a.sqrt(s)
+    };
+    let mnu = a.num(-nu);
+    let ex = a.mul(mnu, t);
+    let ex = a.exp(ex);
+    let epsn = a.num(eps);
+    let smooth = a.mul(epsn, ex);
+    let den = a.add(gts_norm, smooth);
+    // ε e^{−νt} underflows to 0 for large t: the floor keeps u_s defined (= 0) at ‖σ‖ = 0
+    let floor = a.num(1e-30);
+    let den = a.max(den, floor);
+    let gain = a.num(-1.0 / (1.0 - eps_b2));
+    let gain = a.mul(gain, psi);
+    let gain = a.div(gain, den);
+    let u_s: Vec<Id> = gts.iter().map(|&g| a.mul(gain, g)).collect();
+    derived.push(Derived { name: "psi0".into(), value: (1.0 + eps_b2) * phi2 + delta, reference: "ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ".into() });
+    let mut laws = Vec::new();
+    for k in 0..mm {
+        laws.push((format!("sigma{}", if mm == 1 { String::new() } else { (k + 1).to_string() }), a.display(sigma[k])));
+    }
+    for k in 0..mm {
+        laws.push((format!("u_c{}", if mm == 1 { String::new() } else { (k + 1).to_string() }), a.display(u_c[k])));
+    }
+    laws.push(("u_s".into(), format!("−ψ/(1 − {eps_b2})·Γᵀσ/(‖Γᵀσ‖ + {eps}·exp(−{nu}t)), ψ = {eps_b2}‖u_c‖ + {}", (1.0 + eps_b2) * phi2 + delta)));
+    let _ = (c.symbolic, SpanRange::single);
+    if !c.symbolic {
+        checks.push(Check::at_least("cascade.form", "(3.1)", "the plant equals f1 + B1x2 + C1η1 and f2 + B2(I+ΔB2)(u + η2) (verified at 64 sample points, not symbolically)", 0.0, 0.0, CheckKind::Sampled, Severity::Soft, m.plant_span));
+    }
+    let report = DesignReport { name: m.name.clone(), chapter: 3, scheme: "hinf".into(), checks, derived, laws };
+    Some(HinfDesign { sigma, u_c, u_s, p, w_bar, cascade: c, report })
+}

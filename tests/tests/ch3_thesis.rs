@@ -1,0 +1,86 @@
+//! Thesis §3.5 Example 1 reproduced: the solved P of (3.40) for ρ1 = 1.8 and ρ1 = 3, the design
+//! checks of Theorems 3.1–3.2, and the closed-loop claims of Figs. 3.1–3.2 (e1 → 0, the L2-gain
+//! inequality along the run) on the controllers `controller!` generated (examples crate).
+
+use smc_examples::ch3::run::{p_of, Ch3Run};
+use smc_examples::ch3::{self, HinfEx1Rho18, HinfEx1Rho3};
+use smc_runtime::report::DesignReport;
+
+fn assert_close(p: [[f64; 2]; 2], thesis: [[f64; 2]; 2], tol: f64) {
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!(
+                (p[i][j] - thesis[i][j]).abs() <= tol,
+                "P[{i}][{j}] = {} vs thesis {}",
+                p[i][j],
+                thesis[i][j]
+            );
+        }
+    }
+}
+
+fn print(r: &DesignReport) {
+    for c in r.checks {
+        println!("{} {} lhs={} rhs={} pass={} {:?}", c.id, c.statement, c.lhs, c.rhs, c.pass, c.kind);
+    }
+    for d in r.derived {
+        println!("{} = {} ({})", d.name, d.value, d.reference);
+    }
+}
+
+#[test]
+fn example1_p_matches_the_thesis() {
+    for r in [&HinfEx1Rho18::REPORT, &HinfEx1Rho3::REPORT] {
+        print(r);
+        assert!(r.hard_checks_pass());
+        let w = r.derived("w_bar").unwrap();
+        // λmax(C1C1ᵀ) = 1 + |sin(x11 + x12)| ≤ 2, attained: the sound bound is just above 2
+        assert!((2.0..2.0 + 2e-4).contains(&w), "w̄ = {w}");
+    }
+    // The certified P uses the sound bound w̄ = 2.00013 instead of the exact supremum 2 the
+    // thesis plugs in, so it differs from the printed P in the fourth significant digit
+    // (the solvers tests reproduce the printed digits with W = 2I exactly).
+    assert_close(
+        p_of(&HinfEx1Rho18::REPORT),
+        [[5.4398, 0.65719], [0.65719, 0.262]],
+        1.5e-3,
+    );
+    assert_close(
+        p_of(&HinfEx1Rho3::REPORT),
+        [[2.7095, 0.2889], [0.2889, 0.21183]],
+        1.5e-3,
+    );
+}
+
+fn runs() -> Vec<Ch3Run> {
+    ch3::run::run_all()
+}
+
+#[test]
+fn example1_closed_loop_converges_and_meets_the_l2_gain() {
+    let all = runs();
+    // "the smaller ρ1, the better the transient attenuation" (Fig. 3.1)
+    assert!(all[0].int_e.last() < all[1].int_e.last());
+    for r in all {
+        let last = r.e.last().unwrap();
+        println!(
+            "{}: completed {} faults {} e(10) = {:?} max|e| after 5 s = {} β1 = {} margin(3.6) = {} margin(3.38) = {} ∫‖e‖² = {}",
+            r.name,
+            r.completed,
+            r.faults,
+            last,
+            r.max_e_after(5.0),
+            r.beta1,
+            r.l2_margin_rho1(),
+            r.l2_margin_rho0(1.0, 0.1),
+            r.int_e.last().unwrap()
+        );
+        assert!(r.completed && r.faults == 0);
+        // e1 → 0 asymptotically (Corollary 3.2), at the pace η1 = e^{−0.1t} fades
+        assert!(r.max_e_after(25.0) < 0.15, "{}", r.max_e_after(25.0));
+        assert!(r.max_e_after(25.0) < 0.15 * r.max_e_after(0.0));
+        // (3.38) with ρ0 along the whole run, and (3.6) with ρ1 (Fig. 3.2)
+        assert!(r.l2_margin_rho0(1.0, 0.1) <= 0.0);
+        assert!(r.l2_margin_rho1() <= 0.0);
+    }
+}
