@@ -56,8 +56,24 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
+    eprint!("chapter 3: simulating 2 controllers … ");
+    let _ = std::io::stderr().flush();
+    let runs3 = smc_examples::ch3::run::run_all();
+    eprintln!("done");
+    for r in &runs3 {
+        println!(
+            "ch3  {:<18} ∫‖e1‖²={:<8.3} max‖e1‖ after 25 s={:<8.3} L2 margin (3.6)={:<8.3} (3.38)={:<8.3} faults={}",
+            r.name,
+            r.int_e.last().copied().unwrap_or(f64::NAN),
+            r.max_e_after(25.0),
+            r.l2_margin_rho1(),
+            r.l2_margin_rho0(1.0, 0.1),
+            r.faults
+        );
+    }
     let sections = vec![
         smc_examples::ch2::section::section(&runs2),
+        smc_examples::ch3::section::section(&runs3),
         smc_examples::ch6::section::section(&runs),
     ];
     let dir = out_dir();

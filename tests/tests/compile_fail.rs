@@ -10,6 +10,7 @@ fn ui() {
     for category in [
         "entries",
         "functions",
+        "hinf",
         "limits",
         "multi",
         "names",

@@ -49,3 +49,18 @@ fn ch2_generated_code() {
         }
     }
 }
+
+#[test]
+fn ch3_generated_code() {
+    assert_eq!(
+        smc_examples::ch3::SOURCES.len(),
+        2,
+        "every §3.5 controller is snapshotted"
+    );
+    for &(name, source) in smc_examples::ch3::SOURCES {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}

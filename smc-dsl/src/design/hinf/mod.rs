@@ -178,9 +178,18 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
                 &RhoSearch { lo: 1e-3, hi: 1e4, rel_tol: 1e-3, max_steps: 40 },
                 &RiccatiLmiOptions::default(),
             );
+            let at = solvers::lmi::riccati::riccati_inequality_lmi(
+                &g1,
+                &b1,
+                r1,
+                rho1,
+                &[scalar_bound(n, w_bar)],
+                &RiccatiLmiOptions::default(),
+            )
+            .map_or_else(|e| e.to_string(), |s| format!("{:?}, certified {}", s.lmi.status, s.certified));
             let hint = match search {
                 Ok(r) => match r.rho {
-                    Some(rho) => format!("the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4} (LMI status at ρ1 = {rho1}: infeasible); raise `rho1` to at least that, or lower `r1`"),
+                    Some(rho) => format!("LMI (X = P⁻¹) at ρ1 = {rho1}: {at}; the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, or lower `r1`"),
                     None => format!("no ρ1 ≤ 1e4 is feasible for r1 = {r1}: lower `r1`"),
                 },
                 Err(e) => format!("the ρ1 bisection failed: {e}"),

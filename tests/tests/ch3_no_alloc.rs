@@ -1,0 +1,138 @@
+//! `step()` of the chapter-3 controllers never touches the heap, stays finite for finite input
+//! (including σ = 0 after ε e^{−νt} has underflowed) and flags non-finite measurements.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use smc_examples::ch3::{HinfEx1Rho18, HinfEx1Rho3};
+
+/// Counts allocations and reallocations per thread, while that thread has armed counting. The
+/// count is thread-local, not one global atomic, because the test harness and the other tests
+/// allocate on their own threads concurrently and must not be counted.
+struct Counting;
+
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    if ARMED.with(Cell::get) {
+        ALLOCS.with(|n| n.set(n.get() + 1));
+    }
+}
+
+/// Runs `f` with counting armed on this thread; returns the allocations it made and its value.
+fn counted<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCS.with(Cell::get);
+    ARMED.with(|a| a.set(true));
+    let r = f();
+    ARMED.with(|a| a.set(false));
+    (ALLOCS.with(Cell::get) - before, r)
+}
+
+// SAFETY: forwards to `System` unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Deterministic xorshift64* stream: no allocation, no dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    /// Uniform in [-1, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+    /// A finite value over many magnitudes, up to ±1e30.
+    fn finite(&mut self) -> f64 {
+        let mag =
+            [1e-30, 1e-6, 0.1, 1.0, 10.0, 1e3, 1e8, 1e15, 1e30][(self.next_u64() % 9) as usize];
+        self.unit() * mag
+    }
+}
+
+/// Inputs `(t, x1, x2, finite)`; `finite` says whether the sample must produce a normal output.
+
+/// One controller over ordinary, huge, σ = 0 (also at t = 10⁴, where ε e^{−νt} underflows to 0)
+/// and non-finite inputs: no allocation, finite outputs for finite input, fault flag otherwise.
+macro_rules! check {
+    ($ctl:ty) => {{
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        let mut inputs: Vec<(f64, [f64; 3], bool)> = Vec::new();
+        for k in 0..5000 {
+            let t = 0.01 * f64::from(k);
+            inputs.push((t, [0.5 * rng.unit(), 0.5 * rng.unit(), rng.unit()], true));
+            inputs.push((rng.finite().abs(), [rng.finite(), rng.finite(), rng.finite()], true));
+        }
+        // σ = 0: σ is x2 plus terms in (x1, t), so x2 = −σ(x1, 0, t) puts the state on the surface
+        let mut probe = <$ctl>::new();
+        for &t in &[0.0, 1.0, 1.0e4] {
+            let s = probe.step(t, &[0.1, -0.2, 0.0]).sigma;
+            inputs.push((t, [0.1, -0.2, -s], true));
+        }
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            inputs.push((bad, [0.0, 0.0, 0.0], false));
+            inputs.push((0.3, [0.0, bad, 0.0], false));
+            inputs.push((0.3, [0.0, 0.0, bad], false));
+        }
+        let mut c = <$ctl>::new();
+        let mut problem = None;
+        let mut tiny_sigma = 0;
+        let (allocs, ()) = counted(|| {
+            for (i, &(t, x, finite)) in inputs.iter().enumerate() {
+                let o = c.step(t, &x);
+                if o.sigma.abs() < 1e-12 && !o.fault {
+                    tiny_sigma += 1;
+                }
+                let ok = o.u.is_finite() && o.sigma.is_finite() && o.u_c.is_finite() && o.u_s.is_finite();
+                let bad = if !finite && !o.fault {
+                    Some("non-finite input without fault flag")
+                } else if finite && !o.fault && !ok {
+                    Some("non-finite output")
+                } else if o.fault && o.u != 0.0 {
+                    Some("fault with non-zero u")
+                } else {
+                    None
+                };
+                if problem.is_none() {
+                    problem = bad.map(|b| (b, i));
+                }
+            }
+        });
+        assert_eq!(allocs, 0, "step() allocated {allocs} times");
+        assert!(tiny_sigma >= 3, "σ = 0 was not exercised ({tiny_sigma})");
+        if let Some((what, i)) = problem {
+            panic!("{what} at input {i}: {:?}", inputs[i]);
+        }
+    }};
+}
+
+#[test]
+fn hinf_step_never_allocates_and_is_defined_at_sigma_zero() {
+    check!(HinfEx1Rho18);
+    check!(HinfEx1Rho3);
+}
