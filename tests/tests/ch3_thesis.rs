@@ -84,3 +84,36 @@ fn example1_closed_loop_converges_and_meets_the_l2_gain() {
         assert!(r.l2_margin_rho1() <= 0.0);
     }
 }
+
+#[test]
+fn example2_closed_form_p_against_the_riccati_equation() {
+    use smc_examples::ch3::ex2;
+    let mut worst: f64 = 0.0;
+    for k in 0..=40 {
+        let x11 = -2.0 + 0.1 * f64::from(k);
+        let th = ex2::thesis_p(x11);
+        let so = ex2::solved_p(x11).expect("stabilising solution");
+        for i in 0..3 {
+            worst = worst.max((th[i] - so[i]).abs() / so[i].abs().max(1e-9));
+        }
+        if k % 10 == 0 {
+            println!("x11 = {x11:+.1}: thesis [p11, p0, p22] = {th:?}, solved = {so:?}");
+        }
+    }
+    println!("worst relative difference {worst:.3e}");
+    assert!(worst < 1e-6, "closed form and Riccati solution differ by {worst}");
+}
+
+#[test]
+fn example2_suboptimal_vsc_escapes() {
+    use smc_examples::ch3::ex2;
+    let ps = ex2::lqr_ps().unwrap();
+    println!("P_s = {ps:?} (thesis [0.774, 0.098, 0.146])");
+    // the printed P_s rounds the LQR solution with Q = R = I
+    for (v, th) in ps.iter().zip([0.774, 0.098, 0.146]) {
+        assert!((v - th).abs() < 6e-4, "{v} vs {th}");
+    }
+    let r = ex2::simulate_vsc(10.0);
+    println!("escape at {:?}", r.escape);
+    assert!(r.escape.is_some(), "the suboptimal VSC should diverge (Fig. 3.4)");
+}

@@ -4,6 +4,7 @@
 //! input-gain uncertainty Δb2 = 0.2 cos x12; r1 = 0.1, ρ0 = 3.5, δ = 0.5, ε = 1, ν = 0.1, for
 //! ρ1 = 1.8 and ρ1 = 3 (Figs. 3.1–3.2).
 
+pub mod ex2;
 pub mod run;
 pub mod section;
 
