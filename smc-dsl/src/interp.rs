@@ -159,6 +159,11 @@ impl Interpreter {
                     integral: d.form == crate::design::integral::SurfaceForm::Integral,
                 },
             ),
+            Design::Hinf(_) => {
+                return Err(InterpError::Unsupported(
+                    "the chapter-3 `hinf` scheme (use the generated controller)".into(),
+                ))
+            }
         };
         let memory = Memory {
             xd: model

@@ -7,6 +7,7 @@
 mod classic;
 mod filtering;
 mod integral;
+mod hinf;
 mod refmodel;
 pub mod report;
 mod shell;
@@ -35,6 +36,7 @@ pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStre
         Design::Classic(c) => classic::controller(m, c, scalar)?,
         Design::Filtering(f) => filtering::controller(m, f, scalar)?,
         Design::Integral(d) => integral::controller(m, d, scalar)?,
+        Design::Hinf(h) => hinf::controller(m, h, scalar)?,
     };
     if let Some(spec) = &m.simulate {
         out.extend(sim::simulation_truth(m, spec)?);

@@ -3,6 +3,7 @@
 pub mod checks;
 pub mod classic;
 pub mod filtering;
+pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
 pub mod options;
@@ -13,7 +14,7 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "integral"];
+pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "hinf", "integral"];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
@@ -24,6 +25,8 @@ pub enum Design {
     Filtering(filtering::FilteringDesign),
     /// Integral sliding-mode control (chapter 4).
     Integral(integral::IntegralDesign),
+    /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
+    Hinf(hinf::HinfDesign),
 }
 
 impl Design {
@@ -33,6 +36,7 @@ impl Design {
             Design::Classic(d) => &d.report,
             Design::Filtering(d) => &d.report,
             Design::Integral(d) => &d.report,
+            Design::Hinf(d) => &d.report,
         }
     }
 }
@@ -43,6 +47,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "integral" => integral::design_integral(m, diags).map(Design::Integral),
+        "hinf" => hinf::design_hinf(m, diags).map(Design::Hinf),
         "" => None,
         other => {
             diags.error(
