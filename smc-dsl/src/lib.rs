@@ -57,9 +57,94 @@ pub fn compile_str(src: &str, opts: CodegenOptions) -> syn::Result<Compiled> {
     compile(tokens, opts)
 }
 
+/// A compiled robot-form description (chapter 7).
+#[derive(Clone, Debug)]
+pub struct CompiledRobot {
+    /// The resolved robot model.
+    pub model: ir::robot::RobotModel,
+    /// The design with its report.
+    pub design: design::robot::RobotDesign,
+    /// The generated code.
+    pub code: TokenStream,
+}
+
+/// Whether a description is in the robot form (has a `robot:` entry).
+fn is_robot(desc: &syntax::ast::Description) -> bool {
+    desc.entries
+        .iter()
+        .any(|e| matches!(e.item, syntax::ast::Item::Robot(_)))
+}
+
+/// Compile a robot-form description (thesis (7.1)): lowering, derivation of E, E_d, r̄, the
+/// model and theorem checks, and the MIMO controller.
+pub fn compile_robot(tokens: TokenStream, opts: CodegenOptions) -> syn::Result<CompiledRobot> {
+    let desc = syntax::parse_description(tokens)?;
+    compile_robot_desc(&desc, opts)
+}
+
+/// [`compile_robot`] from text.
+pub fn compile_robot_str(src: &str, opts: CodegenOptions) -> syn::Result<CompiledRobot> {
+    let tokens: TokenStream = src.parse().map_err(|e: proc_macro2::LexError| {
+        syn::Error::new(e.span(), format!("cannot tokenize the description: {e}"))
+    })?;
+    compile_robot(tokens, opts)
+}
+
+fn compile_robot_desc(
+    desc: &syntax::ast::Description,
+    opts: CodegenOptions,
+) -> syn::Result<CompiledRobot> {
+    let mut model = ir::lower_robot(desc)?;
+    let mut diags = diag::Diagnostics::new();
+    let design = design::robot::design_robot(&mut model, &mut diags);
+    diags.finish()?;
+    let design = design.ok_or_else(|| {
+        model
+            .span
+            .error("the robot design failed without a diagnostic")
+    })?;
+    let mut diags = diag::Diagnostics::new();
+    for c in design.report.hard_failures() {
+        diags.error(
+            c.span,
+            format!(
+                "design condition `{}` ({}) violated: {} — lhs = {}, rhs = {}, margin = {}; {}",
+                c.id,
+                c.reference,
+                c.statement,
+                c.lhs,
+                c.rhs,
+                c.margin,
+                design::robot::remedy(&c.id)
+            ),
+        );
+    }
+    diags.finish()?;
+    let scalar = opts.scalar.unwrap_or(model.scalar);
+    let code = codegen::robot::controller(&model, &design, scalar)
+        .map_err(|e| model.scheme.span.error(e))?;
+    Ok(CompiledRobot {
+        model,
+        design,
+        code,
+    })
+}
+
 /// The proc-macro entry: the controller, or `compile_error!`s plus a stub of the type so the
 /// user's other code does not cascade into secondary errors.
 pub fn expand(tokens: TokenStream) -> TokenStream {
+    if let Ok(desc) = syntax::parse_description(tokens.clone()) {
+        if is_robot(&desc) {
+            return match compile_robot_desc(&desc, CodegenOptions::default()) {
+                Ok(c) => c.code,
+                Err(e) => {
+                    let mut out = e.to_compile_error();
+                    out.extend(codegen::stub(&tokens));
+                    out
+                }
+            };
+        }
+    }
     match compile(tokens.clone(), CodegenOptions::default()) {
         Ok(c) => c.code,
         Err(e) => {

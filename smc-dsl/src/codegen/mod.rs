@@ -8,6 +8,7 @@ mod classic;
 mod filtering;
 mod refmodel;
 pub mod report;
+pub mod robot;
 mod shell;
 pub(crate) mod sim;
 mod stub;

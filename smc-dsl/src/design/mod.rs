@@ -5,6 +5,7 @@ pub mod classic;
 pub mod filtering;
 pub mod hurwitz;
 pub mod options;
+pub mod robot;
 pub mod smoothing;
 
 use crate::diag::Diagnostics;

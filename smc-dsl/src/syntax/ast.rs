@@ -163,6 +163,8 @@ pub enum Item {
     Simulate(Vec<Opt>),
     /// `domain: { x1 in [lo, hi], … }`
     Domain(Vec<ParamDecl>),
+    /// `robot: { q: […], M: […], … }` or `robot: planar_revolute { … }` (chapter 7, robot form).
+    Robot(OptValue),
 }
 
 /// A top-level item with the span of its key.

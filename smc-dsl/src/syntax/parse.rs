@@ -24,6 +24,7 @@ pub const KEYS: &[&str] = &[
     "scheme",
     "simulate",
     "domain",
+    "robot",
 ];
 
 /// Parse a whole description from tokens. Every entry is parsed independently and all errors
@@ -185,6 +186,7 @@ fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
             Item::Scheme(name, opts)
         }
         "simulate" => Item::Simulate(parse_braced(input, parse_opt)?),
+        "robot" => Item::Robot(parse_opt_value(input)?),
         _ => {
             return Err(syn::Error::new(
                 key.span(),
@@ -423,14 +425,19 @@ fn parse_opt(input: ParseStream) -> syn::Result<Opt> {
         ));
     }
     let _: Token![:] = input.parse()?;
-    let value = if input.peek(syn::token::Brace) {
+    let value = parse_opt_value(input)?;
+    let span = SpanRange::single(key.span());
+    Ok(Opt { key, value, span })
+}
+
+/// The value of an option: `{ … }`, `name { … }` or an expression.
+fn parse_opt_value(input: ParseStream) -> syn::Result<OptValue> {
+    Ok(if input.peek(syn::token::Brace) {
         OptValue::Bare(parse_braced(input, parse_opt)?)
     } else if input.peek(Ident::peek_any) && input.peek2(syn::token::Brace) {
         let name = Ident::parse_any(input)?;
         OptValue::Block(name, parse_braced(input, parse_opt)?)
     } else {
         OptValue::Expr(parse_expr(input)?)
-    };
-    let span = SpanRange::single(key.span());
-    Ok(Opt { key, value, span })
+    })
 }

@@ -3,6 +3,9 @@
 //! every error it finds.
 
 mod items;
+mod planar;
+mod robot;
+pub use robot::lower_robot;
 
 use super::model::*;
 use super::names::{NameEntry, NameKind, Names};
@@ -276,6 +279,8 @@ impl Cx {
                 Item::Scheme(n, o) => s.scheme = Some((n, o, e.span)),
                 Item::Simulate(o) => s.simulate = Some(o),
                 Item::Domain(v) => s.domain = Some(v),
+                // robot descriptions are lowered by `robot::lower_robot`, never here
+                Item::Robot(_) => {}
             }
         }
         s

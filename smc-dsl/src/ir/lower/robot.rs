@@ -1,0 +1,467 @@
+//! Lowering of a robot-form description (chapter 7): `robot: { q, dq, inputs, M, C, g }` or
+//! `robot: planar_revolute { links: n, … }`, the parameters with their intervals, the reference
+//! `q_d(t)` per joint and the scheme.
+
+use super::*;
+use crate::ir::robot::RobotModel;
+
+/// Lower a description that has a `robot:` entry.
+pub fn lower_robot(desc: &ast::Description) -> syn::Result<RobotModel> {
+    let mut cx = Cx {
+        arena: Arena::with_limit(NODE_LIMIT),
+        names: Names::default(),
+        diags: Diagnostics::new(),
+        param_values: Vec::new(),
+        size_reported: false,
+    };
+    let model = cx.lower_robot_desc(desc);
+    cx.diags.finish()?;
+    model.ok_or_else(|| {
+        desc.span
+            .error("the robot description could not be lowered")
+    })
+}
+
+/// The keys a robot description may use.
+const ROBOT_KEYS: &[&str] = &[
+    "name",
+    "scalar",
+    "sample_time",
+    "params",
+    "robot",
+    "reference",
+    "scheme",
+];
+
+impl Cx {
+    fn lower_robot_desc(&mut self, desc: &ast::Description) -> Option<Model2> {
+        let mut name = None;
+        let mut scalar = Scalar::F64;
+        let mut sample = None;
+        let mut params = None;
+        let mut robot = None;
+        let mut reference = None;
+        let mut scheme = None;
+        for e in &desc.entries {
+            match &e.item {
+                Item::Name(i) => name = Some(i),
+                Item::Scalar(s) => match s.to_string().as_str() {
+                    "f64" => scalar = Scalar::F64,
+                    "f32" => scalar = Scalar::F32,
+                    other => self.diags.error(
+                        SpanRange::single(s.span()),
+                        format!("unknown scalar type `{other}`; use `f32` or `f64`"),
+                    ),
+                },
+                Item::SampleTime(x) => sample = Some(x),
+                Item::Params(v) => params = Some(v),
+                Item::Robot(v) => robot = Some((v, e.span)),
+                Item::Reference(r) => reference = Some((r, e.span)),
+                Item::Scheme(n, o) => scheme = Some((n, o, e.span)),
+                _ => self.diags.error(
+                    e.span,
+                    format!(
+                        "`{}` is not used in a robot description; a robot description has: {}",
+                        e.key,
+                        ROBOT_KEYS.join(", ")
+                    ),
+                ),
+            }
+        }
+        let Some(name) = name else {
+            self.diags.error(
+                desc.span,
+                "missing `name: TypeName`; every controller needs a type name",
+            );
+            return None;
+        };
+        let here = SpanRange::single(name.span());
+        let t = self.declare_one("t", NameKind::Time, here);
+        let params = self.lower_params(params);
+        let sample_time = match sample {
+            Some(e) => {
+                let v = self.constant(e, "the sample time").unwrap_or(1.0);
+                if v.is_nan() || v <= 0.0 {
+                    self.diags.error(
+                        e.span,
+                        format!(
+                            "sample time must be positive, found {v}; e.g. `sample_time: 0.001`"
+                        ),
+                    );
+                }
+                v
+            }
+            None => {
+                self.diags
+                    .error(here, "missing `sample_time: Ts` (seconds)");
+                1.0
+            }
+        };
+        let Some((robot, robot_span)) = robot else {
+            self.diags.error(
+                here,
+                "missing `robot: { q: […], dq: […], inputs: […], M: […], C: […], g: […] }`",
+            );
+            return None;
+        };
+        let body = self.lower_robot_body(robot, robot_span, &params)?;
+        let reference = match reference {
+            Some((ast::ReferenceDecl::Explicit(eqs), span)) => {
+                self.lower_joint_reference(eqs, span, &body.q)?
+            }
+            Some((_, span)) => {
+                self.diags.error(
+                    span,
+                    "a robot reference is explicit: `reference: { q1 = f(t), … }`, one per joint",
+                );
+                return None;
+            }
+            None => {
+                self.diags.error(
+                    here,
+                    "missing `reference: { q1 = f(t), … }`: the desired joint trajectory",
+                );
+                return None;
+            }
+        };
+        let scheme = match scheme {
+            Some((n, opts, span)) => SchemeDecl {
+                name: n.to_string(),
+                options: self.lower_opts(opts),
+                span,
+            },
+            None => {
+                self.diags.error(
+                    here,
+                    "missing `scheme: gain_shaped { … }` (or `robot_classic { … }`)",
+                );
+                return None;
+            }
+        };
+        Some(RobotModel {
+            name: name.to_string(),
+            scalar,
+            sample_time,
+            arena: self.arena.clone(),
+            t,
+            q: body.q,
+            dq: body.dq,
+            inputs: body.inputs,
+            params,
+            mass: body.mass,
+            coriolis: body.coriolis,
+            gravity: body.gravity,
+            saturation: body.saturation,
+            reference,
+            lambda: Vec::new(),
+            scheme,
+            robot_span,
+            span: desc.span,
+        })
+    }
+
+    fn lower_joint_reference(
+        &mut self,
+        eqs: &[ast::Equation],
+        span: SpanRange,
+        q: &[Symbol],
+    ) -> Option<Vec<Id>> {
+        let mut out = vec![None; q.len()];
+        for eq in eqs {
+            let n = eq.name.to_string();
+            let Some(i) = q.iter().position(|s| s.name == n) else {
+                self.diags.error(eq.span, format!("`{n}` is not a joint; the reference gives each joint position its desired value: {}", q.iter().map(|s| format!("`{}`", s.name)).collect::<Vec<_>>().join(", ")));
+                continue;
+            };
+            if eq.is_derivative {
+                self.diags.error(
+                    eq.span,
+                    "write the desired position `q1 = f(t)`; its derivatives are derived",
+                );
+                continue;
+            }
+            out[i] = self.expr(
+                &eq.rhs,
+                &[NameKind::Time, NameKind::Param],
+                "a joint reference",
+            );
+        }
+        let mut res = Vec::new();
+        for (i, r) in out.into_iter().enumerate() {
+            match r {
+                Some(r) => res.push(r),
+                None => {
+                    self.diags.error(
+                        span,
+                        format!(
+                            "joint `{}` has no desired trajectory; add `{} = f(t)`",
+                            q[i].name, q[i].name
+                        ),
+                    );
+                    return None;
+                }
+            }
+        }
+        Some(res)
+    }
+}
+
+/// `Model2` is the robot model (named so inside this module to keep `Model` the SISO one).
+type Model2 = RobotModel;
+
+/// What the `robot:` entry resolves to.
+pub(super) struct RobotBody {
+    pub q: Vec<Symbol>,
+    pub dq: Vec<Symbol>,
+    pub inputs: Vec<Symbol>,
+    pub mass: Vec<Vec<Id>>,
+    pub coriolis: Vec<Vec<Id>>,
+    pub gravity: Vec<Id>,
+    pub saturation: Vec<f64>,
+}
+
+impl Cx {
+    fn lower_robot_body(
+        &mut self,
+        v: &OptValue,
+        span: SpanRange,
+        params: &[Param],
+    ) -> Option<RobotBody> {
+        match v {
+            OptValue::Bare(opts) => self.lower_explicit_robot(opts, span),
+            OptValue::Block(g, opts) if g == "planar_revolute" => {
+                self.lower_planar_revolute(opts, span, params)
+            }
+            OptValue::Block(g, _) => {
+                self.diags.error(
+                    SpanRange::single(g.span()),
+                    format!("unknown robot generator `{g}`; use `planar_revolute {{ links: n, … }}` or write `{{ q, dq, inputs, M, C, g }}`"),
+                );
+                None
+            }
+            OptValue::Expr(e) => {
+                self.diags.error(e.span, "`robot:` takes `{ q: […], dq: […], inputs: […], M: […], C: […], g: […] }` or `planar_revolute { … }`");
+                None
+            }
+        }
+    }
+
+    fn robot_opt<'a>(
+        &mut self,
+        opts: &'a [ast::Opt],
+        key: &str,
+        span: SpanRange,
+    ) -> Option<&'a ast::Expr> {
+        match opts.iter().find(|o| o.key == key) {
+            Some(ast::Opt {
+                value: OptValue::Expr(e),
+                ..
+            }) => Some(e),
+            Some(o) => {
+                self.diags
+                    .error(o.span, format!("`{key}` takes a list `[…]`"));
+                None
+            }
+            None => {
+                self.diags
+                    .error(span, format!("the robot is missing `{key}: […]`"));
+                None
+            }
+        }
+    }
+
+    fn ident_list(&mut self, e: &ast::Expr, key: &str) -> Option<Vec<(String, SpanRange)>> {
+        let ExprKind::List(items) = &e.kind else {
+            self.diags
+                .error(e.span, format!("`{key}` is a list of names `[a, b, …]`"));
+            return None;
+        };
+        let mut out = Vec::new();
+        for it in items {
+            match &it.kind {
+                ExprKind::Var(i) => out.push((i.to_string(), it.span)),
+                _ => {
+                    self.diags
+                        .error(it.span, format!("`{key}` lists names, not expressions"));
+                    return None;
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// A list of `n` expressions in the joint states and parameters.
+    fn expr_list(&mut self, e: &ast::Expr, n: usize, what: &str) -> Option<Vec<Id>> {
+        let ExprKind::List(items) = &e.kind else {
+            self.diags
+                .error(e.span, format!("{what} is a list `[…]` of {n} entries"));
+            return None;
+        };
+        if items.len() != n {
+            self.diags.error(
+                e.span,
+                format!(
+                    "{what} has {} entries; the robot has {n} joints, so it needs {n}",
+                    items.len()
+                ),
+            );
+            return None;
+        }
+        let mut out = Vec::new();
+        for it in items {
+            out.push(self.expr(it, &[NameKind::State, NameKind::Param], what)?);
+        }
+        Some(out)
+    }
+
+    fn matrix(&mut self, e: &ast::Expr, n: usize, what: &str) -> Option<Vec<Vec<Id>>> {
+        let ExprKind::List(rows) = &e.kind else {
+            self.diags
+                .error(e.span, format!("{what} is a matrix `[[…], …]` of {n} rows"));
+            return None;
+        };
+        if rows.len() != n {
+            self.diags.error(
+                e.span,
+                format!(
+                    "{what} has {} rows; the robot has {n} joints, so it is {n}×{n}",
+                    rows.len()
+                ),
+            );
+            return None;
+        }
+        let mut out = Vec::new();
+        for (i, r) in rows.iter().enumerate() {
+            out.push(self.expr_list(r, n, &format!("row {} of {what}", i + 1))?);
+        }
+        Some(out)
+    }
+
+    fn joint_syms(&mut self, names: &[(String, SpanRange)], kind: NameKind) -> Vec<Symbol> {
+        names
+            .iter()
+            .map(|(n, span)| {
+                let id = self.declare_one(n, kind, *span);
+                Symbol {
+                    name: n.clone(),
+                    id,
+                    span: *span,
+                }
+            })
+            .collect()
+    }
+
+    fn saturation(&mut self, opts: &[ast::Opt], n: usize) -> Vec<f64> {
+        let Some(o) = opts.iter().find(|o| o.key == "saturation") else {
+            return vec![f64::INFINITY; n];
+        };
+        let OptValue::Expr(e) = &o.value else {
+            self.diags.error(
+                o.span,
+                "`saturation` is a list `[u1*, …]` of actuator limits",
+            );
+            return vec![f64::INFINITY; n];
+        };
+        let items: Vec<&ast::Expr> = match &e.kind {
+            ExprKind::List(items) => items.iter().collect(),
+            _ => vec![e],
+        };
+        if items.len() != n {
+            self.diags.error(
+                e.span,
+                format!(
+                    "`saturation` has {} entries; give one limit per joint ({n})",
+                    items.len()
+                ),
+            );
+            return vec![f64::INFINITY; n];
+        }
+        items
+            .iter()
+            .map(|it| match self.constant(it, "an actuator limit") {
+                Some(v) if v > 0.0 => v,
+                Some(v) => {
+                    self.diags.error(
+                        it.span,
+                        format!("actuator limit must be positive, found {v}"),
+                    );
+                    f64::INFINITY
+                }
+                None => f64::INFINITY,
+            })
+            .collect()
+    }
+
+    fn lower_explicit_robot(&mut self, opts: &[ast::Opt], span: SpanRange) -> Option<RobotBody> {
+        for o in opts {
+            if !["q", "dq", "inputs", "M", "C", "g", "saturation"]
+                .contains(&o.key.to_string().as_str())
+            {
+                self.diags.error(
+                    o.span,
+                    format!(
+                        "unknown robot key `{}`; expected q, dq, inputs, M, C, g, saturation",
+                        o.key
+                    ),
+                );
+            }
+        }
+        let qn = self
+            .robot_opt(opts, "q", span)
+            .and_then(|e| self.ident_list(e, "q"));
+        let dqn = self
+            .robot_opt(opts, "dq", span)
+            .and_then(|e| self.ident_list(e, "dq"));
+        let un = self
+            .robot_opt(opts, "inputs", span)
+            .and_then(|e| self.ident_list(e, "inputs"));
+        let (qn, dqn, un) = (qn?, dqn?, un?);
+        let n = qn.len();
+        if n == 0 || dqn.len() != n || un.len() != n {
+            self.diags.error(span, format!("`q`, `dq` and `inputs` must list the same nonzero number of joints (found {}, {}, {})", n, dqn.len(), un.len()));
+            return None;
+        }
+        let q = self.joint_syms(&qn, NameKind::State);
+        let dq = self.joint_syms(&dqn, NameKind::State);
+        let inputs = self.joint_syms(&un, NameKind::Input);
+        let me = self.robot_opt(opts, "M", span);
+        let ce = self.robot_opt(opts, "C", span);
+        let ge = self.robot_opt(opts, "g", span);
+        let mass = me.and_then(|e| self.matrix(e, n, "the inertia matrix `M`"));
+        let coriolis = ce.and_then(|e| self.matrix(e, n, "the Coriolis matrix `C`"));
+        let gravity = ge.and_then(|e| self.expr_list(e, n, "the gravity vector `g`"));
+        let saturation = self.saturation(opts, n);
+        Some(RobotBody {
+            q,
+            dq,
+            inputs,
+            mass: mass?,
+            coriolis: coriolis?,
+            gravity: gravity?,
+            saturation,
+        })
+    }
+}
+
+impl Cx {
+    pub(super) fn robot_opt_pub<'a>(
+        &mut self,
+        opts: &'a [ast::Opt],
+        key: &str,
+        span: SpanRange,
+    ) -> Option<&'a ast::Expr> {
+        self.robot_opt(opts, key, span)
+    }
+
+    pub(super) fn joint_syms_pub(
+        &mut self,
+        names: &[(String, SpanRange)],
+        kind: NameKind,
+    ) -> Vec<Symbol> {
+        self.joint_syms(names, kind)
+    }
+
+    pub(super) fn saturation_pub(&mut self, opts: &[ast::Opt], n: usize) -> Vec<f64> {
+        self.saturation(opts, n)
+    }
+}
