@@ -1,5 +1,6 @@
 //! Examples.
 pub mod ch2;
 pub mod ch6;
+pub mod ch7;
 pub mod report;
 pub mod run;

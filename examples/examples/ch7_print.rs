@@ -1,0 +1,58 @@
+//! Print the chapter-7 numbers: `cargo run --example ch7_print`.
+fn main() {
+    let r = smc_examples::ch7::run_all();
+    let w = (2.0, 2.5);
+    for (n, x) in [
+        ("conventional", &r.conventional),
+        ("sat 0.5", &r.sat05),
+        ("sat 0.05", &r.sat005),
+        ("gain-shaped", &r.gain_shaped),
+        ("surge", &r.surge),
+    ] {
+        println!(
+            "{n:<13} t_r={:?} K(t_r)={:.2?} max|e| [2,2.5)={:.4?} TV/s={:.1?} mean K [2,2.5)={:.3?} max|u|={:.1?} faults={} |σ0|={:.3} max|σ| [2,2.5)={:.2e}",
+            x.t_r, x.k_at_tr, x.max_abs_e(w.0, w.1), x.chattering(w.0, w.1), x.mean_k(w.0, w.1), x.max_abs_u(), x.faults(), x.sigma0_norm, x.max_abs_sigma(w.0, w.1)
+        );
+    }
+    println!(
+        "sign changes of σ in [2,2.5): conv {:?} gs {:?}",
+        sign_changes(&r.conventional, 2.0, 2.5),
+        sign_changes(&r.gain_shaped, 2.0, 2.5)
+    );
+    for k in 0..10 {
+        let a = 2.5 + 0.1 * k as f64;
+        println!(
+            "surge: max|σ| [{a:.1},{:.1}) = {:.3e}  max|K| mean = {:.3?}",
+            a + 0.1,
+            r.surge.max_abs_sigma(a, a + 0.1),
+            r.surge.mean_k(a, a + 0.1)
+        );
+    }
+    let band = 1.5 * r.surge.max_abs_sigma(2.0, 2.5);
+    println!(
+        "surge: recovery(band {band:.3e}) = {:?}",
+        r.surge.recovery_after(2.5, band)
+    );
+    let x = &r.three_link;
+    let band3 = 1.5 * x.max_abs_sigma(2.0, 2.5);
+    println!("3-link t_r={:?} K(t_r)={:.2?} max|e| [2,2.5)={:.4?} TV/s={:.1?} mean K={:.3?} recovery={:?}", x.t_r, x.k_at_tr, x.max_abs_e(w.0, w.1), x.chattering(w.0, w.1), x.mean_k(w.0, w.1), x.recovery_after(2.5, band3));
+}
+
+#[allow(dead_code)]
+fn sign_changes(r: &smc_examples::ch7::sim::RobotRun<2>, from: f64, to: f64) -> [usize; 2] {
+    let mut c = [0; 2];
+    let mut prev: Option<[f64; 2]> = None;
+    for (t, s) in r.t.iter().zip(&r.steps) {
+        if *t >= from && *t < to {
+            if let Some(p) = prev {
+                for i in 0..2 {
+                    if p[i] * s.sigma[i] <= 0.0 {
+                        c[i] += 1;
+                    }
+                }
+            }
+            prev = Some(s.sigma);
+        }
+    }
+    c
+}

@@ -1,0 +1,1 @@
+//! The chapter-7 section of the thesis report (filled in below).

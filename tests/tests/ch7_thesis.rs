@@ -1,0 +1,173 @@
+//! Thesis §7.5 reproduced: the derivations of the robot form (E, r0, r̄, M ≻ 0, Ṁ − 2C skew),
+//! Theorem 7.2's conditions, and the closed-loop numbers of Figs. 7.3–7.10 on the controllers
+//! `controller!` generated (examples crate). Where the toolkit disagrees with the thesis the
+//! assertion states the measured value and the comment the thesis' (see /work/notes/ch7.md).
+
+use smc_examples::ch7::{self, Arm3GainShaped, ArmConventional, ArmGainShaped};
+use smc_runtime::report::CheckKind;
+use std::sync::OnceLock;
+
+fn runs() -> &'static ch7::Ch7Runs {
+    static R: OnceLock<ch7::Ch7Runs> = OnceLock::new();
+    R.get_or_init(ch7::run_all)
+}
+
+#[test]
+fn robot_model_properties_are_proved() {
+    for r in [
+        &ArmGainShaped::REPORT,
+        &ArmConventional::REPORT,
+        &Arm3GainShaped::REPORT,
+    ] {
+        assert!(r.hard_checks_pass(), "{}", r.name);
+    }
+    let r = &ArmGainShaped::REPORT;
+    let skew = r.check("robot.skew").unwrap();
+    assert!(
+        skew.pass && skew.kind == CheckKind::Exact,
+        "Ṁ − 2C simplifies to skew exactly"
+    );
+    let pd = r.check("robot.M.posdef").unwrap();
+    assert!(pd.pass && pd.kind == CheckKind::Interval && pd.lhs > 0.0);
+    assert_eq!(r.check("robot.M.symmetric").unwrap().kind, CheckKind::Exact);
+    // three links: skew-symmetry is sampled (the simplifier leaves sums of products), M ≻ 0 too
+    let r3 = &Arm3GainShaped::REPORT;
+    assert!(r3.check("robot.skew").unwrap().pass);
+    assert!(r3.check("robot.M.posdef").unwrap().pass);
+}
+
+#[test]
+fn regressor_lumped_parameters_and_bounds() {
+    // thesis c1…c6 regrouped: c5 = m1 lc1 g + m2 l1 g, c4 = m2 l1 lc2, c6 = m2 lc2 g, c3 = I2 + m2 lc2²,
+    // and c1 − c3 = I1 + m1 lc1² + m2 l1² (c1 and c3 share the column q̈_r1 …, so c1 is split)
+    let r = &ArmGainShaped::REPORT;
+    let d = |n: &str| r.derived(n).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    assert!(close(d("r0_1"), 4.0 * 0.3 * 9.8 + 3.0 * 0.5 * 9.8));
+    assert!(
+        close(d("rbar_1"), 1.5 * 0.5 * 9.8),
+        "only m2 is uncertain in c5"
+    );
+    assert!(close(d("r0_3"), 3.0 * 0.5 * 0.25) && close(d("rbar_3"), 1.5 * 0.5 * 0.25));
+    assert!(close(d("r0_5"), 0.25 + 3.0 * 0.0625) && close(d("rbar_5"), 0.125 + 1.5 * 0.0625));
+    assert!(r.derived("r0_6").is_none(), "five lumped parameters");
+    assert!(r.check("regressor.identity").unwrap().pass);
+}
+
+#[test]
+fn theorem_7_2_conditions() {
+    let r = &ArmGainShaped::REPORT;
+    for id in [
+        "thm7.2.T1",
+        "thm7.2.T2",
+        "thm7.2.alpha",
+        "thm7.2.rho1",
+        "thm7.2.rho2",
+        "eq7.9.eps1",
+    ] {
+        assert!(r.check(id).is_some_and(|c| c.pass), "{id}");
+    }
+    let e = smc_dsl::compile_robot_str(
+        &ArmGainShaped::SOURCE
+            .replace("T2 : [0.1 , 0.1]", "T2 : [0.05 , 0.1]")
+            .replace("T2: [0.1, 0.1]", "T2: [0.05, 0.1]"),
+        Default::default(),
+    );
+    assert!(e.err().is_some_and(|e| e.to_string().contains("thm7.2.T1")));
+}
+
+#[test]
+fn the_printed_coriolis_matrix_is_rejected() {
+    // §7.5 prints C21 = −h q̇1; Ṁ − 2C is then not skew and the proof (7.16) does not hold
+    let src = ArmGainShaped::SOURCE.replace(
+        "[m2 * l1 * lc2 * sin(q2)* dq1, 0]",
+        "[- m2 * l1 * lc2 * sin(q2)* dq1, 0]",
+    );
+    assert_ne!(src, ArmGainShaped::SOURCE, "the replacement must hit");
+    let e = smc_dsl::compile_robot_str(&src, Default::default())
+        .err()
+        .expect("rejected");
+    assert!(e.to_string().contains("robot.skew"), "{e}");
+}
+
+#[test]
+fn reaching_phase_matches_the_thesis() {
+    let g = &runs().gain_shaped;
+    let tr = g.t_r.unwrap();
+    // thesis: t_r = 0.475 s
+    assert!((tr - 0.475).abs() < 0.02, "t_r = {tr}");
+    let k = g.k_at_tr.unwrap();
+    // thesis: K_l(t_r) = [27.8, 25.9]; joint 1 agrees, joint 2 is 14.3 here (see notes)
+    assert!((k[0] - 27.8).abs() < 0.05 * 27.8, "k1(t_r) = {}", k[0]);
+    assert!((k[1] - 14.33).abs() < 0.5, "k2(t_r) = {}", k[1]);
+    // (7.19): t_r ≤ λ_max/ε_min ‖σ(0)‖ (conservative, as the thesis says)
+    let bound = ArmGainShaped::REPORT.derived("reaching_factor").unwrap() * g.sigma0_norm;
+    assert!(tr <= bound, "t_r = {tr} > {bound}");
+}
+
+#[test]
+fn gain_shaping_and_chattering() {
+    let r = runs();
+    let (g, conv, s05, s005) = (&r.gain_shaped, &r.conventional, &r.sat05, &r.sat005);
+    for x in [g, conv, s05, s005, &r.surge] {
+        assert_eq!(x.faults(), 0);
+    }
+    let k0 = g.k_at_tr.unwrap();
+    let k = g.mean_k(2.0, 2.5);
+    for i in 0..2 {
+        assert!(k[i] < 0.01 * k0[i], "K shaped down: {k:?} vs {k0:?}");
+    }
+    let (cg, cc, c05, c005) = (
+        g.chattering(2.0, 2.5),
+        conv.chattering(2.0, 2.5),
+        s05.chattering(2.0, 2.5),
+        s005.chattering(2.0, 2.5),
+    );
+    for i in 0..2 {
+        assert!(
+            cg[i] < cc[i] / 20.0,
+            "TV(u)/s gain-shaped {cg:?} vs conventional {cc:?}"
+        );
+        // same order as the boundary layers: 546/218 vs φ=0.05 425/187 and φ=0.5 441/193
+        assert!(cg[i] < 2.0 * c005[i] && cg[i] < 2.0 * c05[i]);
+    }
+    // tracking over [2, 2.5): better than φ = 0.5, but NOT one tenth of conventional SMC as
+    // the thesis reports (measured: gain-shaped [0.0076, 0.019], conventional [0.0027, 0.0071])
+    let (eg, ec, e05) = (
+        g.max_abs_e(2.0, 2.5),
+        conv.max_abs_e(2.0, 2.5),
+        s05.max_abs_e(2.0, 2.5),
+    );
+    for i in 0..2 {
+        assert!(eg[i] < e05[i] / 2.0, "{eg:?} vs φ=0.5 {e05:?}");
+        assert!(eg[i] < 4.0 * ec[i], "{eg:?} vs conventional {ec:?}");
+    }
+}
+
+#[test]
+fn surge_keeps_the_sliding_band() {
+    let s = &runs().surge;
+    let before = s.max_abs_sigma(2.0, 2.5);
+    let after = s.max_abs_sigma(2.5, 5.0);
+    // the 40 % → 25 % surge does not push σ out of its pre-surge band (thesis: recovery ≈ 0.5 s)
+    assert!(
+        after <= 1.5 * before,
+        "max|σ| before {before}, after {after}"
+    );
+    assert_eq!(s.recovery_after(2.5, 1.5 * before), None);
+}
+
+#[test]
+fn three_link_arm() {
+    let x = &runs().three_link;
+    assert_eq!(x.faults(), 0);
+    let tr = x.t_r.expect("reaches");
+    assert!(tr < 1.0, "t_r = {tr}");
+    let k0 = x.k_at_tr.unwrap();
+    let k = x.mean_k(2.0, 2.5);
+    for i in 0..3 {
+        assert!(k[i] < 0.05 * k0[i], "{k:?} vs {k0:?}");
+    }
+    let e = x.max_abs_e(2.0, 2.5);
+    assert!(e.iter().all(|v| *v < 0.1), "{e:?}");
+}
