@@ -56,9 +56,24 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
+    eprint!("chapter 7: simulating 6 robot runs … ");
+    let _ = std::io::stderr().flush();
+    let runs7 = smc_examples::ch7::run_all();
+    eprintln!("done");
+    if let (Some(tr), Some(k)) = (runs7.gain_shaped.t_r, runs7.gain_shaped.k_at_tr) {
+        println!(
+            "ch7  ArmGainShaped t_r={tr:.3} K_l(t_r)=[{:.2}, {:.2}] max|e| over [2,2.5)={:.4?} (conventional {:.4?}) TV(u)/s={:.1?}",
+            k[0],
+            k[1],
+            runs7.gain_shaped.max_abs_e(2.0, 2.5),
+            runs7.conventional.max_abs_e(2.0, 2.5),
+            runs7.gain_shaped.chattering(2.0, 2.5)
+        );
+    }
     let sections = vec![
         smc_examples::ch2::section::section(&runs2),
         smc_examples::ch6::section::section(&runs),
+        smc_examples::ch7::section::section(&runs7),
     ];
     let dir = out_dir();
     match smc_examples::report::write(&dir, &sections) {

@@ -1,1 +1,192 @@
-//! The chapter-7 section of the thesis report (filled in below).
+//! The chapter-7 section of the thesis report.
+
+use super::sim::RobotRun;
+use super::{Arm3GainShaped, ArmConventional, ArmGainShaped, ArmSat005, ArmSat05, Ch7Runs};
+use crate::report::svg::{line_chart, Series};
+use crate::report::{DesignEntry, Section};
+
+fn col<const N: usize>(
+    r: &RobotRun<N>,
+    f: impl Fn(&super::sim::Step<N>, &[f64; N]) -> f64,
+) -> Vec<f64> {
+    r.steps.iter().zip(&r.e).map(|(s, e)| f(s, e)).collect()
+}
+
+fn chart<const N: usize>(
+    title: &str,
+    y: &str,
+    r: &RobotRun<N>,
+    sig: &[(&str, Vec<f64>)],
+    clip: Option<(f64, f64)>,
+) -> String {
+    let series: Vec<Series> = sig
+        .iter()
+        .map(|(l, v)| Series {
+            label: l,
+            x: &r.t,
+            y: v,
+        })
+        .collect();
+    line_chart(title, "t [s]", y, &series, clip)
+}
+
+/// Build the section.
+pub fn section(r: &Ch7Runs) -> Section<'_> {
+    let g = &r.gain_shaped;
+    let mut plots = Vec::new();
+    plots.push((
+        "Fig. 7.4(a) vs 7.7(a): torque u1, conventional SMC and gain-shaped SMC".into(),
+        chart(
+            "u1",
+            "u1 [N·m]",
+            g,
+            &[
+                ("conventional", col(&r.conventional, |s, _| s.u[0])),
+                ("gain-shaped", col(g, |s, _| s.u[0])),
+            ],
+            None,
+        ),
+    ));
+    plots.push((
+        "Fig. 7.8: shaped switching gains k1, k2 (LPF2)".into(),
+        chart(
+            "K(t)",
+            "k",
+            g,
+            &[("k1", col(g, |s, _| s.k[0])), ("k2", col(g, |s, _| s.k[1]))],
+            None,
+        ),
+    ));
+    plots.push((
+        "Fig. 7.7(c)(d): LPF1 outputs u_v".into(),
+        chart(
+            "u_v",
+            "u_v",
+            g,
+            &[
+                ("u_v1", col(g, |s, _| s.uv[0])),
+                ("u_v2", col(g, |s, _| s.uv[1])),
+            ],
+            None,
+        ),
+    ));
+    plots.push((
+        "Fig. 7.9(b): tracking errors near the equilibrium, gain-shaped vs conventional vs sat φ = 0.05".into(),
+        chart(
+            "e (zoom)",
+            "e [rad]",
+            g,
+            &[
+                ("gain-shaped e1", col(g, |_, e| e[0])),
+                ("gain-shaped e2", col(g, |_, e| e[1])),
+                ("conventional e2", col(&r.conventional, |_, e| e[1])),
+                ("sat 0.05 e2", col(&r.sat005, |_, e| e[1])),
+            ],
+            Some((-0.05, 0.05)),
+        ),
+    ));
+    plots.push((
+        "Fig. 7.10: σ and K with the parametric surge at t = 2.5 s (40 % → 25 %)".into(),
+        chart(
+            "surge",
+            "",
+            &r.surge,
+            &[
+                ("σ1", col(&r.surge, |s, _| s.sigma[0])),
+                ("σ2", col(&r.surge, |s, _| s.sigma[1])),
+                ("k1", col(&r.surge, |s, _| s.k[0])),
+                ("k2", col(&r.surge, |s, _| s.k[1])),
+            ],
+            Some((-1.0, 1.0)),
+        ),
+    ));
+    let w = (2.0, 2.5);
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.3e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut findings = Vec::new();
+    let rep = &ArmGainShaped::REPORT;
+    findings.push(format!(
+        "Derivations: E (7.6) separates into 5 lumped parameters r = [m1 lc1 g + m2 l1 g, I1 + m1 lc1² + m2 l1², m2 l1 lc2, \
+         m2 lc2 g, I2 + m2 lc2²] (the thesis' c5, c1 − c3, c4, c6, c3) with r̄ = [{}] by interval arithmetic over the 50 % \
+         intervals of m2, I2. M ≻ 0 is <b>proved</b> over q ∈ [−π, π]² (interval Cholesky, smallest pivot bound {:.2e}); \
+         Ṁ − 2C simplifies to skew exactly.",
+        (1..=5).map(|j| format!("{:.4}", rep.derived(&format!("rbar_{j}")).unwrap_or(f64::NAN))).collect::<Vec<_>>().join(", "),
+        rep.check("robot.M.posdef").map_or(f64::NAN, |c| c.lhs)
+    ));
+    findings.push(
+        "<b>Disagreement</b>: §7.5 prints C21 = −h q̇1; with it Ṁ − 2C is not skew-symmetric (N12 + N21 = 4h q̇1) and \
+         the toolkit rejects the model (check <code>robot.skew</code>). The Christoffel value +h q̇1 (what \
+         <code>planar_revolute</code> derives) is used."
+            .into(),
+    );
+    let k = g.k_at_tr.unwrap_or([f64::NAN; 2]);
+    findings.push(format!(
+        "Reaching (thesis: t_r = 0.475 s, K_l(t_r) = [27.8, 25.9]): t_r = {:.3} s, K_l(t_r) = [{:.2}, {:.2}] — joint 1 \
+         reproduced, joint 2 <b>differs</b> (the thesis' r̄ for joint 2 is not recoverable from the text). (7.19): t_r ≤ \
+         λ̄_max/ε_min ‖σ(0)‖ = {:.1} s holds (conservative).",
+        g.t_r.unwrap_or(f64::NAN),
+        k[0],
+        k[1],
+        rep.derived("reaching_factor").unwrap_or(f64::NAN) * g.sigma0_norm
+    ));
+    findings.push(format!(
+        "Over [2, 2.5) s: max|e| gain-shaped [{}], conventional [{}], sat φ=0.5 [{}], sat φ=0.05 [{}]; TV(u)/s gain-shaped \
+         [{}], conventional [{}], φ=0.5 [{}], φ=0.05 [{}]; mean K gain-shaped [{}]. Gain shaping and smoothing are \
+         <b>reproduced</b> (K falls to &lt; 1 % of K_l(t_r), torque ≈ 40× smoother than conventional SMC). The thesis' \
+         \"tracking error about one tenth of conventional SMC\" is <b>not reproduced</b>: σ keeps a ≈ 15 Hz oscillation \
+         of amplitude ≈ 0.3 (u_v is a low-passed relay of amplitude Γ1 ≈ 30, coupled through M⁻¹).",
+        fmt(&g.max_abs_e(w.0, w.1)),
+        fmt(&r.conventional.max_abs_e(w.0, w.1)),
+        fmt(&r.sat05.max_abs_e(w.0, w.1)),
+        fmt(&r.sat005.max_abs_e(w.0, w.1)),
+        fmt(&g.chattering(w.0, w.1)),
+        fmt(&r.conventional.chattering(w.0, w.1)),
+        fmt(&r.sat05.chattering(w.0, w.1)),
+        fmt(&r.sat005.chattering(w.0, w.1)),
+        fmt(&g.mean_k(w.0, w.1)),
+    ));
+    let before = r.surge.max_abs_sigma(2.0, 2.5);
+    findings.push(format!(
+        "Surge at 2.5 s, true m2, I2 from +40 % to +25 % (thesis: sliding recovered after ≈ 0.5 s): max|σ| before = {before:.3}, \
+         after = {:.3}: σ never leaves its pre-surge band, so there is nothing to recover from at this surge size.",
+        r.surge.max_abs_sigma(2.5, 5.0)
+    ));
+    let x = &r.three_link;
+    findings.push(format!(
+        "Three-link planar arm (not in the thesis; <code>planar_revolute</code>, m3, I3 ± 50 %, same surge): t_r = {:.3} s, \
+         K_l(t_r) = [{}], mean K over [2, 2.5) = [{}], max|e| = [{}]. M ≻ 0 and Ṁ − 2C skew are <i>sampled</i> here (the \
+         interval bisection ran out of its budget; the simplifier does not reduce N + Nᵀ to zero).",
+        x.t_r.unwrap_or(f64::NAN),
+        fmt(&x.k_at_tr.unwrap_or([f64::NAN; 3])),
+        fmt(&x.mean_k(w.0, w.1)),
+        fmt(&x.max_abs_e(w.0, w.1)),
+    ));
+    let d = |label: &str, report| DesignEntry {
+        label: label.into(),
+        report,
+        run: None,
+        matrices: Vec::new(),
+    };
+    Section {
+        chapter: 7,
+        title: "Gain-shaped SMC of multi-link robotic manipulators".into(),
+        intro: "Two-link arm of §7.5 in the robot form (7.1): E, E_d, r0 and r̄ derived symbolically from M, C, g and the \
+                physical parameter intervals; u = u_c + K u_s + u_v with LPF1 T1 u̇_v + u_v = Γ1 u_s (Γ1 from (7.20) per \
+                sample) and LPF2 T2 K̇ + K = Γ2 K_g|S|; simulated on the declared model with the true parameters, \
+                T<sub>s</sub> = 1 ms, RK4 × 4."
+            .into(),
+        designs: vec![
+            d("conventional (7.34)", &ArmConventional::REPORT),
+            d("sat φ = 0.5 (7.36)", &ArmSat05::REPORT),
+            d("sat φ = 0.05 (7.36)", &ArmSat005::REPORT),
+            d("gain-shaped (7.7)", &ArmGainShaped::REPORT),
+            d("three-link gain-shaped", &Arm3GainShaped::REPORT),
+        ],
+        plots,
+        findings,
+    }
+}
