@@ -172,7 +172,7 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
                         Switching::Sign => quote!(-#k * (if #s > #zero { #one } else if #s < #zero { -#one } else { #zero })),
                         Switching::Sat(phi) => {
                             let inv = l(1.0 / phi[i]);
-                            quote!(-#k * (#s * #inv).max(-#one).min(#one))
+                            quote!(-#k * <#ty as ::smc_runtime::Real>::min(<#ty as ::smc_runtime::Real>::max(#s * #inv, -#one), #one))
                         }
                     }
                 })
@@ -245,7 +245,7 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
     let psat: Vec<TokenStream> = (0..n)
         .map(|i| {
             let (x, mx) = (&u[i], &umax[i]);
-            quote!(#x.max(-#mx).min(#mx))
+            quote!(<#ty as ::smc_runtime::Real>::min(<#ty as ::smc_runtime::Real>::max(#x, -#mx), #mx))
         })
         .collect();
     let report = report_tokens(&d.report);
