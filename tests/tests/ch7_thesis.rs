@@ -171,3 +171,29 @@ fn three_link_arm() {
     let e = x.max_abs_e(2.0, 2.5);
     assert!(e.iter().all(|v| *v < 0.1), "{e:?}");
 }
+
+#[test]
+fn generated_law_equals_the_hand_written_one() {
+    // an independent hand derivation of E, E_d and the law (examples/src/ch7/hand.rs) against the
+    // generated controller along the closed-loop gain-shaped run, both phases
+    let run = &runs().gain_shaped;
+    let mut gen = ArmGainShaped::new();
+    let mut hand = ch7::hand::HandGainShaped::new();
+    let mut worst: f64 = 0.0;
+    for (t, q) in run.t.iter().zip(&run.q).take(3000) {
+        // velocities are not recorded; use a smooth stand-in, the same for both
+        let dq = [(*t * 3.0).cos(), -(*t * 2.0).sin()];
+        let a = gen.step(*t, q, &dq);
+        let (u, s, k, f) = hand.step(*t, q, &dq);
+        assert_eq!(a.fault, f);
+        for i in 0..2 {
+            for (x, y) in [(a.u[i], u[i]), (a.sigma[i], s[i]), (a.k[i], k[i])] {
+                worst = worst.max((x - y).abs() / y.abs().max(1.0));
+            }
+        }
+    }
+    assert!(
+        worst < 1e-9,
+        "generated vs hand-written: max relative difference {worst}"
+    );
+}

@@ -12,6 +12,7 @@
 //! The simulation truth is the declared model itself (`mass_matrix`, `bias`, `saturate` of the
 //! generated controller) evaluated with the true, not the nominal, parameters.
 
+pub mod hand;
 pub mod section;
 pub mod sim;
 
