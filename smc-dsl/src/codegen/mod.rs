@@ -10,6 +10,7 @@ mod integral;
 mod hinf;
 mod refmodel;
 pub mod report;
+pub mod robot;
 mod shell;
 pub(crate) mod sim;
 mod stub;

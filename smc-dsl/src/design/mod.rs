@@ -7,6 +7,7 @@ pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
 pub mod options;
+pub mod robot;
 pub mod smoothing;
 
 use crate::diag::Diagnostics;
