@@ -37,10 +37,8 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("hand_simplified", |b| {
-        let mut c = HandIsmc {
-            simplified: true,
-            ..HandIsmc::default()
-        };
+        let mut c = HandIsmc::default();
+        c.simplified = true;
         b.iter(|| {
             for (t, x) in &xs {
                 black_box(c.step(black_box(*t), black_box(x)));

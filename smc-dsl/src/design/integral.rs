@@ -620,8 +620,8 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             for i in 0..n {
                 for k in 0..n {
                     let mut s = zero;
-                    for j in 0..w_idx.len() {
-                        let t = a.mul(nmat[i][j], nmat[k][j]);
+                    for (&ni, &nk) in nmat[i].iter().zip(&nmat[k]) {
+                        let t = a.mul(ni, nk);
                         s = a.add(s, t);
                     }
                     wsym[i][k] = s;
@@ -651,7 +651,8 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             let opts = RiccatiLmiOptions::default();
             let (rs, rhos) = (r / q, rho / q.sqrt());
             let t0 = std::time::Instant::now();
-            let sol = riccati_inequality_lmi(&fm, &bm, rs, rhos, &[wbar.clone()], &opts);
+            let sol =
+                riccati_inequality_lmi(&fm, &bm, rs, rhos, std::slice::from_ref(&wbar), &opts);
             solver_seconds += t0.elapsed().as_secs_f64();
             let sol = match sol {
                 Ok(s) => s,
@@ -671,7 +672,8 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     rel_tol: 1e-3,
                     max_steps: 40,
                 };
-                let best = min_feasible_rho(&fm, &bm, rs, &[wbar.clone()], &search, &opts);
+                let best =
+                    min_feasible_rho(&fm, &bm, rs, std::slice::from_ref(&wbar), &search, &opts);
                 let hint = match best {
                     Ok(b) => match b.rho {
                         Some(rmin) => format!("the smallest ρ the toolkit certifies for r = {r} is {:.4} (bisection over [1e-3, 1e3]): raise `rho` to at least that, or lower `r`", rmin * q.sqrt()),
