@@ -1,6 +1,6 @@
 //! Design time of each chapter-4 controller as the macro spends it: `smc_dsl::compile_str` on the
 //! description (parse → IR → design with the LMI → codegen), and the LMI solver's share (the
-//! `lmi_seconds` the design records). Run: `cargo run --example ch4_expansion` (debug build, as
+//! `solver_seconds` the design records). Run: `cargo run --example ch4_expansion` (debug build, as
 //! the proc macro runs, with dependencies at opt-level 2) or with `--release`.
 fn main() {
     for &(name, src) in smc_examples::ch4::SOURCES {
@@ -14,13 +14,10 @@ fn main() {
             let dt = t0.elapsed().as_secs_f64();
             if dt < best {
                 best = dt;
-                lmi = c
-                    .design
-                    .report()
-                    .derived
-                    .iter()
-                    .find(|d| d.name == "lmi_seconds")
-                    .map_or(0.0, |d| d.value);
+                lmi = match &c.design {
+                    smc_dsl::design::Design::Integral(d) => d.solver_seconds,
+                    _ => 0.0,
+                };
             }
         }
         println!(

@@ -762,11 +762,8 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     });
                 }
             }
-            derived.push(Derived {
-                name: "lmi_seconds".into(),
-                value: solver_seconds,
-                reference: "time in the LMI solver during expansion".into(),
-            });
+            // the solver time is kept out of the report: REPORT must be deterministic
+
             // κ = −(1/r) Bᵀ P e
             let a = &mut m.arena;
             let mut k = zero;
