@@ -21,7 +21,10 @@ fn assert_close(p: [[f64; 2]; 2], thesis: [[f64; 2]; 2], tol: f64) {
 
 fn print(r: &DesignReport) {
     for c in r.checks {
-        println!("{} {} lhs={} rhs={} pass={} {:?}", c.id, c.statement, c.lhs, c.rhs, c.pass, c.kind);
+        println!(
+            "{} {} lhs={} rhs={} pass={} {:?}",
+            c.id, c.statement, c.lhs, c.rhs, c.pass, c.kind
+        );
     }
     for d in r.derived {
         println!("{} = {} ({})", d.name, d.value, d.reference);
@@ -101,7 +104,10 @@ fn example2_closed_form_p_against_the_riccati_equation() {
         }
     }
     println!("worst relative difference {worst:.3e}");
-    assert!(worst < 1e-6, "closed form and Riccati solution differ by {worst}");
+    assert!(
+        worst < 1e-6,
+        "closed form and Riccati solution differ by {worst}"
+    );
 }
 
 #[test]
@@ -115,5 +121,8 @@ fn example2_suboptimal_vsc_escapes() {
     }
     let r = ex2::simulate_vsc(10.0);
     println!("escape at {:?}", r.escape);
-    assert!(r.escape.is_some(), "the suboptimal VSC should diverge (Fig. 3.4)");
+    assert!(
+        r.escape.is_some(),
+        "the suboptimal VSC should diverge (Fig. 3.4)"
+    );
 }

@@ -127,7 +127,12 @@ pub fn simulate_vsc(t_end: f64) -> VscRun {
         for j in 0..sub {
             let tj = t + j as f64 * h;
             let add = |x: &[f64; 4], k: &[f64; 4], s: f64| {
-                [x[0] + s * k[0], x[1] + s * k[1], x[2] + s * k[2], x[3] + s * k[3]]
+                [
+                    x[0] + s * k[0],
+                    x[1] + s * k[1],
+                    x[2] + s * k[2],
+                    x[3] + s * k[3],
+                ]
             };
             let k1 = plant(tj, &x, &u);
             let k2 = plant(tj + 0.5 * h, &add(&x, &k1, 0.5 * h), &u);

@@ -110,7 +110,13 @@ macro_rules! run_ch3_ex1 {
             let dx = <$ty>::sim_plant(t, x, u);
             let e = e_of(t, x);
             let w = <$ty>::sim_disturbance(t, x);
-            [dx[0], dx[1], dx[2], e[0] * e[0] + e[1] * e[1], w[0] * w[0] + w[1] * w[1]]
+            [
+                dx[0],
+                dx[1],
+                dx[2],
+                e[0] * e[0] + e[1] * e[1],
+                w[0] * w[0] + w[1] * w[1],
+            ]
         };
         for k in 0..steps {
             let t = k as f64 * ts;
@@ -120,7 +126,8 @@ macro_rules! run_ch3_ex1 {
             }
             if k == 0 {
                 let e = e_of(t, &x);
-                r.beta1 = 0.5 * (p[0][0] * e[0] * e[0] + 2.0 * p[0][1] * e[0] * e[1] + p[1][1] * e[1] * e[1]);
+                r.beta1 = 0.5
+                    * (p[0][0] * e[0] * e[0] + 2.0 * p[0][1] * e[0] * e[1] + p[1][1] * e[1] * e[1]);
                 r.beta = r.beta1 + 0.5 * o.sigma * o.sigma;
             }
             r.t.push(t);
@@ -132,7 +139,9 @@ macro_rules! run_ch3_ex1 {
             // RK4 on the state and the two integrals
             for j in 0..sub {
                 let tj = t + j as f64 * h;
-                let add = |x: &[f64; 3], k: &[f64; 5], s: f64| [x[0] + s * k[0], x[1] + s * k[1], x[2] + s * k[2]];
+                let add = |x: &[f64; 3], k: &[f64; 5], s: f64| {
+                    [x[0] + s * k[0], x[1] + s * k[1], x[2] + s * k[2]]
+                };
                 let k1 = f(tj, &x, o.u);
                 let k2 = f(tj + 0.5 * h, &add(&x, &k1, 0.5 * h), o.u);
                 let k3 = f(tj + 0.5 * h, &add(&x, &k2, 0.5 * h), o.u);

@@ -23,27 +23,55 @@ fn report_of(name: &str) -> &'static DesignReport {
 pub fn section(runs: &[Ch3Run]) -> Section<'_> {
     let mut plots = Vec::new();
     for (k, fig) in [(0usize, "Fig. 3.1(a): e11"), (1, "Fig. 3.1(b): e12")] {
-        let ys: Vec<Vec<f64>> = runs.iter().map(|r| r.e.iter().map(|e| e[k]).collect()).collect();
+        let ys: Vec<Vec<f64>> = runs
+            .iter()
+            .map(|r| r.e.iter().map(|e| e[k]).collect())
+            .collect();
         let series: Vec<Series> = runs
             .iter()
             .zip(&ys)
-            .map(|(r, y)| Series { label: r.name, x: &r.t, y })
+            .map(|(r, y)| Series {
+                label: r.name,
+                x: &r.t,
+                y,
+            })
             .collect();
-        plots.push((format!("{fig} (ρ1 = 1.8 and ρ1 = 3)"), line_chart(fig, "t [s]", "", &series, None)));
+        plots.push((
+            format!("{fig} (ρ1 = 1.8 and ρ1 = 3)"),
+            line_chart(fig, "t [s]", "", &series, None),
+        ));
     }
     for r in runs {
-        let bound: Vec<f64> = r.int_eta.iter().map(|n| r.beta1 + r.rho1 * r.rho1 * n).collect();
+        let bound: Vec<f64> = r
+            .int_eta
+            .iter()
+            .map(|n| r.beta1 + r.rho1 * r.rho1 * n)
+            .collect();
         let svg = line_chart(
             &format!("{}: ∫‖e1‖² against β1 + ρ1²∫‖η1‖²", r.name),
             "t [s]",
             "",
             &[
-                Series { label: "∫‖e1‖²", x: &r.t, y: &r.int_e },
-                Series { label: "β1 + ρ1²∫‖η1‖²", x: &r.t, y: &bound },
+                Series {
+                    label: "∫‖e1‖²",
+                    x: &r.t,
+                    y: &r.int_e,
+                },
+                Series {
+                    label: "β1 + ρ1²∫‖η1‖²",
+                    x: &r.t,
+                    y: &bound,
+                },
             ],
             None,
         );
-        plots.push((format!("Fig. 3.2: the H∞ performance (3.6) along the run ({}, ρ1 = {})", r.name, r.rho1), svg));
+        plots.push((
+            format!(
+                "Fig. 3.2: the H∞ performance (3.6) along the run ({}, ρ1 = {})",
+                r.name, r.rho1
+            ),
+            svg,
+        ));
     }
     let mut findings = Vec::new();
     for (name, thesis) in THESIS_P {

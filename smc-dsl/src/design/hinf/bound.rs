@@ -161,10 +161,13 @@ pub fn lambda_max_bound(
         // bisect every kept cell along its widest side
         cells = Vec::with_capacity(keep.len() * 2);
         for c in keep {
-            let (k, _) = c
-                .iter()
-                .enumerate()
-                .fold((0, -1.0), |acc, (k, x)| if x.width() > acc.1 { (k, x.width()) } else { acc });
+            let (k, _) = c.iter().enumerate().fold((0, -1.0), |acc, (k, x)| {
+                if x.width() > acc.1 {
+                    (k, x.width())
+                } else {
+                    acc
+                }
+            });
             let (l, r) = c[k].split();
             let mut c1 = c.clone();
             c1[k] = l;

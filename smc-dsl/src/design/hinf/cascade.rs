@@ -162,7 +162,16 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
             let d = a.diff(rows[i], unc[k]).ok()?;
             let d = simp(a, d);
             if eta1.iter().any(|&q| a.depends_on(d, unc[q])) {
-                diags.error(at, format!("dot({}) is not affine in `{}` (∂/∂{} = {}): (3.1) has C1(x1, t)·η1", m.states[i].name, m.uncertainties[k].sym.name, m.uncertainties[k].sym.name, a.display(d)));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not affine in `{}` (∂/∂{} = {}): (3.1) has C1(x1, t)·η1",
+                        m.states[i].name,
+                        m.uncertainties[k].sym.name,
+                        m.uncertainties[k].sym.name,
+                        a.display(d)
+                    ),
+                );
                 return None;
             }
             row.push(d);
@@ -191,7 +200,13 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         match is_zero(a, diff) {
             Some(s) => symbolic &= s,
             None => {
-                diags.error(at, format!("dot({}) is not of the form f1(x1, t) + B1·x2 + C1(x1, t)·η1 (3.1)", m.states[i].name));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not of the form f1(x1, t) + B1·x2 + C1(x1, t)·η1 (3.1)",
+                        m.states[i].name
+                    ),
+                );
                 return None;
             }
         }
@@ -249,7 +264,10 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
     for row in &b2 {
         for &e in row {
             if unc.iter().any(|&s| a.depends_on(e, s)) {
-                diags.error(at, "B2 depends on an uncertainty; (3.1) has a known B2(x, t)");
+                diags.error(
+                    at,
+                    "B2 depends on an uncertainty; (3.1) has a known B2(x, t)",
+                );
                 return None;
             }
         }
@@ -307,7 +325,13 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         match is_zero(a, d) {
             Some(s) => symbolic &= s,
             None => {
-                diags.error(at, format!("dot({}) is not of the form f2(x, t) + B2(I + ΔB2)(u + η2) (3.1)", m.states[i].name));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not of the form f2(x, t) + B2(I + ΔB2)(u + η2) (3.1)",
+                        m.states[i].name
+                    ),
+                );
                 return None;
             }
         }

@@ -22,7 +22,9 @@ use crate::ir::{Model, OptionValue};
 use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
-use solvers::lmi::riccati::{min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint};
+use solvers::lmi::riccati::{
+    min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
+};
 use solvers::riccati::thesis::{scalar_bound, solve_thesis_riccati};
 
 /// The designed chapter-3 controller (expressions in the states and `t`, one per input).
@@ -82,7 +84,10 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let r1 = match r1_opt.map(|o| &o.value) {
         Some(OptionValue::Num(v)) if *v > 0.0 => Some(*v),
         Some(OptionValue::Num(v)) => {
-            diags.error(o.span_of("r1"), format!("`r1` of scheme `hinf` must be positive, found {v}"));
+            diags.error(
+                o.span_of("r1"),
+                format!("`r1` of scheme `hinf` must be positive, found {v}"),
+            );
             None
         }
         Some(_) => {
@@ -90,14 +95,20 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             None
         }
         None => {
-            diags.error(scheme_span, "scheme `hinf` needs `r1: value` (the weight r1 > 0 of (3.9))");
+            diags.error(
+                scheme_span,
+                "scheme `hinf` needs `r1: value` (the weight r1 > 0 of (3.9))",
+            );
             None
         }
     };
     let (r1, rho1, rho0, delta, eps, nu) = (r1?, rho1?, rho0?, delta?, eps?, nu?);
     let c = cascade::extract(m, diags)?;
     let Some(reference) = m.reference.clone() else {
-        diags.error(m.span, "scheme `hinf` needs `reference: { x11 = f(t), … }`: the trajectory x1d of (3.2)");
+        diags.error(
+            m.span,
+            "scheme `hinf` needs `reference: { x11 = f(t), … }`: the trajectory x1d of (3.2)",
+        );
         return None;
     };
     if reference.model.is_some() {
@@ -152,7 +163,10 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let eb = match bound::lambda_max_bound(&mut m.arena, &w, &vars, &boxes, 2e-5, 40_000) {
         Ok(b) => b,
         Err(e) => {
-            diags.error(m.plant_span, format!("bounding λmax(C1·C1ᵀ) over the domain: {e}"));
+            diags.error(
+                m.plant_span,
+                format!("bounding λmax(C1·C1ᵀ) over the domain: {e}"),
+            );
             return None;
         }
     };
@@ -175,7 +189,12 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
                 &b1,
                 r1,
                 &[scalar_bound(n, w_bar)],
-                &RhoSearch { lo: 1e-3, hi: 1e4, rel_tol: 1e-3, max_steps: 40 },
+                &RhoSearch {
+                    lo: 1e-3,
+                    hi: 1e4,
+                    rel_tol: 1e-3,
+                    max_steps: 40,
+                },
                 &RiccatiLmiOptions::default(),
             );
             let at = solvers::lmi::riccati::riccati_inequality_lmi(
@@ -186,7 +205,10 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
                 &[scalar_bound(n, w_bar)],
                 &RiccatiLmiOptions::default(),
             )
-            .map_or_else(|e| e.to_string(), |s| format!("{:?}, certified {}", s.lmi.status, s.certified));
+            .map_or_else(
+                |e| e.to_string(),
+                |s| format!("{:?}, certified {}", s.lmi.status, s.certified),
+            );
             let hint = match search {
                 Ok(r) => match r.rho {
                     Some(rho) => format!("LMI (X = P⁻¹) at ρ1 = {rho1}: {at}; the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, or lower `r1`"),
@@ -200,10 +222,24 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     };
     let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
     let ev = p.clone().symmetric_eigenvalues();
-    checks.push(Check::greater("riccati.P_pos", "Remark 3.1", "λmin(P) > 0", ev.min(), 0.0, CheckKind::Exact, Severity::Hard, span));
+    checks.push(Check::greater(
+        "riccati.P_pos",
+        "Remark 3.1",
+        "λmin(P) > 0",
+        ev.min(),
+        0.0,
+        CheckKind::Exact,
+        Severity::Hard,
+        span,
+    ));
     let res = riccati_residual(
         &p,
-        &RiccatiPoint { g: g1.clone(), b: b1.clone(), r: r1, w: scalar_bound(n, w_bar) },
+        &RiccatiPoint {
+            g: g1.clone(),
+            b: b1.clone(),
+            r: r1,
+            w: scalar_bound(n, w_bar),
+        },
         rho1,
     );
     let lam = res.symmetric_eigenvalues().max();
@@ -219,13 +255,34 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     ));
     for i in 0..n {
         for j in 0..n {
-            derived.push(Derived { name: format!("P[{}][{}]", i + 1, j + 1), value: p[(i, j)], reference: "(3.25) stabilising solution".into() });
+            derived.push(Derived {
+                name: format!("P[{}][{}]", i + 1, j + 1),
+                value: p[(i, j)],
+                reference: "(3.25) stabilising solution".into(),
+            });
         }
     }
-    derived.push(Derived { name: "riccati_ms".into(), value: solve_ms, reference: "time to bound C1C1ᵀ and solve (3.25), ms".into() });
-    checks.push(Check::greater("thm3.2.rho0", "Theorem 3.2", "ρ0 > ρ1", rho0, rho1, CheckKind::Exact, Severity::Hard, o.span_of("rho0")));
+    derived.push(Derived {
+        name: "riccati_ms".into(),
+        value: solve_ms,
+        reference: "time to bound C1C1ᵀ and solve (3.25), ms".into(),
+    });
+    checks.push(Check::greater(
+        "thm3.2.rho0",
+        "Theorem 3.2",
+        "ρ0 > ρ1",
+        rho0,
+        rho1,
+        CheckKind::Exact,
+        Severity::Hard,
+        o.span_of("rho0"),
+    ));
     let rho_m = (rho0 * rho0 - rho1 * rho1).max(0.0).sqrt();
-    derived.push(Derived { name: "rho_m".into(), value: rho_m, reference: "ρm = √(ρ0² − ρ1²) (3.16)".into() });
+    derived.push(Derived {
+        name: "rho_m".into(),
+        value: rho_m,
+        reference: "ρm = √(ρ0² − ρ1²) (3.16)".into(),
+    });
 
     // --- ε_b2 ≥ ‖ΔB2‖ and φ2 ≥ ‖η2‖ over the domain
     let mut unc_boxes: Vec<(Id, Interval)> = Vec::new();
@@ -234,14 +291,26 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         match enclose(m, b, &[]) {
             Ok(iv) if iv.is_finite() => unc_boxes.push((u.sym.id, Interval::new(-iv.hi, iv.hi))),
             _ => {
-                diags.error(bspan, format!("the bound on `{}` must be bounded over `domain`", u.sym.name));
+                diags.error(
+                    bspan,
+                    format!(
+                        "the bound on `{}` must be bounded over `domain`",
+                        u.sym.name
+                    ),
+                );
                 return None;
             }
         }
     }
     for &k in c.delta_b.iter().chain(c.eta2.iter().flatten()) {
         if m.uncertainties[k].bound.is_none() {
-            diags.error(m.uncertainties[k].sym.span, format!("`{}` needs a bound `|{}| <= …` (Assumptions 3.1/3.2)", m.uncertainties[k].sym.name, m.uncertainties[k].sym.name));
+            diags.error(
+                m.uncertainties[k].sym.span,
+                format!(
+                    "`{}` needs a bound `|{}| <= …` (Assumptions 3.1/3.2)",
+                    m.uncertainties[k].sym.name, m.uncertainties[k].sym.name
+                ),
+            );
             return None;
         }
     }
@@ -257,32 +326,74 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             }
         }
     }
-    let n1 = (0..mm).map(|q| (0..mm).map(|r| mags[r][q]).sum::<f64>()).fold(0.0, f64::max);
-    let ninf = (0..mm).map(|r| mags[r].iter().sum::<f64>()).fold(0.0, f64::max);
+    let n1 = (0..mm)
+        .map(|q| (0..mm).map(|r| mags[r][q]).sum::<f64>())
+        .fold(0.0, f64::max);
+    let ninf = (0..mm)
+        .map(|r| mags[r].iter().sum::<f64>())
+        .fold(0.0, f64::max);
     let eb2_bound = (n1 * ninf).sqrt();
     let eps_b2 = match eps_b2_user {
         Some(v) => {
-            checks.push(Check::at_least("ass3.1.eps_b2", "Assumption 3.1", "ε_b2 ≥ ‖ΔB2‖ over the domain (√(‖ΔB2‖₁‖ΔB2‖∞) with interval entries)", v, eb2_bound, CheckKind::Interval, Severity::Hard, o.span_of("eps_b2")));
+            checks.push(Check::at_least(
+                "ass3.1.eps_b2",
+                "Assumption 3.1",
+                "ε_b2 ≥ ‖ΔB2‖ over the domain (√(‖ΔB2‖₁‖ΔB2‖∞) with interval entries)",
+                v,
+                eb2_bound,
+                CheckKind::Interval,
+                Severity::Hard,
+                o.span_of("eps_b2"),
+            ));
             v
         }
         None => eb2_bound,
     };
-    derived.push(Derived { name: "eps_b2".into(), value: eps_b2, reference: "Assumption 3.1".into() });
-    checks.push(Check::greater("ass3.1.lt1", "Assumption 3.1", "1 > ε_b2", 1.0, eps_b2, CheckKind::Interval, Severity::Hard, m.plant_span));
+    derived.push(Derived {
+        name: "eps_b2".into(),
+        value: eps_b2,
+        reference: "Assumption 3.1".into(),
+    });
+    checks.push(Check::greater(
+        "ass3.1.lt1",
+        "Assumption 3.1",
+        "1 > ε_b2",
+        1.0,
+        eps_b2,
+        CheckKind::Interval,
+        Severity::Hard,
+        m.plant_span,
+    ));
     let mut phi2_sq = 0.0;
     for &k in c.eta2.iter().flatten() {
-        let b = unc_boxes.iter().find(|p| p.0 == m.uncertainties[k].sym.id).map_or(0.0, |p| p.1.hi);
+        let b = unc_boxes
+            .iter()
+            .find(|p| p.0 == m.uncertainties[k].sym.id)
+            .map_or(0.0, |p| p.1.hi);
         phi2_sq += b * b;
     }
     let phi2_bound = phi2_sq.sqrt();
     let phi2 = match phi2_user {
         Some(v) => {
-            checks.push(Check::at_least("ass3.2.phi2", "Assumption 3.2", "φ2 ≥ ‖η2‖ (√Σ bound²)", v, phi2_bound, CheckKind::Interval, Severity::Hard, o.span_of("phi2")));
+            checks.push(Check::at_least(
+                "ass3.2.phi2",
+                "Assumption 3.2",
+                "φ2 ≥ ‖η2‖ (√Σ bound²)",
+                v,
+                phi2_bound,
+                CheckKind::Interval,
+                Severity::Hard,
+                o.span_of("phi2"),
+            ));
             v
         }
         None => phi2_bound,
     };
-    derived.push(Derived { name: "phi2".into(), value: phi2, reference: "Assumption 3.2".into() });
+    derived.push(Derived {
+        name: "phi2".into(),
+        value: phi2,
+        reference: "Assumption 3.2".into(),
+    });
 
     // --- Γ = (D_x2 φ) B2 = B2, full rank over the domain (Assumption 3.3)
     let a = &mut m.arena;
@@ -302,7 +413,16 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             return None;
         }
     };
-    checks.push(Check::greater("ass3.3.gamma", "Assumption 3.3", "min |det Γ| over the domain > 0, Γ = (D_x2 φ)B2", det_iv.mig(), 0.0, CheckKind::Interval, Severity::Hard, m.plant_span));
+    checks.push(Check::greater(
+        "ass3.3.gamma",
+        "Assumption 3.3",
+        "min |det Γ| over the domain > 0, Γ = (D_x2 φ)B2",
+        det_iv.mig(),
+        0.0,
+        CheckKind::Interval,
+        Severity::Hard,
+        m.plant_span,
+    ));
 
     // --- σ1 = B1ᵀPe1/r1 + ζ, ζ = (B1ᵀB1)⁻¹B1ᵀ(f1(0) + G1x1d − ẋ1d)
     let a = &mut m.arena;
@@ -327,7 +447,10 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     }
     let btb = b1.transpose() * &b1;
     let Some(btb_inv) = btb.try_inverse() else {
-        diags.error(m.plant_span, "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)");
+        diags.error(
+            m.plant_span,
+            "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)",
+        );
         return None;
     };
     let pinv = btb_inv * b1.transpose();
@@ -355,9 +478,26 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             None => residual_ok = false,
         }
     }
-    let kind = if residual_symbolic { CheckKind::Exact } else { CheckKind::Sampled };
-    checks.push(Check::at_least("ass3.4.zeta", "Assumption 3.4", "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)", if residual_ok { 0.0 } else { -1.0 }, 0.0, kind, Severity::Hard, reference.span));
-    let e1: Vec<Id> = c.x1.iter().zip(&x1d).map(|(&i, &d)| a.sub(m.states[i].id, d)).collect();
+    let kind = if residual_symbolic {
+        CheckKind::Exact
+    } else {
+        CheckKind::Sampled
+    };
+    checks.push(Check::at_least(
+        "ass3.4.zeta",
+        "Assumption 3.4",
+        "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)",
+        if residual_ok { 0.0 } else { -1.0 },
+        0.0,
+        kind,
+        Severity::Hard,
+        reference.span,
+    ));
+    let e1: Vec<Id> =
+        c.x1.iter()
+            .zip(&x1d)
+            .map(|(&i, &d)| a.sub(m.states[i].id, d))
+            .collect();
     let bp = b1.transpose() * &p / r1;
     let mut sigma1 = Vec::with_capacity(mm);
     for k in 0..mm {
@@ -369,10 +509,12 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         }
         sigma1.push(simp(a, s));
     }
-    let sigma: Vec<Id> = (0..mm).map(|k| {
-        let s = a.add(sigma1[k], m.states[c.x2[k]].id);
-        simp(a, s)
-    }).collect();
+    let sigma: Vec<Id> = (0..mm)
+        .map(|k| {
+            let s = a.add(sigma1[k], m.states[c.x2[k]].id);
+            simp(a, s)
+        })
+        .collect();
     // --- u_c (3.16)
     let rho_m2 = 4.0 * rho_m * rho_m;
     // SC1 (m × l), S = D_x1 σ1
@@ -444,7 +586,11 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         let sq = a.powi(x, 2);
         uc_sq = a.add(uc_sq, sq);
     }
-    let uc_norm = if mm == 1 { a.abs(u_c[0]) } else { a.sqrt(uc_sq) };
+    let uc_norm = if mm == 1 {
+        a.abs(u_c[0])
+    } else {
+        a.sqrt(uc_sq)
+    };
     let kb = a.num(eps_b2);
     let psi0 = a.num((1.0 + eps_b2) * phi2 + delta);
     let psi = a.mul(kb, uc_norm);
@@ -482,19 +628,64 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let gain = a.mul(gain, psi);
     let gain = a.div(gain, den);
     let u_s: Vec<Id> = gts.iter().map(|&g| a.mul(gain, g)).collect();
-    derived.push(Derived { name: "psi0".into(), value: (1.0 + eps_b2) * phi2 + delta, reference: "ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ".into() });
+    derived.push(Derived {
+        name: "psi0".into(),
+        value: (1.0 + eps_b2) * phi2 + delta,
+        reference: "ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ".into(),
+    });
     let mut laws = Vec::new();
     for k in 0..mm {
-        laws.push((format!("sigma{}", if mm == 1 { String::new() } else { (k + 1).to_string() }), a.display(sigma[k])));
+        laws.push((
+            format!(
+                "sigma{}",
+                if mm == 1 {
+                    String::new()
+                } else {
+                    (k + 1).to_string()
+                }
+            ),
+            a.display(sigma[k]),
+        ));
     }
     for k in 0..mm {
-        laws.push((format!("u_c{}", if mm == 1 { String::new() } else { (k + 1).to_string() }), a.display(u_c[k])));
+        laws.push((
+            format!(
+                "u_c{}",
+                if mm == 1 {
+                    String::new()
+                } else {
+                    (k + 1).to_string()
+                }
+            ),
+            a.display(u_c[k]),
+        ));
     }
-    laws.push(("u_s".into(), format!("−ψ/(1 − {eps_b2})·Γᵀσ/(‖Γᵀσ‖ + {eps}·exp(−{nu}t)), ψ = {eps_b2}‖u_c‖ + {}", (1.0 + eps_b2) * phi2 + delta)));
+    laws.push((
+        "u_s".into(),
+        format!(
+            "−ψ/(1 − {eps_b2})·Γᵀσ/(‖Γᵀσ‖ + {eps}·exp(−{nu}t)), ψ = {eps_b2}‖u_c‖ + {}",
+            (1.0 + eps_b2) * phi2 + delta
+        ),
+    ));
     let _ = (c.symbolic, SpanRange::single);
     if !c.symbolic {
         checks.push(Check::at_least("cascade.form", "(3.1)", "the plant equals f1 + B1x2 + C1η1 and f2 + B2(I+ΔB2)(u + η2) (verified at 64 sample points, not symbolically)", 0.0, 0.0, CheckKind::Sampled, Severity::Soft, m.plant_span));
     }
-    let report = DesignReport { name: m.name.clone(), chapter: 3, scheme: "hinf".into(), checks, derived, laws };
-    Some(HinfDesign { sigma, u_c, u_s, p, w_bar, cascade: c, report })
+    let report = DesignReport {
+        name: m.name.clone(),
+        chapter: 3,
+        scheme: "hinf".into(),
+        checks,
+        derived,
+        laws,
+    };
+    Some(HinfDesign {
+        sigma,
+        u_c,
+        u_s,
+        p,
+        w_bar,
+        cascade: c,
+        report,
+    })
 }
