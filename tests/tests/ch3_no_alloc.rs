@@ -75,8 +75,6 @@ impl Rng {
     }
 }
 
-/// Inputs `(t, x1, x2, finite)`; `finite` says whether the sample must produce a normal output.
-
 /// One controller over ordinary, huge, σ = 0 (also at t = 10⁴, where ε e^{−νt} underflows to 0)
 /// and non-finite inputs: no allocation, finite outputs for finite input, fault flag otherwise.
 macro_rules! check {

@@ -23,7 +23,7 @@ pub enum Design {
     /// SMC with closed-loop filtering (chapter 2).
     Filtering(filtering::FilteringDesign),
     /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
-    Hinf(hinf::HinfDesign),
+    Hinf(Box<hinf::HinfDesign>),
 }
 
 impl Design {
@@ -42,7 +42,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
     let d = match m.scheme.name.as_str() {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
-        "hinf" => hinf::design_hinf(m, diags).map(Design::Hinf),
+        "hinf" => hinf::design_hinf(m, diags).map(|d| Design::Hinf(Box::new(d))),
         "" => None,
         other => {
             diags.error(

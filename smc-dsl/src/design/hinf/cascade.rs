@@ -9,6 +9,9 @@
 //! `f2 = ẋ2|u=0,η=0`. Every extraction is verified: the plant must equal
 //! `f1 + B1 x2 + C1 η1` and `f2 + B2(I+ΔB2)(u + η2)` (symbolically, or at sample points).
 
+// Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
+#![allow(clippy::needless_range_loop)]
+
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
@@ -73,7 +76,7 @@ pub(crate) fn is_zero(a: &mut Arena, e: Id) -> Option<bool> {
         let v = a
             .eval(e, &|s| vals.iter().find(|p| p.0 == s).map(|p| p.1))
             .ok()?;
-        if !(v.abs() <= 1e-9) {
+        if v.is_nan() || v.abs() > 1e-9 {
             return None;
         }
     }

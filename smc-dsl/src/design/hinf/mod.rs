@@ -12,6 +12,9 @@
 //!   generated,
 //! - u_s = −ψ/(1 − ε_b2)·Γᵀσ/(‖Γᵀσ‖ + ε e^{−νt}) (3.34), ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ.
 
+// Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
+#![allow(clippy::needless_range_loop)]
+
 pub mod bound;
 pub mod cascade;
 
