@@ -162,7 +162,6 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             }
         }
     }
-    let t0 = std::time::Instant::now();
     let eb = match bound::lambda_max_bound(&mut m.arena, &w, &vars, &boxes, 2e-5, 40_000) {
         Ok(b) => b,
         Err(e) => {
@@ -223,7 +222,6 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             return None;
         }
     };
-    let solve_ms = t0.elapsed().as_secs_f64() * 1e3;
     let ev = p.clone().symmetric_eigenvalues();
     checks.push(Check::greater(
         "riccati.P_pos",
@@ -265,11 +263,6 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             });
         }
     }
-    derived.push(Derived {
-        name: "riccati_ms".into(),
-        value: solve_ms,
-        reference: "time to bound C1C1ᵀ and solve (3.25), ms".into(),
-    });
     checks.push(Check::greater(
         "thm3.2.rho0",
         "Theorem 3.2",
