@@ -88,6 +88,7 @@ fn remedy(id: &str) -> &'static str {
         "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {
             "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
         }
+        "thm3.2.rho0" => "raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)",
         _ => "change the design constants the condition depends on",
     }
 }
