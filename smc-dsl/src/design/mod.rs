@@ -27,7 +27,7 @@ pub enum Design {
     /// Integral sliding-mode control (chapter 4).
     Integral(integral::IntegralDesign),
     /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
-    Hinf(hinf::HinfDesign),
+    Hinf(Box<hinf::HinfDesign>),
 }
 
 impl Design {
@@ -48,7 +48,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "integral" => integral::design_integral(m, diags).map(Design::Integral),
-        "hinf" => hinf::design_hinf(m, diags).map(Design::Hinf),
+        "hinf" => hinf::design_hinf(m, diags).map(|d| Design::Hinf(Box::new(d))),
         "" => None,
         other => {
             diags.error(
@@ -94,6 +94,7 @@ fn remedy(id: &str) -> &'static str {
         "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {
             "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
         }
+        "thm3.2.rho0" => "raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)",
         _ => "change the design constants the condition depends on",
     }
 }

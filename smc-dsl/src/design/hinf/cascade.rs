@@ -9,6 +9,9 @@
 //! `f2 = ẋ2|u=0,η=0`. Every extraction is verified: the plant must equal
 //! `f1 + B1 x2 + C1 η1` and `f2 + B2(I+ΔB2)(u + η2)` (symbolically, or at sample points).
 
+// Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
+#![allow(clippy::needless_range_loop)]
+
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
@@ -73,7 +76,7 @@ pub(crate) fn is_zero(a: &mut Arena, e: Id) -> Option<bool> {
         let v = a
             .eval(e, &|s| vals.iter().find(|p| p.0 == s).map(|p| p.1))
             .ok()?;
-        if !(v.abs() <= 1e-9) {
+        if v.is_nan() || v.abs() > 1e-9 {
             return None;
         }
     }
@@ -162,7 +165,16 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
             let d = a.diff(rows[i], unc[k]).ok()?;
             let d = simp(a, d);
             if eta1.iter().any(|&q| a.depends_on(d, unc[q])) {
-                diags.error(at, format!("dot({}) is not affine in `{}` (∂/∂{} = {}): (3.1) has C1(x1, t)·η1", m.states[i].name, m.uncertainties[k].sym.name, m.uncertainties[k].sym.name, a.display(d)));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not affine in `{}` (∂/∂{} = {}): (3.1) has C1(x1, t)·η1",
+                        m.states[i].name,
+                        m.uncertainties[k].sym.name,
+                        m.uncertainties[k].sym.name,
+                        a.display(d)
+                    ),
+                );
                 return None;
             }
             row.push(d);
@@ -191,7 +203,13 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         match is_zero(a, diff) {
             Some(s) => symbolic &= s,
             None => {
-                diags.error(at, format!("dot({}) is not of the form f1(x1, t) + B1·x2 + C1(x1, t)·η1 (3.1)", m.states[i].name));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not of the form f1(x1, t) + B1·x2 + C1(x1, t)·η1 (3.1)",
+                        m.states[i].name
+                    ),
+                );
                 return None;
             }
         }
@@ -249,7 +267,10 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
     for row in &b2 {
         for &e in row {
             if unc.iter().any(|&s| a.depends_on(e, s)) {
-                diags.error(at, "B2 depends on an uncertainty; (3.1) has a known B2(x, t)");
+                diags.error(
+                    at,
+                    "B2 depends on an uncertainty; (3.1) has a known B2(x, t)",
+                );
                 return None;
             }
         }
@@ -307,7 +328,13 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         match is_zero(a, d) {
             Some(s) => symbolic &= s,
             None => {
-                diags.error(at, format!("dot({}) is not of the form f2(x, t) + B2(I + ΔB2)(u + η2) (3.1)", m.states[i].name));
+                diags.error(
+                    at,
+                    format!(
+                        "dot({}) is not of the form f2(x, t) + B2(I + ΔB2)(u + η2) (3.1)",
+                        m.states[i].name
+                    ),
+                );
                 return None;
             }
         }
