@@ -14,6 +14,7 @@ fn ui() {
         "multi",
         "names",
         "plant",
+        "robot",
         "scheme",
         "surface",
         "syntax",
