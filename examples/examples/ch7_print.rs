@@ -1,4 +1,6 @@
 //! Print the chapter-7 numbers: `cargo run --example ch7_print`.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 fn main() {
     let r = smc_examples::ch7::run_all();
     let w = (2.0, 2.5);

@@ -1,6 +1,8 @@
 //! Chapter-7 generated code: insta snapshots of the robot controllers, `step()` allocation-free
 //! with finite outputs for finite inputs and a fault flag for non-finite ones, and an f32
 //! instance that must compile (the f32 path of the robot codegen).
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use smc_dsl::{CodegenOptions, Scalar};
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -2,6 +2,8 @@
 //! Theorem 7.2's conditions, and the closed-loop numbers of Figs. 7.3–7.10 on the controllers
 //! `controller!` generated (examples crate). Where the toolkit disagrees with the thesis the
 //! assertion states the measured value and the comment the thesis' (see /work/notes/ch7.md).
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use smc_examples::ch7::{self, Arm3GainShaped, ArmConventional, ArmGainShaped};
 use smc_runtime::report::CheckKind;
@@ -84,9 +86,7 @@ fn the_printed_coriolis_matrix_is_rejected() {
         "[- m2 * l1 * lc2 * sin(q2)* dq1, 0]",
     );
     assert_ne!(src, ArmGainShaped::SOURCE, "the replacement must hit");
-    let e = smc_dsl::compile_robot_str(&src, Default::default())
-        .err()
-        .expect("rejected");
+    let e = smc_dsl::compile_robot_str(&src, Default::default()).expect_err("rejected");
     assert!(e.to_string().contains("robot.skew"), "{e}");
 }
 

@@ -2,6 +2,8 @@
 //! c-parameters written out, E and E_d differentiated by hand), with the same contract as the
 //! generated `ArmGainShaped` (phase logic, ZOH filters, ψ, fault on non-finite input). It is the
 //! baseline of the `ch7_step` bench and an independent check of the symbolic derivation.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use smc_runtime::Real;
 

@@ -1,4 +1,8 @@
 //! The chapter-7 section of the thesis report.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
+// the plots are listed in figure order, one push per figure
+#![allow(clippy::vec_init_then_push)]
 
 use super::sim::RobotRun;
 use super::{Arm3GainShaped, ArmConventional, ArmGainShaped, ArmSat005, ArmSat05, Ch7Runs};

@@ -1,5 +1,7 @@
 //! Closed-loop simulation of the robot controllers on the declared model with the true
 //! parameters: RK4 with `substeps` steps per sample, zero-order hold on the torque.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 /// What a robot controller exposes to the simulator (implemented for every generated one).
 pub trait RobotController<const N: usize, const P: usize> {

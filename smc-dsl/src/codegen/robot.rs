@@ -6,6 +6,8 @@
 //! (7.20) per sample. The output is ψ(u). No heap, no indexing, no panic path; a non-finite input
 //! or result gives u = 0 and a fault flag, and leaves the state untouched. The associated
 //! functions `mass_matrix`, `bias` and `saturate` expose the declared model for simulation.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use super::report::{f64_tokens, report_tokens};
 use super::{emit_scalar, lit, scalar_ty};

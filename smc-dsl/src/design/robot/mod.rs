@@ -2,6 +2,8 @@
 //! robot SMC baselines (7.34)–(7.36). From the robot form this derives the regressor E (7.6), its
 //! derivative E_d along the sliding motion, the lumped parameters r with r0 and r̄ (interval
 //! arithmetic over the physical intervals), the model properties and the theorem conditions.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 pub mod model_checks;
 pub mod regressor;
@@ -165,7 +167,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             Some(OptionValue::Block(s, inner)) if s == "sat" => {
                 let io = Options::new(inner, opts.span_of("switching"), "`sat`");
                 let phi = list(&io, "phi", n, None, diags)?;
-                if let Some(p) = phi.iter().find(|p| !(**p > 0.0)) {
+                if let Some(p) = phi.iter().find(|p| p.is_nan() || **p <= 0.0) {
                     diags.error(
                         opts.span_of("switching"),
                         format!("boundary layer φ must be positive, found {p}"),

@@ -1,6 +1,8 @@
 //! Properties of the declared robot model the chapter-7 proofs rest on: M symmetric, M ≻ 0 over
 //! the joint domain and the parameter box (leading principal minors by interval arithmetic with
 //! bisection), Ṁ − 2C skew-symmetric (symbolic zero, else sampled), and λ̄_max(M) for (7.19).
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use crate::design::checks::{Check, CheckKind, Severity};
 use crate::ir::robot::RobotModel;
@@ -167,7 +169,7 @@ pub fn prove_posdef(a: &Arena, mass: &[Vec<Id>], dom: &[(Id, Interval)]) -> (boo
             }
         }
         if let Some(p) = plain_cholesky_min_pivot(&c) {
-            if !(p > 0.0) {
+            if p.is_nan() || p <= 0.0 {
                 return (false, p);
             }
         }
@@ -197,7 +199,7 @@ fn plain_cholesky_min_pivot(m: &[Vec<f64>]) -> Option<f64> {
     for j in 0..n {
         let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
         low = low.min(d);
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return Some(d);
         }
         l[j][j] = d.sqrt();
@@ -320,7 +322,7 @@ pub fn model_checks(m: &mut RobotModel) -> (Vec<Check>, f64) {
     let (all, min_pivot) = prove_posdef(&m.arena, &mass, &dom);
     if !all && min_pivot == f64::NEG_INFINITY {
         // the bisection budget ran out without a counterexample: say so and sample instead
-        let mut rng = Lcg::new(0x9d_7);
+        let mut rng = Lcg::new(0x09d7);
         let mut low = f64::INFINITY;
         for _ in 0..4000 {
             let vals: Vec<(Id, f64)> = dom

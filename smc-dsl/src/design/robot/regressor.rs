@@ -103,9 +103,7 @@ pub fn separate(a: &mut Arena, e: Id, params: &[Id]) -> Result<Poly, Id> {
             // a function of a parameter: report the innermost such call
             for &c in &ch {
                 if !free(a, c) {
-                    if let Err(inner) = separate(a, c, params) {
-                        return Err(inner);
-                    }
+                    separate(a, c, params)?;
                 }
             }
             Err(e)

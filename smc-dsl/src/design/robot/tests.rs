@@ -1,4 +1,6 @@
 //! Unit tests of the robot-form derivations on the thesis' two-link arm (§7.5).
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use crate::{compile_robot_str, CodegenOptions};
 
@@ -50,8 +52,7 @@ fn printed_coriolis_is_not_skew() {
         &two_link("-m2*l1*lc2*sin(q2)*dq1", GS),
         CodegenOptions::default(),
     )
-    .err()
-    .expect("must fail");
+    .expect_err("must fail");
     assert!(e.to_string().contains("robot.skew"), "{e}");
 }
 
@@ -59,9 +60,7 @@ fn printed_coriolis_is_not_skew() {
 fn non_separable_parameter_is_an_error() {
     let src = two_link("m2*l1*lc2*sin(q2)*dq1", GS)
         .replace("m2*lc2*g0*cos(q1 + q2)]", "m2*lc2*g0*cos(q1 + lc2*q2)]");
-    let e = compile_robot_str(&src, CodegenOptions::default())
-        .err()
-        .expect("must fail");
+    let e = compile_robot_str(&src, CodegenOptions::default()).expect_err("must fail");
     assert!(
         e.to_string().contains("not linear in its parameters"),
         "{e}"
@@ -74,9 +73,7 @@ fn t2_below_t1_is_an_error() {
         "m2*l1*lc2*sin(q2)*dq1",
         &GS.replace("T2: [0.1, 0.1]", "T2: [0.05, 0.1]"),
     );
-    let e = compile_robot_str(&src, CodegenOptions::default())
-        .err()
-        .expect("must fail");
+    let e = compile_robot_str(&src, CodegenOptions::default()).expect_err("must fail");
     assert!(e.to_string().contains("thm7.2.T1"), "{e}");
 }
 

@@ -2,10 +2,12 @@
 //! n-link planar arm with revolute joints in the vertical plane, derived symbolically.
 //!
 //! M is built from the closed form M_jk = Σ_i m_i Σ_{a=j..i} Σ_{b=k..i} L_a L_b cos(θ_a − θ_b)
-//! + Σ_{i ≥ max(j,k)} I_i (θ_a the absolute angle of link a, L_a = l_a for a < i and lc_i for
+//! plus Σ_{i ≥ max(j,k)} I_i (θ_a the absolute angle of link a, L_a = l_a for a < i and lc_i for
 //! a = i), which is free of sin² + cos² so that the regressor separation and the interval proof
 //! of M ≻ 0 stay tight. C comes from the Christoffel symbols of M (so Ṁ − 2C is skew by
 //! construction, and the check proves it), g = ∂P/∂q with P = Σ m_i g0 y_ci.
+// Matrix algebra over joints reads as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use super::robot::RobotBody;
 use super::*;
@@ -32,7 +34,7 @@ impl Cx {
         }
         let links = self.robot_opt_pub(opts, "links", span)?;
         let n = match self.constant(links, "`links`") {
-            Some(v) if v >= 1.0 && v <= 8.0 && v.fract() == 0.0 => v as usize,
+            Some(v) if (1.0..=8.0).contains(&v) && v.fract() == 0.0 => v as usize,
             Some(v) => {
                 self.diags.error(
                     links.span,
