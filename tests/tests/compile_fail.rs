@@ -24,6 +24,7 @@ fn ui() {
         "multi",
         "names",
         "plant",
+        "robot",
         "scheme",
         "surface",
         "syntax",
