@@ -6,8 +6,8 @@
 
 mod classic;
 mod filtering;
-mod integral;
 mod hinf;
+mod integral;
 mod refmodel;
 pub mod report;
 pub mod robot;
