@@ -532,6 +532,9 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             e_f2 = a.add(e_f2, sq);
         }
     }
+    // ‖E‖_F² is often a sum of sin² + cos² pairs (§4.4: exactly 2): simplified once here, so
+    // the generated β does not evaluate four trigonometric functions per sample for a constant.
+    let e_f2 = a.simplify(e_f2).map(|r| r.0).unwrap_or(e_f2);
     let prod = a.mul(e_f2, wbar2);
     // β_u = ‖E‖_F·‖w̄‖ ≥ ‖E w‖
     let beta_u = a.sqrt(prod);
