@@ -34,3 +34,19 @@ ch6_f32!(/// §6.4 case 2b, the new fractional interpolation (δ = 0.01, α = 0.
     Case2bNew, switching: { new_fractional { delta: 0.01, alpha: 0.1 } }, eta: { 5*sin(10*t) + 5*cos(x2) });
 ch6_f32!(/// §6.4 case 2b, saturation (α = 0.1).
     Case2bSat, switching: { sat { alpha: 0.1 } }, eta: { 5*sin(10*t) + 5*cos(x2) });
+
+smc_macros::controller! {
+    /// §4.4 integral SMC (case 1 design), f32: the integral-surface state, κ, β per sample and
+    /// sat(σ/0.02) of `examples/src/ch4/mod.rs`, checked here for a panic-free step on the M4F.
+    name: IsmcCase1,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [x1, x2],
+    input: u,
+    plant: { dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2,
+             dot(x2) = -2*x1 - 4*x2 + (1 + db)*u + eta + sin(x1)*w1 + cos(x1)*w2 },
+    uncertainty: { |db| <= 0.2, |eta| <= 1, |w1| <= 1, |w2| <= 1 },
+    domain: { x1 in [-2, 2], x2 in [-2, 2] },
+    scheme: integral { H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db,
+                       boundary_layer: 0.02, surface: integral, r: 0.1, rho: 1.2 },
+}

@@ -1,4 +1,5 @@
-//! A `#![no_std]` consumer of the generated f32 chapter-6 controllers, for a Cortex-M4F.
+//! A `#![no_std]` consumer of generated f32 controllers (chapter 6, and the chapter-4 ISMC), for a
+//! Cortex-M4F.
 //!
 //! Why it exists: building it proves the generated code needs only `core` + `smc-runtime`, and its
 //! link proves `step()` has no panic path. The `#[panic_handler]` calls an `extern "C"` function
@@ -12,7 +13,7 @@ use core::panic::PanicInfo;
 
 mod controllers;
 
-use controllers::{Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat};
+use controllers::{Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, IsmcCase1};
 
 // RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
 const _: () = {
@@ -67,17 +68,19 @@ entry!(smc_case1_zinober_step, Case1Zinober);
 entry!(smc_case1_sign_step, Case1Sign);
 entry!(smc_case2b_new_step, Case2bNew);
 entry!(smc_case2b_sat_step, Case2bSat);
+entry!(smc_ismc_case1_step, IsmcCase1);
 
 /// The ELF entry symbol: references every step entry point so `--gc-sections` keeps them all.
 #[no_mangle]
 pub extern "C" fn smc_entry() -> usize {
-    let fns: [usize; 6] = [
+    let fns: [usize; 7] = [
         smc_case1_new_step as *const () as usize,
         smc_case1_sat_step as *const () as usize,
         smc_case1_zinober_step as *const () as usize,
         smc_case1_sign_step as *const () as usize,
         smc_case2b_new_step as *const () as usize,
         smc_case2b_sat_step as *const () as usize,
+        smc_ismc_case1_step as *const () as usize,
     ];
     fns.iter().fold(0, |a, &f| a ^ core::hint::black_box(f))
 }
