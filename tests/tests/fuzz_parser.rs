@@ -397,3 +397,13 @@ fn expression_blow_up_hits_the_node_limit() {
     let msg = rejected_quickly(&src, Duration::from_secs(30));
     assert!(msg.contains("limit of 200000 nodes"), "{msg}");
 }
+
+/// Found by `random_entry_lists_never_panic`: a keyword as the controller name made the error
+/// fallback emit `struct self;`, which does not parse.
+#[test]
+fn a_keyword_as_the_name_gives_an_error_not_unparsable_tokens() {
+    for kw in ["self", "fn", "struct", "Self"] {
+        let ts: TokenStream = format!("name: {kw}").parse().unwrap();
+        assert_eq!(no_panic_tokens(ts), Ok(()), "name: {kw}");
+    }
+}

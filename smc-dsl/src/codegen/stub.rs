@@ -13,6 +13,11 @@ pub fn stub(tokens: &TokenStream) -> TokenStream {
                 if let Some(proc_macro2::TokenTree::Punct(p)) = it.next() {
                     if p.as_char() == ':' {
                         if let Some(proc_macro2::TokenTree::Ident(n)) = it.next() {
+                            // A keyword (`name: self`) is no type name: the error alone says so,
+                            // a stub `struct self;` would not even parse.
+                            if syn::parse2::<syn::Ident>(quote!(#n)).is_err() {
+                                return TokenStream::new();
+                            }
                             let out = format_ident!("{}Output", n);
                             return quote! {
                                 /// Stub emitted because the description has errors.
