@@ -6,6 +6,8 @@
 //! u_c(x, t), the gain and the switching function from the same [`Compiled`]; the plant truth is
 //! the one `codegen::sim` emits (true parameters, declared disturbance, surges).
 
+pub mod robot;
+
 use crate::codegen::sim::true_plant;
 use crate::design::filtering::Reaching;
 use crate::design::smoothing::Switching;
@@ -20,8 +22,8 @@ pub enum InterpError {
     /// The scheme's switching gain is not a constant (the classic scheme needs one).
     #[error("the switching gain is not constant: {0}")]
     NonConstantGain(String),
-    /// A scheme the interpreter does not evaluate yet.
-    #[error("the interpreter does not evaluate scheme `{0}` yet")]
+    /// A scheme (or a form of one) the interpreter does not evaluate yet.
+    #[error("the interpreter does not evaluate {0} yet")]
     Unsupported(String),
     /// The description has no `simulate:` entry, so there is no plant truth.
     #[error("the description has no `simulate: {{ … }}` entry: declare x0, the disturbance and t_end to simulate")]
@@ -70,6 +72,8 @@ enum Law {
         lpf1: (f64, f64),
         lpf2: Option<(f64, f64, f64)>,
     },
+    /// Chapter 3: u = u_c + u_s with the smoothed unit vector u_s (3.34) an expression of its own.
+    Hinf { u_s: Id },
     /// Chapter 4: σ = He − He(0) − z (integral) or He (linear), u = κ − β·unit.
     Integral {
         drift: Id,
@@ -119,52 +123,55 @@ impl Interpreter {
         let mut model = c.model.clone();
         let zoh =
             |tau: f64, gamma: f64, ts: f64| ((-ts / tau).exp(), -(-ts / tau).exp_m1() * gamma);
-        let (sigma, u_c, law) = match &c.design {
-            Design::Classic(d) => {
-                let gain = model.arena.as_const(d.gain).ok_or_else(|| {
-                    InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
-                })?;
-                (
-                    d.sigma,
-                    d.u_c,
-                    Law::Classic {
-                        gain,
-                        switching: d.switching,
+        let (sigma, u_c, law) =
+            match &c.design {
+                Design::Classic(d) => {
+                    let gain = model.arena.as_const(d.gain).ok_or_else(|| {
+                        InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
+                    })?;
+                    (
+                        d.sigma,
+                        d.u_c,
+                        Law::Classic {
+                            gain,
+                            switching: d.switching,
+                        },
+                    )
+                }
+                Design::Filtering(d) => {
+                    let ts = model.sample_time;
+                    let law = Law::Filtering {
+                        rho: d.rho,
+                        k0: d.k0,
+                        tr_factor: 1.0 / (d.beta_k * d.rho_min),
+                        reaching: d.reaching,
+                        lpf1: zoh(d.tau1, d.gamma1, ts),
+                        lpf2: d.lpf2.map(|g| {
+                            let (a, b) = zoh(g.tau, g.gamma * g.kg, ts);
+                            (a, b, g.q)
+                        }),
+                    };
+                    (d.sigma, d.u_c, law)
+                }
+                Design::Integral(d) => (
+                    d.s_lin,
+                    d.kappa,
+                    Law::Integral {
+                        drift: d.drift,
+                        hb: d.hb,
+                        beta: d.beta,
+                        phi: d.phi,
+                        integral: d.form == crate::design::integral::SurfaceForm::Integral,
                     },
-                )
-            }
-            Design::Filtering(d) => {
-                let ts = model.sample_time;
-                let law = Law::Filtering {
-                    rho: d.rho,
-                    k0: d.k0,
-                    tr_factor: 1.0 / (d.beta_k * d.rho_min),
-                    reaching: d.reaching,
-                    lpf1: zoh(d.tau1, d.gamma1, ts),
-                    lpf2: d.lpf2.map(|g| {
-                        let (a, b) = zoh(g.tau, g.gamma * g.kg, ts);
-                        (a, b, g.q)
-                    }),
-                };
-                (d.sigma, d.u_c, law)
-            }
-            Design::Integral(d) => (
-                d.s_lin,
-                d.kappa,
-                Law::Integral {
-                    drift: d.drift,
-                    hb: d.hb,
-                    beta: d.beta,
-                    phi: d.phi,
-                    integral: d.form == crate::design::integral::SurfaceForm::Integral,
+                ),
+                Design::Hinf(d) => match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
+                    ([sigma], [u_c], [u_s]) => (*sigma, *u_c, Law::Hinf { u_s: *u_s }),
+                    _ => return Err(InterpError::Unsupported(
+                        "`hinf` with a vector x2 (the multi-input law is designed, not emitted)"
+                            .into(),
+                    )),
                 },
-            ),
-            Design::Hinf(_) => {
-                return Err(InterpError::Unsupported(
-                    "the chapter-3 `hinf` scheme (use the generated controller)".into(),
-                ))
-            }
-        };
+            };
         let memory = Memory {
             xd: model
                 .reference
@@ -174,7 +181,7 @@ impl Interpreter {
                 .unwrap_or_default(),
             k: match &law {
                 Law::Filtering { k0, .. } => *k0,
-                Law::Classic { .. } | Law::Integral { .. } => 0.0,
+                Law::Classic { .. } | Law::Integral { .. } | Law::Hinf { .. } => 0.0,
             },
             ..Memory::default()
         };
@@ -330,6 +337,10 @@ impl Interpreter {
                 };
                 (u_c + k_s * u_sw + u_v, k_s * u_sw, u_v, u_sw)
             }
+            Law::Hinf { u_s } => {
+                let u_s = self.eval(u_s, t, x, 0.0)?;
+                (u_c + u_s, u_s, 0.0, 0.0)
+            }
             Law::Integral {
                 drift,
                 hb,
@@ -433,6 +444,16 @@ impl Interpreter {
             .collect();
         self.memory.xd = next;
         Ok(())
+    }
+
+    /// Whether the description declares a reference trajectory, i.e. whether
+    /// [`tracking_error`](Self::tracking_error) measures anything: without one the plant is
+    /// written in error coordinates (chapter 4) or regulated to the origin, and the error is 0.
+    pub fn has_reference(&self) -> bool {
+        self.model
+            .reference
+            .as_ref()
+            .is_some_and(|r| !r.signals.is_empty())
     }
 
     /// The tracking error e1 = x1 − x1d(t) (0 when there is no reference).

@@ -34,8 +34,11 @@ pub struct Compiled {
 
 /// Compile a description given as tokens. All errors are collected into one `syn::Error`.
 pub fn compile(tokens: TokenStream, opts: CodegenOptions) -> syn::Result<Compiled> {
-    let desc = syntax::parse_description(tokens)?;
-    let mut model = ir::lower(&desc)?;
+    compile_desc(&syntax::parse_description(tokens)?, opts)
+}
+
+fn compile_desc(desc: &syntax::ast::Description, opts: CodegenOptions) -> syn::Result<Compiled> {
+    let mut model = ir::lower(desc)?;
     let mut diags = diag::Diagnostics::new();
     let design = design::design(&mut model, &mut diags);
     diags.finish()?;
@@ -128,6 +131,65 @@ fn compile_robot_desc(
         design,
         code,
     })
+}
+
+/// Either form of compiled description: what the CLI and the build-script path work with, so
+/// every command accepts any `.smc` file (the SISO forms and the chapter-7 robot form).
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per command run, never stored in bulk
+pub enum AnyCompiled {
+    /// A single-input description (chapters 2, 3, 4, 6).
+    Siso(Compiled),
+    /// A robot-form description (chapter 7).
+    Robot(CompiledRobot),
+}
+
+impl AnyCompiled {
+    /// The design report.
+    pub fn report(&self) -> &DesignReport {
+        match self {
+            AnyCompiled::Siso(c) => c.design.report(),
+            AnyCompiled::Robot(c) => &c.design.report,
+        }
+    }
+
+    /// The generated code.
+    pub fn code(&self) -> &TokenStream {
+        match self {
+            AnyCompiled::Siso(c) => &c.code,
+            AnyCompiled::Robot(c) => &c.code,
+        }
+    }
+}
+
+/// Compile description text of either form: a `robot:` entry selects the robot form, exactly as
+/// the macro does ([`expand`]).
+pub fn compile_any_str(src: &str, opts: CodegenOptions) -> syn::Result<AnyCompiled> {
+    let tokens: TokenStream = src.parse().map_err(|e: proc_macro2::LexError| {
+        syn::Error::new(e.span(), format!("cannot tokenize the description: {e}"))
+    })?;
+    let desc = syntax::parse_description(tokens)?;
+    if is_robot(&desc) {
+        compile_robot_desc(&desc, opts).map(AnyCompiled::Robot)
+    } else {
+        compile_desc(&desc, opts).map(AnyCompiled::Siso)
+    }
+}
+
+/// The design report as far as lowering and the design get, for a description whose hard
+/// conditions fail (so `smc check` can show every check, not only the failure); `None` when the
+/// description does not get that far.
+pub fn partial_report(src: &str) -> Option<DesignReport> {
+    let tokens: TokenStream = src.parse().ok()?;
+    let desc = syntax::parse_description(tokens).ok()?;
+    let mut diags = diag::Diagnostics::new();
+    if is_robot(&desc) {
+        let mut model = ir::lower_robot(&desc).ok()?;
+        design::robot::design_robot(&mut model, &mut diags).map(|d| d.report)
+    } else {
+        let mut model = ir::lower(&desc).ok()?;
+        design::design(&mut model, &mut diags).map(|d| d.report().clone())
+    }
 }
 
 /// The proc-macro entry: the controller, or `compile_error!`s plus a stub of the type so the

@@ -1,20 +1,8 @@
 //! `smc check`: the design report, as a table or JSON.
 
-use crate::design::DesignReport;
-use crate::{compile_str, CodegenOptions};
+use crate::{compile_any_str, partial_report, CodegenOptions};
 use std::io::Write;
 use std::path::Path;
-
-/// The report as far as the front end and the design get, for a description that does not compile
-/// (typically because a hard condition fails): the user then sees every check, not only the failure.
-fn partial_report(src: &str) -> Option<DesignReport> {
-    let tokens: proc_macro2::TokenStream = src.parse().ok()?;
-    let desc = crate::syntax::parse_description(tokens).ok()?;
-    let mut model = crate::ir::lower(&desc).ok()?;
-    let mut diags = crate::diag::Diagnostics::new();
-    let design = crate::design::design(&mut model, &mut diags)?;
-    Some(design.report().clone())
-}
 
 /// One diagnostic as JSON: message and 1-based line, 1-based column range.
 fn diag_json(e: &syn::Error) -> Vec<serde_json::Value> {
@@ -37,8 +25,8 @@ pub(super) fn check(file: &Path, json: bool, out: &mut dyn Write, err: &mut dyn 
         Ok(s) => s,
         Err(code) => return code,
     };
-    let (report, errors) = match compile_str(&src, CodegenOptions::default()) {
-        Ok(c) => (Some(c.design.report().clone()), None),
+    let (report, errors) = match compile_any_str(&src, CodegenOptions::default()) {
+        Ok(c) => (Some(c.report().clone()), None),
         Err(e) => (partial_report(&src), Some(e)),
     };
     let hard_fail = report

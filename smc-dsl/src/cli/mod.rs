@@ -8,6 +8,7 @@
 mod check;
 mod gen;
 mod sim;
+mod sim_robot;
 mod svg;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -52,7 +53,8 @@ enum Command {
         scalar: Option<ScalarArg>,
     },
     /// Simulate the declared plant truth (`simulate:`) in closed loop with the interpreted
-    /// controller and print the metrics.
+    /// controller and print the metrics (robot form: the declared M, C, g with the true
+    /// parameters of `simulate:`, σ and e measured as max over the joints).
     Sim {
         /// The description file.
         file: PathBuf,

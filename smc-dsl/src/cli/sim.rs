@@ -2,7 +2,7 @@
 //! (`smc_runtime::sim`: RK4 sub-steps, controller sampled and held), and the metrics.
 
 use crate::interp::Interpreter;
-use crate::{compile_str, CodegenOptions};
+use crate::{compile_any_str, AnyCompiled, CodegenOptions};
 use smc_runtime::sim::{
     simulate, FnPlant, Metrics, MetricsConfig, MetricsReport, SimConfig, Status,
 };
@@ -125,11 +125,11 @@ fn band(args: &SimArgs, ip: &Interpreter, report: &crate::DesignReport) -> f64 {
         .unwrap_or(0.05)
 }
 
-fn opt(v: Option<f64>) -> serde_json::Value {
+pub(super) fn opt(v: Option<f64>) -> serde_json::Value {
     v.map_or(serde_json::Value::Null, serde_json::Value::from)
 }
 
-fn show(v: Option<f64>, unit: &str) -> String {
+pub(super) fn show(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "—".into(), |x| format!("{x:.6}{unit}"))
 }
 
@@ -139,8 +139,9 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
         Ok(s) => s,
         Err(code) => return code,
     };
-    let compiled = match compile_str(&src, CodegenOptions::default()) {
-        Ok(c) => c,
+    let compiled = match compile_any_str(&src, CodegenOptions::default()) {
+        Ok(AnyCompiled::Siso(c)) => c,
+        Ok(AnyCompiled::Robot(c)) => return super::sim_robot::sim(args, &c, out, err),
         Err(e) => {
             super::report_errors(&e, &args.file, &src, err);
             return 1;
@@ -196,7 +197,15 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
         Ok(t) => t,
         Err(msg) => return fail(err, msg),
     };
-    let m = &trace.metrics;
+    let mut m = trace.metrics;
+    // without a reference the "tracking error" is identically 0: the metric would claim a
+    // perfect tracking that was never measured (the chapter-4 plant is in error coordinates)
+    let tracking = ip.has_reference();
+    if !tracking {
+        m.rms_error_after_reach = None;
+        m.max_error_after_reach = None;
+    }
+    let m = &m;
     let name = &ip.model().name;
     let (status, blew_up) = match trace.status {
         Status::Completed => ("completed".to_string(), false),
@@ -253,11 +262,23 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
             "  max |σ| after reaching     {}",
             show(m.max_abs_sigma_after_reach, "")
         );
-        let _ = writeln!(
-            out,
-            "  RMS e1 after reaching      {}",
-            show(m.rms_error_after_reach, "")
-        );
+        if tracking {
+            let _ = writeln!(
+                out,
+                "  RMS e1 after reaching      {}",
+                show(m.rms_error_after_reach, "")
+            );
+            let _ = writeln!(
+                out,
+                "  max |e1| after reaching    {}",
+                show(m.max_error_after_reach, "")
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "  tracking error             — (no reference declared: the states are the errors, see max |σ|)"
+            );
+        }
         let _ = writeln!(
             out,
             "  chattering index           {:.6} (total variation of u per second)",

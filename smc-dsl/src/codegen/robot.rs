@@ -49,63 +49,8 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
     let mut a = m.arena.clone();
     let ty = scalar_ty(scalar);
     let l = |v: f64| lit(v, scalar);
-    // reference derivatives
-    let mut qd = Vec::new();
-    for &r in &m.reference {
-        let d1 = a.diff(r, m.t).map_err(|e| e.to_string())?;
-        let d2 = a.diff(d1, m.t).map_err(|e| e.to_string())?;
-        let d3 = a.diff(d2, m.t).map_err(|e| e.to_string())?;
-        qd.push([r, d1, d2, d3]);
-    }
-    let mut subst = Vec::new();
-    let mut sigma = Vec::new();
-    for k in 0..n {
-        let lam = a.num(d.lambda[k]);
-        let e = a.sub(m.q[k].id, qd[k][0]);
-        let de = a.sub(m.dq[k].id, qd[k][1]);
-        let le = a.mul(lam, e);
-        let lde = a.mul(lam, de);
-        let dqr = a.sub(qd[k][1], le);
-        let ddqr = a.sub(qd[k][2], lde);
-        let lam2 = a.num(d.lambda[k] * d.lambda[k]);
-        let l2de = a.mul(lam2, de);
-        let dddqr = a.add(qd[k][3], l2de);
-        subst.push((d.qr_syms[0][k], dqr));
-        subst.push((d.qr_syms[1][k], ddqr));
-        subst.push((d.qr_syms[2][k], dddqr));
-        sigma.push(a.add(de, le));
-    }
+    let outs = step_exprs(m, d, &mut a)?.outputs();
     let gain_shaped = matches!(d.law, RobotLaw::GainShaped { .. });
-    let mut outs: Vec<(String, Id)> = Vec::new();
-    for i in 0..n {
-        outs.push((format!("sigma{}", i + 1), sigma[i]));
-        let uc = a.substitute(d.uc[i], &subst).map_err(|e| e.to_string())?;
-        outs.push((format!("uc{}", i + 1), uc));
-        let mut eb = a.num(0.0);
-        let mut edb = a.num(0.0);
-        for (j, lp) in d.lumped.iter().enumerate() {
-            if lp.bound <= 0.0 {
-                continue;
-            }
-            let rb = a.num(lp.bound);
-            let x = a.substitute(d.e[i][j], &subst).map_err(|e| e.to_string())?;
-            let ax = a.abs(x);
-            let t = a.mul(ax, rb);
-            eb = a.add(eb, t);
-            if gain_shaped {
-                let x = a
-                    .substitute(d.ed[i][j], &subst)
-                    .map_err(|e| e.to_string())?;
-                let ax = a.abs(x);
-                let t = a.mul(ax, rb);
-                edb = a.add(edb, t);
-            }
-        }
-        outs.push((format!("eb{}", i + 1), eb));
-        if gain_shaped {
-            outs.push((format!("edb{}", i + 1), edb));
-        }
-    }
     let mut leaves: Vec<(Id, TokenStream)> = vec![(m.t, quote!(t))];
     for s in m.q.iter().chain(m.dq.iter()) {
         let id = format_ident!("{}", s.name);
@@ -453,4 +398,103 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
             [#(#sats),*]
         }
     })
+}
+
+/// The per-sample expressions of the robot law, per joint: σ_i, u_c,i, [|E| r̄]_i and (gain-shaped
+/// only) [|E_d| r̄]_i, in q, q̇ and t. Shared by the code generator and the interpreter
+/// (`smc sim`), so both evaluate the same expressions.
+#[derive(Clone, Debug)]
+pub struct StepExprs {
+    /// σ = ė + Λe.
+    pub sigma: Vec<Id>,
+    /// u_c = E r0 (7.6).
+    pub uc: Vec<Id>,
+    /// [|E| r̄]_i.
+    pub eb: Vec<Id>,
+    /// [|E_d| r̄]_i (empty for the conventional law).
+    pub edb: Vec<Id>,
+}
+
+impl StepExprs {
+    /// The named outputs in the order the generated block computes them.
+    fn outputs(&self) -> Vec<(String, Id)> {
+        let mut outs = Vec::new();
+        for i in 0..self.sigma.len() {
+            outs.push((format!("sigma{}", i + 1), self.sigma[i]));
+            outs.push((format!("uc{}", i + 1), self.uc[i]));
+            outs.push((format!("eb{}", i + 1), self.eb[i]));
+            if let Some(&x) = self.edb.get(i) {
+                outs.push((format!("edb{}", i + 1), x));
+            }
+        }
+        outs
+    }
+}
+
+/// Build [`StepExprs`] in `a` (a clone of the model's arena): q_d and its derivatives by
+/// differentiation in t, q̇_r, q̈_r, q⃛_r substituted into E, E_d and u_c.
+pub fn step_exprs(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<StepExprs, String> {
+    let n = m.n();
+    // reference derivatives
+    let mut qd = Vec::new();
+    for &r in &m.reference {
+        let d1 = a.diff(r, m.t).map_err(|e| e.to_string())?;
+        let d2 = a.diff(d1, m.t).map_err(|e| e.to_string())?;
+        let d3 = a.diff(d2, m.t).map_err(|e| e.to_string())?;
+        qd.push([r, d1, d2, d3]);
+    }
+    let mut subst = Vec::new();
+    let mut sigma = Vec::new();
+    for k in 0..n {
+        let lam = a.num(d.lambda[k]);
+        let e = a.sub(m.q[k].id, qd[k][0]);
+        let de = a.sub(m.dq[k].id, qd[k][1]);
+        let le = a.mul(lam, e);
+        let lde = a.mul(lam, de);
+        let dqr = a.sub(qd[k][1], le);
+        let ddqr = a.sub(qd[k][2], lde);
+        let lam2 = a.num(d.lambda[k] * d.lambda[k]);
+        let l2de = a.mul(lam2, de);
+        let dddqr = a.add(qd[k][3], l2de);
+        subst.push((d.qr_syms[0][k], dqr));
+        subst.push((d.qr_syms[1][k], ddqr));
+        subst.push((d.qr_syms[2][k], dddqr));
+        sigma.push(a.add(de, le));
+    }
+    let gain_shaped = matches!(d.law, RobotLaw::GainShaped { .. });
+    let mut x = StepExprs {
+        sigma,
+        uc: Vec::new(),
+        eb: Vec::new(),
+        edb: Vec::new(),
+    };
+    for i in 0..n {
+        let uc = a.substitute(d.uc[i], &subst).map_err(|e| e.to_string())?;
+        x.uc.push(uc);
+        let mut eb = a.num(0.0);
+        let mut edb = a.num(0.0);
+        for (j, lp) in d.lumped.iter().enumerate() {
+            if lp.bound <= 0.0 {
+                continue;
+            }
+            let rb = a.num(lp.bound);
+            let xe = a.substitute(d.e[i][j], &subst).map_err(|e| e.to_string())?;
+            let ax = a.abs(xe);
+            let t = a.mul(ax, rb);
+            eb = a.add(eb, t);
+            if gain_shaped {
+                let xd = a
+                    .substitute(d.ed[i][j], &subst)
+                    .map_err(|e| e.to_string())?;
+                let ax = a.abs(xd);
+                let t = a.mul(ax, rb);
+                edb = a.add(edb, t);
+            }
+        }
+        x.eb.push(eb);
+        if gain_shaped {
+            x.edb.push(edb);
+        }
+    }
+    Ok(x)
 }

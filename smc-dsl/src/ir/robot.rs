@@ -39,6 +39,8 @@ pub struct RobotModel {
     pub lambda: Vec<f64>,
     /// The chosen scheme.
     pub scheme: SchemeDecl,
+    /// The simulation truth of `smc sim` (`simulate:`), if declared.
+    pub simulate: Option<RobotSim>,
     /// Where `robot:` was written.
     pub robot_span: SpanRange,
     /// The whole description.
@@ -50,4 +52,34 @@ impl RobotModel {
     pub fn n(&self) -> usize {
         self.q.len()
     }
+}
+
+/// `simulate: { q0: […], dq0: […], t_end, substeps, band, m2: 4.2, surge: { at: 2.5, m2: 3.75 } }`
+/// of a robot description: the initial joint state, the true physical parameters (the nominal
+/// ones unless given) and parametric surges (thesis §7.5: the link-2 deviation changes at 2.5 s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSim {
+    /// Initial joint positions q(0).
+    pub q0: Vec<f64>,
+    /// Initial joint velocities q̇(0).
+    pub dq0: Vec<f64>,
+    /// End time.
+    pub t_end: f64,
+    /// RK4 steps per sample.
+    pub substeps: u32,
+    /// Reaching band ε of max_i |σ_i| ≤ ε for the metrics.
+    pub band: Option<f64>,
+    /// True physical parameters, in the order of `RobotModel::params`.
+    pub params: Vec<f64>,
+    /// Parameter surges in the order written: from `at` on, the given parameters change.
+    pub surges: Vec<RobotSurge>,
+}
+
+/// A parametric surge of the robot truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSurge {
+    /// Time of the change.
+    pub at: f64,
+    /// (parameter index, new true value).
+    pub params: Vec<(usize, f64)>,
 }

@@ -11,7 +11,19 @@ impl Arena {
     /// [`SymError::Unbound`]. Domain errors are not errors: `ln(-1)` gives NaN, as the generated
     /// code would.
     pub fn eval(&self, e: Id, env: &dyn Fn(Id) -> Option<f64>) -> Result<f64, SymError> {
-        self.eval_with(e, env, ops::eval, 0.0)
+        let v = self.eval_with(&[e], env, ops::eval, 0.0)?;
+        Ok(v.first().copied().unwrap_or(f64::NAN))
+    }
+
+    /// Evaluates several expressions in one pass over their shared subexpressions (each node
+    /// once), in f64: what an interpreter needs per sample, where the outputs share most of
+    /// their nodes. Same values as [`eval`](Self::eval) on each.
+    pub fn eval_many(
+        &self,
+        es: &[Id],
+        env: &dyn Fn(Id) -> Option<f64>,
+    ) -> Result<Vec<f64>, SymError> {
+        self.eval_with(es, env, ops::eval, 0.0)
     }
 
     /// An interval enclosing every value `e` takes when each symbol ranges over the interval
@@ -22,19 +34,23 @@ impl Arena {
         e: Id,
         env: &dyn Fn(Id) -> Option<Interval>,
     ) -> Result<Interval, SymError> {
-        self.eval_with(e, env, ops::eval_interval, Interval::ENTIRE)
+        let v = self.eval_with(&[e], env, ops::eval_interval, Interval::ENTIRE)?;
+        Ok(v.first().copied().unwrap_or(Interval::ENTIRE))
     }
 
     fn eval_with<V: Copy>(
         &self,
-        e: Id,
+        es: &[Id],
         env: impl Fn(Id) -> Option<V>,
         apply: impl Fn(Op, V, V) -> V,
         filler: V,
-    ) -> Result<V, SymError> {
-        self.check_expr(e)?;
-        let order = self.reachable(&[e]);
-        let mut slot = IdMap::with_bound(e.index() + 1);
+    ) -> Result<Vec<V>, SymError> {
+        for &e in es {
+            self.check_expr(e)?;
+        }
+        let order = self.reachable(es);
+        let bound = es.iter().map(|e| e.index() + 1).max().unwrap_or(0);
+        let mut slot = IdMap::with_bound(bound);
         let mut vals: Vec<V> = Vec::with_capacity(order.len());
         for (i, &id) in order.iter().enumerate() {
             let node = self.node(id);
@@ -63,6 +79,9 @@ impl Arena {
             slot.insert(id, i as u32);
             vals.push(v);
         }
-        Ok(vals[vals.len() - 1])
+        Ok(es
+            .iter()
+            .map(|&e| slot.get(e).map_or(filler, |j| vals[j as usize]))
+            .collect())
     }
 }

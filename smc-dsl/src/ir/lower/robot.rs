@@ -31,6 +31,7 @@ const ROBOT_KEYS: &[&str] = &[
     "robot",
     "reference",
     "scheme",
+    "simulate",
 ];
 
 impl Cx {
@@ -42,6 +43,7 @@ impl Cx {
         let mut robot = None;
         let mut reference = None;
         let mut scheme = None;
+        let mut simulate = None;
         for e in &desc.entries {
             match &e.item {
                 Item::Name(i) => name = Some(i),
@@ -58,6 +60,7 @@ impl Cx {
                 Item::Robot(v) => robot = Some((v, e.span)),
                 Item::Reference(r) => reference = Some((r, e.span)),
                 Item::Scheme(n, o) => scheme = Some((n, o, e.span)),
+                Item::Simulate(o) => simulate = Some(o),
                 _ => self.diags.error(
                     e.span,
                     format!(
@@ -138,6 +141,7 @@ impl Cx {
                 return None;
             }
         };
+        let simulate = simulate.map(|o| self.lower_robot_simulate(o, body.q.len(), &params));
         Some(RobotModel {
             name: name.to_string(),
             scalar,
@@ -155,9 +159,149 @@ impl Cx {
             reference,
             lambda: Vec::new(),
             scheme,
+            simulate,
             robot_span,
             span: desc.span,
         })
+    }
+
+    /// `simulate:` of a robot description (see [`RobotSim`](crate::ir::robot::RobotSim)).
+    fn lower_robot_simulate(
+        &mut self,
+        opts: &[ast::Opt],
+        n: usize,
+        params: &[Param],
+    ) -> crate::ir::robot::RobotSim {
+        let mut spec = crate::ir::robot::RobotSim {
+            q0: vec![0.0; n],
+            dq0: vec![0.0; n],
+            t_end: 5.0,
+            substeps: 4,
+            band: None,
+            params: params.iter().map(|p| p.nominal).collect(),
+            surges: Vec::new(),
+        };
+        for o in opts {
+            let key = o.key.to_string();
+            let expr = match &o.value {
+                OptValue::Expr(e) => Some(e),
+                _ => None,
+            };
+            match (key.as_str(), expr) {
+                ("q0" | "dq0", Some(e)) => match &e.kind {
+                    ExprKind::List(items) if items.len() == n => {
+                        let v: Vec<f64> = items
+                            .iter()
+                            .map(|it| self.constant(it, "an initial joint state").unwrap_or(0.0))
+                            .collect();
+                        if key == "q0" {
+                            spec.q0 = v;
+                        } else {
+                            spec.dq0 = v;
+                        }
+                    }
+                    _ => self.diags.error(
+                        e.span,
+                        format!("`{key}` is a list of {n} initial values `[…]`, one per joint"),
+                    ),
+                },
+                ("t_end", Some(e)) => {
+                    let v = self.constant(e, "`t_end`").unwrap_or(1.0);
+                    if !(v > 0.0 && v <= 1e6) {
+                        self.diags.error(
+                            e.span,
+                            format!("`t_end` must be in (0, 1e6] seconds, found {v}"),
+                        );
+                    } else {
+                        spec.t_end = v;
+                    }
+                }
+                ("substeps", Some(e)) => {
+                    let v = self.constant(e, "`substeps`").unwrap_or(1.0);
+                    if !(1.0..=1000.0).contains(&v) || v.fract() != 0.0 {
+                        self.diags.error(
+                            e.span,
+                            format!("`substeps` must be an integer in 1..=1000, found {v}"),
+                        );
+                    } else {
+                        spec.substeps = v as u32;
+                    }
+                }
+                ("band", Some(e)) => spec.band = self.constant(e, "`band`"),
+                ("surge", None) => {
+                    if let OptValue::Bare(inner) = &o.value {
+                        if let Some(s) = self.lower_robot_surge(inner, params) {
+                            spec.surges.push(s);
+                        }
+                    } else {
+                        self.diags
+                            .error(o.span, "write `surge: { at: time, m2: value, … }`");
+                    }
+                }
+                (k, Some(e)) => match self.true_param(k, e, params) {
+                    Some((i, v)) => spec.params[i] = v,
+                    None if params.iter().any(|p| p.sym.name == k) => {}
+                    None => self.diags.error(
+                        o.span,
+                        format!("unknown simulation setting `{k}` of a robot description; expected q0, dq0, t_end, substeps, band, surge or a parameter name ({})", params.iter().map(|p| format!("`{}`", p.sym.name)).collect::<Vec<_>>().join(", ")),
+                    ),
+                },
+                (k, None) => self
+                    .diags
+                    .error(o.span, format!("`{k}` takes a value, not a block")),
+            }
+        }
+        spec
+    }
+
+    /// `name: value` as the true value of parameter `name`, checked against its interval.
+    fn true_param(&mut self, k: &str, e: &ast::Expr, params: &[Param]) -> Option<(usize, f64)> {
+        let i = params.iter().position(|p| p.sym.name == k)?;
+        let v = self.constant(e, "a true parameter value")?;
+        let iv = params[i].interval;
+        if !iv.contains(v) {
+            self.diags.error(e.span, format!("true value {v} of `{k}` is outside its declared interval [{}, {}]; the design only covers the interval", iv.lo, iv.hi));
+            return None;
+        }
+        Some((i, v))
+    }
+
+    fn lower_robot_surge(
+        &mut self,
+        opts: &[ast::Opt],
+        params: &[Param],
+    ) -> Option<crate::ir::robot::RobotSurge> {
+        let mut at = None;
+        let mut changes = Vec::new();
+        for o in opts {
+            let k = o.key.to_string();
+            let OptValue::Expr(e) = &o.value else {
+                self.diags.error(o.span, format!("`{k}` takes a value"));
+                continue;
+            };
+            if k == "at" {
+                at = self.constant(e, "the surge time");
+            } else if let Some(c) = self.true_param(&k, e, params) {
+                changes.push(c);
+            } else if !params.iter().any(|p| p.sym.name == k) {
+                self.diags.error(
+                    o.span,
+                    format!("unknown surge setting `{k}`; expected `at` or a parameter name"),
+                );
+            }
+        }
+        match at {
+            Some(at) => Some(crate::ir::robot::RobotSurge {
+                at,
+                params: changes,
+            }),
+            None => {
+                if let Some(o) = opts.first() {
+                    self.diags.error(o.span, "a surge needs `at: time`");
+                }
+                None
+            }
+        }
     }
 
     fn lower_joint_reference(
