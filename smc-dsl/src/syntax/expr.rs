@@ -17,7 +17,19 @@ pub const MAX_DEPTH: usize = 200;
 
 /// Parse one expression.
 pub fn parse_expr(input: ParseStream) -> syn::Result<Expr> {
-    parse_bp(input, 0, 0).map(|(e, _)| e)
+    parse_bp(input, 0, 0, false).map(|(e, _)| e)
+}
+
+/// Parse the nominal value of a parameter declaration: an expression that ends before a `+`
+/// directly followed by a `-`, however the two are spaced (`3 +- 50%`, `3 + - 50 %`: a
+/// `macro_rules!` wrapper that forwards the body as `$($t:tt)*` re-spaces `+-` to `+ -`).
+///
+/// Why this is not ambiguous: only the top level of a parameter value reads `+ -` as the
+/// tolerance; a sum with a negated term is written `a - b`, or `(a + -b)` (parentheses,
+/// calls, lists and `|…|` parse as ordinary expressions), and every other entry (plant,
+/// surface, bounds, options) keeps `a + -b` as a sum.
+pub fn parse_param_value(input: ParseStream) -> syn::Result<Expr> {
+    parse_bp(input, 0, 0, true).map(|(e, _)| e)
 }
 
 fn too_deep(input: ParseStream) -> syn::Error {
@@ -27,7 +39,21 @@ fn too_deep(input: ParseStream) -> syn::Error {
     ))
 }
 
-/// Whether the next tokens are the tolerance operator `+-` (written without a space).
+/// Whether the next tokens are the tolerance operator of a parameter value: `+` then `-`, with
+/// or without space between them (see [`parse_param_value`]).
+pub fn peek_tolerance(input: ParseStream) -> bool {
+    let c = input.cursor();
+    if let Some((p, rest)) = c.punct() {
+        if p.as_char() == '+' {
+            if let Some((q, _)) = rest.punct() {
+                return q.as_char() == '-';
+            }
+        }
+    }
+    false
+}
+
+/// Whether the next tokens are `+-` written without a space (never a binary operator).
 pub fn peek_plus_minus(input: ParseStream) -> bool {
     let c = input.cursor();
     if let Some((p, rest)) = c.punct() {
@@ -40,8 +66,8 @@ pub fn peek_plus_minus(input: ParseStream) -> bool {
     false
 }
 
-fn peek_binop(input: ParseStream) -> Option<(BinOp, u8, u8)> {
-    if peek_plus_minus(input) {
+fn peek_binop(input: ParseStream, tol: bool) -> Option<(BinOp, u8, u8)> {
+    if peek_plus_minus(input) || (tol && peek_tolerance(input)) {
         return None;
     }
     // (operator, left binding power, right binding power)
@@ -66,11 +92,12 @@ const UNARY_BP: u8 = 5;
 /// of its tree. The height, not only the recursion depth, is limited: a long left-associative chain
 /// `a + b + c + …` is a deep tree although it is parsed by a loop, and the passes after parsing
 /// (lowering, `Drop`) walk the tree recursively.
-fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, usize)> {
+/// `tol`: stop before a `+ -` tolerance (the top level of a parameter value).
+fn parse_bp(input: ParseStream, min_bp: u8, depth: usize, tol: bool) -> syn::Result<(Expr, usize)> {
     if depth > MAX_DEPTH {
         return Err(too_deep(input));
     }
-    let (mut lhs, mut height) = parse_prefix(input, depth)?;
+    let (mut lhs, mut height) = parse_prefix(input, depth, tol)?;
     loop {
         if height > MAX_DEPTH {
             return Err(too_deep(input));
@@ -85,7 +112,7 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, 
             height += 1;
             continue;
         }
-        let Some((op, lbp, rbp)) = peek_binop(input) else {
+        let Some((op, lbp, rbp)) = peek_binop(input, tol) else {
             break;
         };
         if lbp < min_bp {
@@ -93,7 +120,7 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, 
         }
         // consume the operator token
         let _: proc_macro2::Punct = input.parse()?;
-        let (rhs, h_rhs) = parse_bp(input, rbp, depth + 1)?;
+        let (rhs, h_rhs) = parse_bp(input, rbp, depth + 1, tol)?;
         let span = lhs.span.to(rhs.span);
         lhs = Expr {
             kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
@@ -104,13 +131,13 @@ fn parse_bp(input: ParseStream, min_bp: u8, depth: usize) -> syn::Result<(Expr, 
     Ok((lhs, height))
 }
 
-fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> {
+fn parse_prefix(input: ParseStream, depth: usize, tol: bool) -> syn::Result<(Expr, usize)> {
     if depth > MAX_DEPTH {
         return Err(too_deep(input));
     }
     if input.peek(Token![-]) {
         let m: Token![-] = input.parse()?;
-        let (inner, h) = parse_bp(input, UNARY_BP, depth + 1)?;
+        let (inner, h) = parse_bp(input, UNARY_BP, depth + 1, tol)?;
         let span = SpanRange::single(m.span).to(inner.span);
         return Ok((
             Expr {
@@ -122,11 +149,11 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
     }
     if input.peek(Token![+]) {
         let _: Token![+] = input.parse()?;
-        return parse_bp(input, UNARY_BP, depth + 1);
+        return parse_bp(input, UNARY_BP, depth + 1, tol);
     }
     if input.peek(Token![|]) {
         let open: Token![|] = input.parse()?;
-        let (inner, h) = parse_bp(input, 0, depth + 1)?;
+        let (inner, h) = parse_bp(input, 0, depth + 1, false)?;
         if !input.peek(Token![|]) {
             return Err(input.error("expected the closing `|` of an absolute value `|x|`"));
         }
@@ -149,7 +176,7 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
     if input.peek(syn::token::Paren) {
         let content;
         let paren = syn::parenthesized!(content in input);
-        let (inner, h) = parse_bp(&content, 0, depth + 1)?;
+        let (inner, h) = parse_bp(&content, 0, depth + 1, false)?;
         expect_end(&content, "a closing `)`")?;
         let span = SpanRange {
             start: paren.span.open(),
@@ -163,7 +190,7 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
         let mut items = Vec::new();
         let mut h = 0;
         while !content.is_empty() {
-            let (item, hi) = parse_bp(&content, 0, depth + 1)?;
+            let (item, hi) = parse_bp(&content, 0, depth + 1, false)?;
             items.push(item);
             h = h.max(hi);
             if content.is_empty() {
@@ -191,7 +218,7 @@ fn parse_prefix(input: ParseStream, depth: usize) -> syn::Result<(Expr, usize)> 
             let mut args = Vec::new();
             let mut h = 0;
             while !content.is_empty() {
-                let (arg, ha) = parse_bp(&content, 0, depth + 1)?;
+                let (arg, ha) = parse_bp(&content, 0, depth + 1, false)?;
                 args.push(arg);
                 h = h.max(ha);
                 if content.is_empty() {

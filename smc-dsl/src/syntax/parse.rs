@@ -2,7 +2,7 @@
 //! hide the others (all errors are collected).
 
 use super::ast::*;
-use super::expr::{expect_end, parse_expr, peek_plus_minus};
+use super::expr::{expect_end, parse_expr, parse_param_value, peek_tolerance};
 use crate::diag::{Diagnostics, SpanRange};
 use proc_macro2::{TokenStream, TokenTree};
 use syn::ext::IdentExt;
@@ -271,9 +271,9 @@ fn parse_param(input: ParseStream) -> syn::Result<ParamDecl> {
     let mut tolerance = None;
     if input.peek(Token![=]) {
         let _: Token![=] = input.parse()?;
-        nominal = Some(parse_expr(input)?);
+        nominal = Some(parse_param_value(input)?);
     }
-    if peek_plus_minus(input) {
+    if peek_tolerance(input) {
         let _: Token![+] = input.parse()?;
         let _: Token![-] = input.parse()?;
         tolerance = Some(parse_expr(input)?);
