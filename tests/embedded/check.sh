@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Embedded checks for the generated f32 chapter-6 controllers on thumbv7em-none-eabihf (Cortex-M4F):
+# Embedded checks for the generated f32 controllers (chapters 3, 4, 6, 7) on thumbv7em-none-eabihf
+# (Cortex-M4F):
 #  1. the no_std consumer links: the panic handler references an undefined symbol, so a surviving
 #     panic path in any step() is a link error (rust-lld: undefined symbol __smc_step_has_a_panic_path);
 #  2. no software double-precision routine is linked (the M4F FPU is single precision only, so f64
 #     arithmetic would become __aeabi_d* / *df* calls);
-#  3. flash/RAM readout: ELF section sizes and per-controller step() code size.
+#  3. flash/RAM readout: ELF section sizes, flash per step() (the `smc_*_step` entry points: with
+#     LTO each step body is inlined into its entry), and the shared routines they call.
 set -euo pipefail
 cd "$(dirname "$0")"
 TARGET=thumbv7em-none-eabihf
@@ -49,4 +51,18 @@ if [ -n "$NM" ]; then
   "$NM" -S --size-sort "$ELF" | while read -r _addr size _kind name; do
     printf '%6d  %s\n' "$((16#$size))" "$name"
   done
+  echo "-- flash per step() (bytes of code in the entry point; shared routines listed below, once)"
+  table="$("$NM" -S --size-sort "$ELF")"
+  steps=0; total=0
+  while read -r _addr size _kind name; do
+    case "$name" in
+      smc_*_step) printf '%6d  %s\n' "$((16#$size))" "${name%_step}"; steps=$((steps + 16#$size)) ;;
+      smc_entry) ;;
+      *) shared_list+="$(printf '%6d  %s' "$((16#$size))" "$name")"$'\n'; total=$((total + 16#$size)) ;;
+    esac
+  done <<<"$table"
+  printf '%6d  all step() entry points\n' "$steps"
+  echo "-- shared routines (called by the steps that need them; counted once)"
+  printf '%s' "${shared_list:-}"
+  printf '%6d  shared total\n' "$total"
 fi

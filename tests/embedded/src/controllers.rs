@@ -50,3 +50,46 @@ smc_macros::controller! {
     scheme: integral { H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db,
                        boundary_layer: 0.02, surface: integral, r: 0.1, rho: 1.2 },
 }
+
+smc_macros::controller! {
+    /// §3.5 Example 1 (case 1, ρ1 = 1.8), f32: the nonlinear H∞ surface σ = σ1 + φ(x2), u_c
+    /// (3.16) and the smoothed unit vector (3.34) of `examples/src/ch3/mod.rs`.
+    name: HinfEx1,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [x11, x12, x2],
+    input: u,
+    plant: {
+        dot(x11) = x12 + cos(x12)*eta11 + sin(x12)*eta12,
+        dot(x12) = -2*x11 - 4*x12 + x2 + sin(x11)*eta11 + cos(x11)*eta12,
+        dot(x2) = x11*sin(x2) + (1 + db2)*(u + eta2),
+    },
+    reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) },
+    uncertainty: { |eta11| <= 1, |eta12| <= 1, |db2| <= 0.2, |eta2| <= 1 },
+    scheme: hinf { r1: 0.1, rho1: 1.8, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1 },
+    domain: { x11 in [-pi, pi], x12 in [-pi, pi] },
+}
+
+smc_macros::controller! {
+    /// §7.5 case 3, f32: gain-shaped SMC of the two-link arm (E r0, [|E| r̄], [|E_d| r̄], Γ1 of
+    /// (7.20), LPF1/LPF2 per joint, ψ) of `examples/src/ch7/mod.rs`.
+    name: ArmGainShaped,
+    scalar: f32,
+    sample_time: 1e-3,
+    params: { m1 = 4, m2 = 3 +- 50%, l1 = 0.5, lc1 = 0.3, lc2 = 0.25,
+              I1 = 0.4, I2 = 0.25 +- 50%, g0 = 9.8 },
+    robot: {
+        q: [q1, q2], dq: [dq1, dq2], inputs: [u1, u2],
+        M: [[I1 + m1*lc1^2 + I2 + m2*lc2^2 + m2*l1^2 + 2*m2*l1*lc2*cos(q2),
+             I2 + m2*lc2^2 + m2*l1*lc2*cos(q2)],
+            [I2 + m2*lc2^2 + m2*l1*lc2*cos(q2), I2 + m2*lc2^2]],
+        C: [[-m2*l1*lc2*sin(q2)*dq2, -m2*l1*lc2*sin(q2)*(dq1 + dq2)],
+            [m2*l1*lc2*sin(q2)*dq1, 0]],
+        g: [m1*lc1*g0*cos(q1) + m2*g0*(lc2*cos(q1 + q2) + l1*cos(q1)),
+            m2*lc2*g0*cos(q1 + q2)],
+        saturation: [300, 300],
+    },
+    reference: { q1 = deg(30)*(1 - cos(2*pi*t)), q2 = deg(45)*(1 - cos(2*pi*t)) },
+    scheme: gain_shaped { lambda: [5, 5], eps: [1, 1], T1: [0.1, 0.1], T2: [0.1, 0.1],
+                          Gamma2: [1, 1], Kg: [1, 1], alpha: 1.1, rho: [1, 1] },
+}
