@@ -188,3 +188,45 @@ fn the_built_binary_reports_errors_with_exit_codes() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The robot form through every command: cut at many points, characters swapped, and hostile
+/// `simulate:` values (a blow-up, the run-length limit) give an exit code and a message, never
+/// the internal error 101.
+#[test]
+fn robot_descriptions_cut_mutated_and_hostile_never_crash() {
+    let f = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cli_fixtures/arm_gain_shaped.smc"
+    );
+    let base = std::fs::read_to_string(f)
+        .expect("fixture")
+        .replace("t_end: 5", "t_end: 0.02");
+    let d = scratch("robot-hostile");
+    let mut variants: Vec<String> = Vec::new();
+    let chars: Vec<char> = base.chars().collect();
+    for k in 1..24 {
+        let cut = chars.len() * k / 24;
+        variants.push(chars[..cut].iter().collect());
+        let mut swapped = chars.clone();
+        swapped[cut] = ['}', ',', '[', '-', '0', 'q'][k % 6];
+        variants.push(swapped.into_iter().collect());
+    }
+    variants.push(base.replace("q0: [deg(30), deg(120)]", "q0: [1e300, -1e300]"));
+    variants.push(base.replace("t_end: 0.02", "t_end: 1e6"));
+    variants.push(base.replace("saturation: [300, 300]", "saturation: [0, 0]"));
+    variants.push(base.replace("T1: [0.1, 0.1]", "T1: [1e-300, 0.1]"));
+    for (i, src) in variants.iter().enumerate() {
+        let file = write(&d, &format!("v{i}.smc"), src);
+        for cmd in ["check", "gen", "sim"] {
+            let r = smc_within(&[cmd, &file], Duration::from_secs(120));
+            assert_ne!(r.code, 101, "`smc {cmd}` on variant {i}: {}", r.err);
+            if r.code != 0 {
+                assert!(
+                    r.err.contains("error"),
+                    "`smc {cmd}` on variant {i}: {}",
+                    r.err
+                );
+            }
+        }
+    }
+}

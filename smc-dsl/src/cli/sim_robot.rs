@@ -4,6 +4,8 @@
 //!
 //! The metrics take σ and e as the largest joint magnitude, max_i |σ_i| and max_i |q_i − q_d,i|
 //! (the thesis plots every joint; one number per run must bound them all).
+// Per-joint loops over several parallel arrays read as the thesis' index notation.
+#![allow(clippy::needless_range_loop)]
 
 use super::sim::{opt, show, SimArgs, MAX_RK4_STEPS, MAX_SAMPLES};
 use crate::interp::robot::RobotInterpreter;
