@@ -178,10 +178,18 @@ fn sim_integral_has_no_fake_tracking_error() {
 #[test]
 fn sim_robot_forms_write_svg_and_metrics() {
     let d = scratch("sim-robot");
-    for (f, joints, samples) in [("arm_gain_shaped", 2, 5000), ("arm3_classic", 3, 2000)] {
+    // the text report and the plot on a short run; the full §7.5 run below, as JSON
+    for (f, joints, samples) in [("arm_gain_shaped", 2, 500), ("arm3_classic", 3, 500)] {
         let svg = d.join(format!("{f}.svg"));
         let r = smc_within(
-            &["sim", &fixture(f), "--svg", &svg.display().to_string()],
+            &[
+                "sim",
+                &fixture(f),
+                "--t-end",
+                "0.5",
+                "--svg",
+                &svg.display().to_string(),
+            ],
             Duration::from_secs(300),
         );
         assert_eq!(r.code, 0, "{f}: {}", r.err);
@@ -205,7 +213,7 @@ fn sim_robot_forms_write_svg_and_metrics() {
     assert_eq!(v["surge_time"], 2.5);
     assert!((v["true_params"]["m2"].as_f64().expect("m2") - 4.2).abs() < 1e-12);
     let m = &v["metrics"];
-    // every joint tracks: the error after 1 s is small (thesis Fig. 7.7: well under a degree)
+    // the controller enters its sliding phase (every σ_i crossed zero) within the first second
     assert!(
         m["controller_reaching_time"].as_f64().expect("t_r") < 1.0,
         "{m}"
