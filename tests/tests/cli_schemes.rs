@@ -262,3 +262,20 @@ fn robot_sim_errors_name_the_setting() {
         );
     }
 }
+
+#[test]
+fn the_build_script_api_takes_the_robot_form() {
+    let d = scratch("builder-robot");
+    let written = smc_dsl::build::Builder::new()
+        .out_dir(&d)
+        .emit_rerun_if_changed(false)
+        .scalar(smc_dsl::Scalar::F32)
+        .compile(&[fixture("arm_gain_shaped"), fixture("hinf_ex1")])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(written.len(), 2);
+    let code = std::fs::read_to_string(d.join("arm_gain_shaped.rs")).expect("written");
+    syn::parse_file(&code).expect("parses");
+    assert!(
+        code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2usize]")
+    );
+}
