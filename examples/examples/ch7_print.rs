@@ -3,6 +3,8 @@
 #![allow(clippy::needless_range_loop)]
 fn main() {
     let r = smc_examples::ch7::run_all();
+    oscillation(&r);
+    tracking(&r);
     let w = (2.0, 2.5);
     for (n, x) in [
         ("conventional", &r.conventional),
@@ -57,4 +59,37 @@ fn sign_changes(r: &smc_examples::ch7::sim::RobotRun<2>, from: f64, to: f64) -> 
         }
     }
     c
+}
+
+/// The σ-oscillation study: `cargo run --example ch7_print` prints it after the table.
+fn oscillation(r: &smc_examples::ch7::Ch7Runs) {
+    let s = &r.oscillation;
+    for o in s.by_ts().iter().chain([s.rho31()].iter()) {
+        println!(
+            "osc Ts={:.2e} f={:.2?} Hz (pred {:.2}) A={:.4?} (pred own {:.4?}, coupled {:.4?}) corr={:.2} Γ1={:.2?} M⁻¹jj={:.3?} K={:.4?}",
+            o.ts, o.freq_hz, o.pred_freq_hz, o.amp, o.pred_amp, o.pred_amp_coupled, o.correlation, o.gamma1, o.minv, o.k
+        );
+    }
+}
+
+/// Tracking error over [2, 2.5) at 1 ms and 0.1 ms.
+fn tracking(r: &smc_examples::ch7::Ch7Runs) {
+    let s = &r.oscillation;
+    let w = (2.0, 2.5);
+    println!(
+        "e 1ms: gs {:.5?} conv {:.5?} sat.05 {:.5?} | 0.1ms: gs {:.5?} conv {:.5?} sat.05 {:.5?}",
+        s.by_ts[0].max_abs_e(w.0, w.1),
+        r.conventional.max_abs_e(w.0, w.1),
+        r.sat005.max_abs_e(w.0, w.1),
+        s.by_ts[3].max_abs_e(w.0, w.1),
+        s.conventional_fine.max_abs_e(w.0, w.1),
+        s.sat005_fine.max_abs_e(w.0, w.1)
+    );
+    for (i, x) in s.by_ts.iter().enumerate() {
+        println!(
+            "e gs Ts#{i}: {:.5?} max|σ| {:.4}",
+            x.max_abs_e(w.0, w.1),
+            x.max_abs_sigma(w.0, w.1)
+        );
+    }
 }

@@ -197,3 +197,73 @@ fn generated_law_equals_the_hand_written_one() {
         "generated vs hand-written: max relative difference {worst}"
     );
 }
+
+#[test]
+fn sigma_oscillation_is_the_sampled_lpf1_relay_cycle() {
+    // After K is shaped to ≈ 0 the relay Γ1 sign σ through LPF1 and the sampling (effective delay
+    // T_s) limit-cycles: harmonic balance ω ≈ 1/√(T1 T_s), A ≈ 4 Γ1 M⁻¹ T_s/π (oscillation.rs).
+    use ch7::oscillation::{SAMPLE_TIMES, WINDOW};
+    let s = &runs().oscillation;
+    let o = s.by_ts();
+    for (x, run) in o.iter().zip(&s.by_ts) {
+        assert_eq!(run.faults(), 0);
+        for j in 0..2 {
+            let f = x.freq_hz[j] / x.pred_freq_hz;
+            assert!((f - 1.0).abs() < 0.15, "Ts {} joint {j}: f {x:?}", x.ts);
+            let a = x.amp[j] / x.pred_amp_coupled[j];
+            assert!((a - 1.0).abs() < 0.25, "Ts {} joint {j}: A {x:?}", x.ts);
+            // the relay K sign σ the model neglects is small next to Γ1
+            assert!(x.k[j] < 0.01 * x.gamma1[j], "{x:?}");
+        }
+    }
+    // the joint's own loop alone under-predicts: the other joint's relay couples in through M⁻¹
+    for j in 0..2 {
+        assert!(o[0].pred_amp[j] < 0.75 * o[0].amp[j], "{:?}", o[0]);
+    }
+    // scaling with T_s: frequency ∝ T_s^(−1/2), amplitude ∝ T_s
+    for (x, ts) in o.iter().zip(SAMPLE_TIMES).skip(1) {
+        let r = ts / SAMPLE_TIMES[0];
+        for j in 0..2 {
+            let fr = x.freq_hz[j] / o[0].freq_hz[j] * r.sqrt();
+            assert!((fr - 1.0).abs() < 0.15, "f ∝ Ts^-1/2: {fr} at Ts {ts}");
+            let ar = x.amp[j] / o[0].amp[j] / r;
+            assert!((ar - 1.0).abs() < 0.25, "A ∝ Ts: {ar} at Ts {ts}");
+        }
+    }
+    // amplitude grows with Γ1 (ρ = 31 raises Γ1 by 30) as the balance predicts; frequency does not
+    let h = s.rho31();
+    for j in 0..2 {
+        let measured = h.amp[j] / o[0].amp[j];
+        let predicted = h.pred_amp_coupled[j] / o[0].pred_amp_coupled[j];
+        assert!(measured > 1.4, "A(ρ = 31)/A(ρ = 1) = {measured}");
+        assert!(
+            (measured / predicted - 1.0).abs() < 0.25,
+            "{measured} vs {predicted}"
+        );
+        assert!((h.freq_hz[j] / h.pred_freq_hz - 1.0).abs() < 0.15, "{h:?}");
+    }
+    // tracking over [2, 2.5): the gain-shaped error scales with T_s like the conventional one, so
+    // the thesis' "one tenth of conventional SMC" is not a sampling artefact; against sat φ = 0.05
+    // (whose error is set by the boundary layer, not T_s) it holds once T_s is fine enough
+    let w = (2.0, WINDOW.1);
+    let (g1, g01) = (
+        s.by_ts[0].max_abs_e(w.0, w.1),
+        s.by_ts[3].max_abs_e(w.0, w.1),
+    );
+    let (c1, c01) = (
+        runs().conventional.max_abs_e(w.0, w.1),
+        s.conventional_fine.max_abs_e(w.0, w.1),
+    );
+    let sat01 = s.sat005_fine.max_abs_e(w.0, w.1);
+    for j in 0..2 {
+        assert!(
+            g01[j] < 0.15 * g1[j] && c01[j] < 0.15 * c1[j],
+            "{g1:?} {g01:?} {c1:?} {c01:?}"
+        );
+        assert!(
+            g1[j] > 1.5 * c1[j] && g01[j] > 1.5 * c01[j],
+            "{g1:?} {g01:?} {c1:?} {c01:?}"
+        );
+        assert!(g01[j] < 0.3 * sat01[j], "{g01:?} vs sat φ = 0.05 {sat01:?}");
+    }
+}

@@ -13,6 +13,7 @@
 //! generated controller) evaluated with the true, not the nominal, parameters.
 
 pub mod hand;
+pub mod oscillation;
 pub mod section;
 pub mod sim;
 
@@ -21,10 +22,13 @@ pub mod sim;
 #[doc(hidden)]
 macro_rules! ch7 {
     ($(#[$doc:meta])* $name:ident, scheme: { $($scheme:tt)* }) => {
+        $crate::ch7!($(#[$doc])* $name, sample_time: 1e-3, scheme: { $($scheme)* });
+    };
+    ($(#[$doc:meta])* $name:ident, sample_time: $ts:literal, scheme: { $($scheme:tt)* }) => {
         $crate::ch7!(@emit $(#[$doc])* $name {
             name: $name,
             scalar: f64,
-            sample_time: 1e-3,
+            sample_time: $ts,
             params: { m1 = 4, m2 = 3 in [1.5, 4.5], l1 = 0.5, lc1 = 0.3, lc2 = 0.25,
                       I1 = 0.4, I2 = 0.25 in [0.125, 0.375], g0 = 9.8 },
             robot: {
@@ -160,6 +164,8 @@ pub struct Ch7Runs {
     pub surge: sim::RobotRun<2>,
     /// Three-link gain-shaped SMC (with the same surge on link 3).
     pub three_link: sim::RobotRun<3>,
+    /// The σ-oscillation study (sample times, Γ1, fine-sampled baselines).
+    pub oscillation: oscillation::Study,
 }
 
 /// Simulate every chapter-7 case.
@@ -195,5 +201,6 @@ pub fn run_all() -> Ch7Runs {
             &surge3,
             &qd3,
         ),
+        oscillation: oscillation::run_study(),
     }
 }

@@ -4,6 +4,7 @@
 // the plots are listed in figure order, one push per figure
 #![allow(clippy::vec_init_then_push)]
 
+use super::oscillation::{Oscillation, SAMPLE_TIMES, WINDOW};
 use super::sim::RobotRun;
 use super::{Arm3GainShaped, ArmConventional, ArmGainShaped, ArmSat005, ArmSat05, Ch7Runs};
 use crate::report::svg::{line_chart, Series};
@@ -142,7 +143,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
          [{}], conventional [{}], φ=0.5 [{}], φ=0.05 [{}]; mean K gain-shaped [{}]. Gain shaping and smoothing are \
          <b>reproduced</b> (K falls to &lt; 1 % of K_l(t_r), torque ≈ 40× smoother than conventional SMC). The thesis' \
          \"tracking error about one tenth of conventional SMC\" is <b>not reproduced</b>: σ keeps a ≈ 15 Hz oscillation \
-         of amplitude ≈ 0.3 (u_v is a low-passed relay of amplitude Γ1 ≈ 30, coupled through M⁻¹).",
+         (the sampled LPF1 relay cycle, next finding).",
         fmt(&g.max_abs_e(w.0, w.1)),
         fmt(&r.conventional.max_abs_e(w.0, w.1)),
         fmt(&r.sat05.max_abs_e(w.0, w.1)),
@@ -153,6 +154,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
         fmt(&r.sat005.chattering(w.0, w.1)),
         fmt(&g.mean_k(w.0, w.1)),
     ));
+    findings.push(oscillation_finding(r));
     let before = r.surge.max_abs_sigma(2.0, 2.5);
     findings.push(format!(
         "Surge at 2.5 s, true m2, I2 from +40 % to +25 % (thesis: sliding recovered after ≈ 0.5 s): max|σ| before = {before:.3}, \
@@ -193,4 +195,65 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
         plots,
         findings,
     }
+}
+
+/// The σ-oscillation analysis (oscillation.rs): predicted against measured, per joint and T_s.
+fn oscillation_finding(r: &Ch7Runs) -> String {
+    let s = &r.oscillation;
+    let row = |label: String, o: &Oscillation| {
+        format!(
+            "<tr><td>{label}</td><td>{:.1}</td><td>{:.1}, {:.1}</td><td>{:.4}, {:.4}</td><td>{:.4}, {:.4}</td>\
+             <td>{:.4}, {:.4}</td><td>{:.1}, {:.1}</td></tr>",
+            o.pred_freq_hz,
+            o.freq_hz[0],
+            o.freq_hz[1],
+            o.pred_amp[0],
+            o.pred_amp[1],
+            o.pred_amp_coupled[0],
+            o.pred_amp_coupled[1],
+            o.amp[0],
+            o.amp[1],
+            o.gamma1[0],
+            o.gamma1[1],
+        )
+    };
+    let mut rows: Vec<String> = s
+        .by_ts()
+        .iter()
+        .zip(SAMPLE_TIMES)
+        .map(|(o, ts)| row(format!("T<sub>s</sub> = {} ms", ts * 1e3), o))
+        .collect();
+    rows.push(row("1 ms, ρ = 31".into(), &s.rho31()));
+    let w = (2.0, 2.5);
+    let e = |x: &RobotRun<2>| {
+        let v = x.max_abs_e(w.0, w.1);
+        format!("[{:.2e}, {:.2e}]", v[0], v[1])
+    };
+    format!(
+        "<b>Cause of the σ oscillation</b> (window [{}, {}) s, K already shaped to ≈ 0): the relay Γ1 sign σ through LPF1 \
+         and the sampling. Per joint, u_s sampled and held → u_v,k+1 = a u_v,k + (1 − a) Γ1 u_s,k (applied one sample \
+         later) → σ̇ ≈ [M⁻¹]_jj u_v: L(z) = Γ1 [M⁻¹]_jj T_s(1 − a)/((z − a)(z − 1)), phase −90° − atan(ωT1) − ωT_s (an \
+         effective delay of one sample). Harmonic balance with the relay's describing function 4/(πA): ω ≈ 1/√(T1 T_s), \
+         A ≈ 4 Γ1 [M⁻¹]_jj T_s/π — frequency ∝ T_s<sup>−1/2</sup>, amplitude ∝ Γ1 T_s. Solved exactly on L(e<sup>jωT_s</sup>); \
+         the joint's own loop alone under-predicts A by ≈ 1.7×, adding the other joint's relay through the off-diagonal \
+         |[M⁻¹]_jl| Γ1,l (worst phase) matches within 25 % (σ1, σ2 are not phase-locked, correlation ≈ 0.1, so this \
+         coupled figure is an empirical estimate, not a proved balance). Predicted A uses the true M(q(t)) and the \
+         per-sample Γ1(t) (RMS over the window).\
+         <table><tr><th>run</th><th>f pred [Hz]</th><th>f measured j1, j2</th><th>A pred (own loop)</th>\
+         <th>A pred (coupled)</th><th>A measured √2·RMS σ</th><th>Γ1 RMS</th></tr>{}</table>\
+         Consequence for the tracking comparison (max|e| over [2, 2.5)): T<sub>s</sub> = 1 ms gain-shaped {}, conventional \
+         {}, sat φ = 0.05 {}; T<sub>s</sub> = 0.1 ms gain-shaped {}, conventional {}, sat φ = 0.05 {}. Both switching \
+         schemes' errors fall ≈ ∝ T<sub>s</sub>, so the conventional SMC stays ≈ 2.5–3× <i>better</i> at any T<sub>s</sub>: the \
+         thesis' \"one tenth of conventional SMC\" is <b>not</b> a sampling artefact we can explain. Against sat φ = 0.05 \
+         (error set by the boundary layer) the gain-shaped scheme is ≈ 1/5–1/9 at 0.1 ms, equal at 1 ms.",
+        WINDOW.0,
+        WINDOW.1,
+        rows.join(""),
+        e(&s.by_ts[0]),
+        e(&r.conventional),
+        e(&r.sat005),
+        e(&s.by_ts[3]),
+        e(&s.conventional_fine),
+        e(&s.sat005_fine),
+    )
 }

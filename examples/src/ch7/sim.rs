@@ -30,6 +30,8 @@ pub struct Step<const N: usize> {
     pub k: [f64; N],
     /// u_v.
     pub uv: [f64; N],
+    /// Γ1 of (7.20) this sample (zero for the baselines).
+    pub gamma1: [f64; N],
     /// Sliding phase active.
     pub sliding: bool,
     /// Fault.
@@ -56,6 +58,7 @@ macro_rules! robot_controller {
                     sigma: o.sigma,
                     k: o.k,
                     uv: o.uv,
+                    gamma1: o.gamma1,
                     sliding: o.sliding,
                     fault: o.fault,
                 }
