@@ -5,6 +5,10 @@ fn main() {
     let r = smc_examples::ch7::run_all();
     oscillation(&r);
     tracking(&r);
+    reaching(&r);
+    printed(&r);
+    gap(&r);
+    gap_bound(&r);
     let w = (2.0, 2.5);
     for (n, x) in [
         ("conventional", &r.conventional),
@@ -90,6 +94,103 @@ fn tracking(r: &smc_examples::ch7::Ch7Runs) {
             "e gs Ts#{i}: {:.5?} max|σ| {:.4}",
             x.max_abs_e(w.0, w.1),
             x.max_abs_sigma(w.0, w.1)
+        );
+    }
+}
+
+/// The reaching-phase gains (K_l(t_r) readings).
+fn reaching(r: &smc_examples::ch7::Ch7Runs) {
+    let g = &r.gain_shaped;
+    let mut first = [None; 2];
+    for w in 1..g.t.len() {
+        for j in 0..2 {
+            if first[j].is_none() && g.steps[w - 1].sigma[j] * g.steps[w].sigma[j] <= 0.0 {
+                first[j] = Some(w);
+            }
+        }
+    }
+    println!(
+        "first σ crossings: {:?}",
+        first.map(|w| w.map(|w| (g.t[w], g.steps[w].k)))
+    );
+    let tr = g.t_r.unwrap_or(0.0);
+    let (mut mx, mut arg) = ([0.0f64; 2], [0.0; 2]);
+    for (t, s) in g.t.iter().zip(&g.steps) {
+        if *t <= tr {
+            for j in 0..2 {
+                if s.k[j] > mx[j] {
+                    mx[j] = s.k[j];
+                    arg[j] = *t;
+                }
+            }
+        }
+    }
+    println!(
+        "k(0) = {:.2?}; max k over reaching {:.2?} at {:?}",
+        g.steps[0].k, mx, arg
+    );
+    for (t, s) in g.t.iter().zip(&g.steps).step_by(25) {
+        if *t <= tr + 0.01 {
+            print!("{t:.3}:{:.1}/{:.1} ", s.k[0], s.k[1]);
+        }
+    }
+    println!();
+}
+
+/// The printed-C21 experiment.
+fn printed(r: &smc_examples::ch7::Ch7Runs) {
+    let p = smc_examples::ch7::printed_c21::run();
+    let g = &r.gain_shaped;
+    println!(
+        "printed C21: first crossings σ1 {:?} σ2 {:?} t_r {:?} K(t_r) {:.2?} faults {} max|e| [2,2.5) {:.4?} | declared C: σ1 {:?} σ2 {:?}",
+        p.first_crossing(0), p.first_crossing(1), p.t_r, p.k_at_tr, p.faults(), p.max_abs_e(2.0, 2.5),
+        g.first_crossing(0), g.first_crossing(1)
+    );
+}
+
+/// The K_l(t_r) joint-2 gap.
+fn gap(r: &smc_examples::ch7::Ch7Runs) {
+    use smc_examples::ch7::gain_gap::*;
+    let g = &r.gain_shaped;
+    let (Some(tr), Some((q, dq))) = (g.t_r, g.x_at_tr) else {
+        return;
+    };
+    let e = abs_regressor(tr, &q, &dq);
+    println!("|E| at t_r: {:.3?}", e);
+    for (l, rb) in [
+        ("m2,I2 50%", rbar(0.5, 0.5, 0.0)),
+        ("m2,I2,lc2 50%", rbar(0.5, 0.5, 0.5)),
+        ("m2 50%", rbar(0.5, 0.0, 0.0)),
+        ("m2,I2 100%", rbar(1.0, 1.0, 0.0)),
+    ] {
+        println!(
+            "{l:<14} r̄={rb:.4?} K={:.2?}",
+            reaching_gain(tr, &q, &dq, &rb)
+        );
+    }
+    println!("recorded K_l(t_r) = {:.4?}", g.k_at_tr);
+    let f = lc2_fraction_for(tr, &q, &dq, 25.9);
+    println!(
+        "lc2 fraction for k2 = 25.9: {f:?} → K = {:.2?}",
+        f.map(|f| reaching_gain(tr, &q, &dq, &rbar(0.5, 0.5, f)))
+    );
+    let l = run_lc2();
+    println!(
+        "lc2 design: σ1 {:?} σ2 {:?} t_r {:?} K(t_r) {:.2?}",
+        l.first_crossing(0),
+        l.first_crossing(1),
+        l.t_r,
+        l.k_at_tr
+    );
+}
+
+/// The Δm2 bound of the thesis' K_l pair.
+fn gap_bound(r: &smc_examples::ch7::Ch7Runs) {
+    let g = &r.gain_shaped;
+    if let (Some(tr), Some((q, dq))) = (g.t_r, g.x_at_tr) {
+        println!(
+            "max Δm2/m2 compatible with [27.8, 25.9] at our t_r state: {:?}",
+            smc_examples::ch7::gain_gap::max_m2_fraction(tr, &q, &dq, [27.8, 25.9])
         );
     }
 }

@@ -267,3 +267,33 @@ fn sigma_oscillation_is_the_sampled_lpf1_relay_cycle() {
         assert!(g01[j] < 0.3 * sat01[j], "{g01:?} vs sat φ = 0.05 {sat01:?}");
     }
 }
+
+#[test]
+fn reaching_gain_gap_of_joint_2() {
+    // thesis K_l(t_r) = [27.8, 25.9]; toolkit [27.50, 14.33] (m2, I2 ± 50 %, sound interval r̄)
+    use ch7::gain_gap::*;
+    let g = &runs().gain_shaped;
+    let (tr, (q, dq), k) = (g.t_r.unwrap(), g.x_at_tr.unwrap(), g.k_at_tr.unwrap());
+    // the hand-written |E| at the recorded state reproduces the generated controller's K_l(t_r)
+    let ours = reaching_gain(tr, &q, &dq, &rbar(0.5, 0.5, 0.0));
+    for i in 0..2 {
+        assert!((ours[i] - k[i]).abs() < 1e-9 * k[i], "{ours:?} vs {k:?}");
+    }
+    // at that state every column of |E| is at least as large in row 1 as in row 2, so no r̄ ≥ 0
+    // gives k2 close to k1 unless m2 is nearly certain: the thesis' pair allows Δm2 ≤ 10 %
+    let f = max_m2_fraction(tr, &q, &dq, [27.8, 25.9]).expect("row 1 dominates row 2");
+    assert!(f < 0.1, "Δm2/m2 ≤ {f}");
+    // lc2 ± 50 % too: far larger gains and a different reaching phase (t_r ≈ 0.115 s, not 0.475)
+    let both = reaching_gain(tr, &q, &dq, &rbar(0.5, 0.5, 0.5));
+    assert!(both[0] > 45.0 && both[1] > 30.0, "{both:?}");
+    let l = run_lc2();
+    assert!(l.t_r.unwrap() < 0.2, "{:?}", l.t_r);
+    // the printed C21 = −h q̇1 (plant and law) does not explain it either: σ1 still reaches first
+    let p = ch7::printed_c21::run();
+    assert!(p.first_crossing(0).unwrap() < p.first_crossing(1).unwrap());
+    assert!(
+        (p.k_at_tr.unwrap()[1] - 14.33).abs() < 1.0,
+        "{:?}",
+        p.k_at_tr
+    );
+}

@@ -2,6 +2,10 @@
 //! c-parameters written out, E and E_d differentiated by hand), with the same contract as the
 //! generated `ArmGainShaped` (phase logic, ZOH filters, ψ, fault on non-finite input). It is the
 //! baseline of the `ch7_step` bench and an independent check of the symbolic derivation.
+//!
+//! `HandGainShaped<true>` is the same law derived from the Coriolis matrix as §7.5 prints it
+//! (C21 = −h q̇1, for which Ṁ − 2C is not skew and which the toolkit rejects): it exists only to
+//! test whether the thesis simulated that model (`printed_c21.rs`).
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
@@ -28,9 +32,9 @@ const RB: [f64; 5] = [
 ];
 const UMAX: f64 = 300.0;
 
-/// The hand-written controller state.
+/// The hand-written controller state; `PRINTED_C21` selects the thesis' printed C21 = −h q̇1.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct HandGainShaped {
+pub struct HandGainShaped<const PRINTED_C21: bool = false> {
     sliding: bool,
     started: bool,
     reached: [bool; 2],
@@ -46,6 +50,23 @@ impl HandGainShaped {
     /// At rest.
     pub fn new() -> Self {
         Self::default()
+    }
+}
+
+impl HandGainShaped<true> {
+    /// At rest, with the printed C21 = −h q̇1.
+    pub fn printed() -> Self {
+        Self::default()
+    }
+}
+
+impl<const PRINTED_C21: bool> HandGainShaped<PRINTED_C21> {
+    /// Sign of C21 = ±h q̇1: + (Christoffel) or − (as §7.5 prints it).
+    const C21: f64 = if PRINTED_C21 { -1.0 } else { 1.0 };
+
+    /// Whether the sliding phase is active.
+    pub fn sliding(&self) -> bool {
+        self.sliding
     }
 
     /// One sample.
@@ -81,11 +102,11 @@ impl HandGainShaped {
                 - h * (dq1 + dq2) * r1[1]
                 + C5 * c1q
                 + C6 * c12,
-            (C3 + C4 * c2) * r2[0] + C3 * r2[1] + h * dq1 * r1[0] + C6 * c12,
+            (C3 + C4 * c2) * r2[0] + C3 * r2[1] + Self::C21 * h * dq1 * r1[0] + C6 * c12,
         ];
         let e3 = [
             2.0 * c2 * r2[0] + c2 * r2[1] - s2 * dq2 * r1[0] - s2 * (dq1 + dq2) * r1[1],
-            c2 * r2[0] + s2 * dq1 * r1[0],
+            c2 * r2[0] + Self::C21 * s2 * dq1 * r1[0],
         ];
         let eb = [
             RB[0] * c1q.abs()
@@ -105,9 +126,7 @@ impl HandGainShaped {
                 - s2 * (dq1 + dq2) * r2[1],
             -s2 * dq2 * r2[0]
                 + c2 * r3[0]
-                + c2 * dq2 * dq1 * r1[0]
-                + s2 * r2[0] * r1[0]
-                + s2 * dq1 * r2[0],
+                + Self::C21 * (c2 * dq2 * dq1 * r1[0] + s2 * r2[0] * r1[0] + s2 * dq1 * r2[0]),
         ];
         let d12 = s12 * (dq1 + dq2);
         let edb = [

@@ -12,8 +12,10 @@
 //! The simulation truth is the declared model itself (`mass_matrix`, `bias`, `saturate` of the
 //! generated controller) evaluated with the true, not the nominal, parameters.
 
+pub mod gain_gap;
 pub mod hand;
 pub mod oscillation;
+pub mod printed_c21;
 pub mod section;
 pub mod sim;
 

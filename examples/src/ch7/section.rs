@@ -131,7 +131,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
     let k = g.k_at_tr.unwrap_or([f64::NAN; 2]);
     findings.push(format!(
         "Reaching (thesis: t_r = 0.475 s, K_l(t_r) = [27.8, 25.9]): t_r = {:.3} s, K_l(t_r) = [{:.2}, {:.2}] — joint 1 \
-         reproduced, joint 2 <b>differs</b> (the thesis' r̄ for joint 2 is not recoverable from the text). (7.19): t_r ≤ \
+         reproduced, joint 2 <b>differs</b> (next finding). (7.19): t_r ≤ \
          λ̄_max/ε_min ‖σ(0)‖ = {:.1} s holds (conservative).",
         g.t_r.unwrap_or(f64::NAN),
         k[0],
@@ -154,6 +154,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
         fmt(&r.sat005.chattering(w.0, w.1)),
         fmt(&g.mean_k(w.0, w.1)),
     ));
+    findings.push(gap_finding(r));
     findings.push(oscillation_finding(r));
     let before = r.surge.max_abs_sigma(2.0, 2.5);
     findings.push(format!(
@@ -255,5 +256,50 @@ fn oscillation_finding(r: &Ch7Runs) -> String {
         e(&s.by_ts[3]),
         e(&s.conventional_fine),
         e(&s.sat005_fine),
+    )
+}
+
+/// The joint-2 K_l(t_r) gap (gain_gap.rs, printed_c21.rs).
+fn gap_finding(r: &Ch7Runs) -> String {
+    use super::gain_gap::{abs_regressor, max_m2_fraction, rbar, reaching_gain, run_lc2};
+    let g = &r.gain_shaped;
+    let (Some(tr), Some((q, dq))) = (g.t_r, g.x_at_tr) else {
+        return "K_l(t_r) gap: the gain-shaped run never reached.".into();
+    };
+    let k2 = |v: [f64; 2]| format!("[{:.2}, {:.2}]", v[0], v[1]);
+    let e = abs_regressor(tr, &q, &dq);
+    let row = |i: usize| {
+        e[i].iter()
+            .map(|x| format!("{x:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let lc2 = run_lc2();
+    let p = super::printed_c21::run();
+    format!(
+        "<b>K_l(t_r) joint 2</b> (thesis 25.9, toolkit {:.2}): at the state at t_r, |E| has rows [{}] and [{}] over \
+         r = [c5, c1 − c3, c4, c6, c3]: every column is at least as large for joint 1 as for joint 2 (c3, c6 equally), so \
+         k1 − k2 = Σ_j (|E_1j| − |E_2j|) r̄_j ≥ Δm2 (|E_11| l1 g + |E_12| l1² + (|E_13| − |E_23|) l1 lc2). The thesis' \
+         k1 − k2 = 1.9 then allows Δm2 ≤ {:.1} % of m2 — not the 50 % it states. Readings tried at this state (r̄ as the \
+         interval maximum over each box): m2, I2 ± 50 % (ours) {}; m2 ± 50 % only {}; m2, I2, lc2 ± 50 % {} (and as a \
+         design its reaching is different: t_r = {:.3} s, K_l = {}); m2, I2 ± 100 % {}. No reading gives [27.8, 25.9]. \
+         Simulating the Coriolis matrix as printed (C21 = −h q̇1, plant and law, hand-derived since the compiler rejects \
+         it) gives t_r = {:.3} s, K_l = {}, σ1 reaching first at {:.3} s as with the declared model ({:.3} s) — the \
+         thesis says σ2 reaches first, so its run differs from ours already in the reaching phase and its joint-2 number \
+         cannot be traced to a parameter reading. We keep the sound r̄ of the stated box (joint 1 and t_r agree).",
+        g.k_at_tr.map_or(f64::NAN, |k| k[1]),
+        row(0),
+        row(1),
+        100.0 * max_m2_fraction(tr, &q, &dq, [27.8, 25.9]).unwrap_or(f64::NAN),
+        k2(reaching_gain(tr, &q, &dq, &rbar(0.5, 0.5, 0.0))),
+        k2(reaching_gain(tr, &q, &dq, &rbar(0.5, 0.0, 0.0))),
+        k2(reaching_gain(tr, &q, &dq, &rbar(0.5, 0.5, 0.5))),
+        lc2.t_r.unwrap_or(f64::NAN),
+        k2(lc2.k_at_tr.unwrap_or([f64::NAN; 2])),
+        k2(reaching_gain(tr, &q, &dq, &rbar(1.0, 1.0, 0.0))),
+        p.t_r.unwrap_or(f64::NAN),
+        k2(p.k_at_tr.unwrap_or([f64::NAN; 2])),
+        p.first_crossing(0).unwrap_or(f64::NAN),
+        g.first_crossing(0).unwrap_or(f64::NAN),
     )
 }

@@ -115,6 +115,8 @@ pub struct RobotRun<const N: usize> {
     pub t_r: Option<f64>,
     /// K at the first sliding sample, K_l(t_r).
     pub k_at_tr: Option<[f64; N]>,
+    /// (q, q̇) at the first sliding sample.
+    pub x_at_tr: Option<([f64; N], [f64; N])>,
     /// ‖σ(0)‖.
     pub sigma0_norm: f64,
 }
@@ -192,6 +194,12 @@ impl<const N: usize> RobotRun<N> {
         }
         m
     }
+    /// The first sample time at which σ_j changed sign (reached its surface).
+    pub fn first_crossing(&self, j: usize) -> Option<f64> {
+        (1..self.steps.len())
+            .find(|&k| self.steps[k - 1].sigma[j] * self.steps[k].sigma[j] <= 0.0)
+            .map(|k| self.t[k])
+    }
     /// Number of fault samples.
     pub fn faults(&self) -> usize {
         self.steps.iter().filter(|s| s.fault).count()
@@ -232,6 +240,7 @@ pub fn simulate<C: RobotController<N, P>, const N: usize, const P: usize>(
         if s.sliding && run.t_r.is_none() {
             run.t_r = Some(t);
             run.k_at_tr = Some(s.k);
+            run.x_at_tr = Some((q, dq));
         }
         let d = qd(t);
         let mut e = [0.0; N];
