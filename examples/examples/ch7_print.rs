@@ -9,6 +9,7 @@ fn main() {
     printed(&r);
     gap(&r);
     gap_bound(&r);
+    surges(&r);
     let w = (2.0, 2.5);
     for (n, x) in [
         ("conventional", &r.conventional),
@@ -192,5 +193,22 @@ fn gap_bound(r: &smc_examples::ch7::Ch7Runs) {
             "max Δm2/m2 compatible with [27.8, 25.9] at our t_r state: {:?}",
             smc_examples::ch7::gain_gap::max_m2_fraction(tr, &q, &dq, [27.8, 25.9])
         );
+    }
+}
+
+/// The surge readings.
+fn surges(r: &smc_examples::ch7::Ch7Runs) {
+    for s in &r.surges {
+        println!(
+            "surge {} Ts={:.0e}: band {:.4} peak after {:.4} recovery {:?} Thm 7.3 bound {:.3} K mean [2.5,2.6) {:.3?} [2.6,3) {:.3?}",
+            s.label, s.ts, s.band(), s.peak_after(), s.recovery(), s.theorem_bound(), s.run.mean_k(2.5, 2.6), s.run.mean_k(2.6, 3.0)
+        );
+        let r = &s.run;
+        let mut line = String::new();
+        for k in 0..20 {
+            let a = 2.45 + 0.05 * k as f64;
+            line += &format!("{:.3} ", r.max_abs_sigma(a, a + 0.05));
+        }
+        println!("   max|σ| per 50 ms from 2.45: {line}");
     }
 }

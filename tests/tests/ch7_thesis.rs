@@ -297,3 +297,57 @@ fn reaching_gain_gap_of_joint_2() {
         p.k_at_tr
     );
 }
+
+#[test]
+fn surge_recovery_against_theorem_7_3() {
+    let r = &ArmGainShaped::REPORT;
+    let d = |n: &str| r.derived(n).unwrap();
+    // T1 = 0.1, α = 1.1: t_γ = 0.1 ln 11, t_σ ≤ 0.1 ln 21, rate (1 − 1/21)ρ
+    assert!((d("recovery_t_gamma") - 0.1 * 11f64.ln()).abs() < 1e-12);
+    assert!((d("recovery_t_sigma") - 0.1 * 21f64.ln()).abs() < 1e-12);
+    assert!((d("recovery_t2") - d("recovery_t_sigma")).abs() < 1e-15);
+    assert!((d("recovery_rate") - 20.0 / 21.0).abs() < 1e-12);
+    let lmax = d("lambda_max_bound");
+    assert!((d("recovery_factor") - lmax * 21.0 / 20.0).abs() < 1e-9);
+    for i in 1..=2 {
+        assert!(r.check(&format!("thm7.3.saturation{i}")).unwrap().pass);
+    }
+    let surges = &runs().surges;
+    let find = |ts: f64, after: f64| {
+        surges
+            .iter()
+            .find(|s| s.ts == ts && s.dev_after == after)
+            .unwrap()
+    };
+    // the thesis' reading (+40 % → +25 %): invisible at 1 ms, a clear excursion at 0.1 ms
+    let coarse = find(1e-3, ch7::DEV_AFTER);
+    assert!(coarse.peak_after() < 1.5 * coarse.band() && coarse.recovery().is_none());
+    let fine = find(1e-4, ch7::DEV_AFTER);
+    assert!(
+        fine.peak_after() > 2.5 * fine.band(),
+        "{} vs {}",
+        fine.peak_after(),
+        fine.band()
+    );
+    // recovered, within the thesis' ≈ 0.5 s and within Theorem 7.3's bound
+    let rec = fine.recovery().expect("recovers");
+    assert!(rec > 0.05 && rec < 0.5, "recovery {rec}");
+    assert!(
+        rec <= fine.theorem_bound(),
+        "{rec} > {}",
+        fine.theorem_bound()
+    );
+    // the harder reading (→ −25 %) knocks σ far out at either T_s and still recovers within the bound
+    for ts in [1e-3, 1e-4] {
+        let s = find(ts, -ch7::DEV_AFTER);
+        assert!(
+            s.peak_after() > 5.0 * s.band(),
+            "{} vs {}",
+            s.peak_after(),
+            s.band()
+        );
+        let rec = s.recovery().expect("recovers");
+        assert!(rec <= s.theorem_bound(), "{rec} > {}", s.theorem_bound());
+        assert_eq!(s.run.faults(), 0);
+    }
+}

@@ -18,6 +18,7 @@ pub mod oscillation;
 pub mod printed_c21;
 pub mod section;
 pub mod sim;
+pub mod surge;
 
 /// One §7.5 two-link controller with its scheme.
 #[macro_export]
@@ -168,6 +169,8 @@ pub struct Ch7Runs {
     pub three_link: sim::RobotRun<3>,
     /// The σ-oscillation study (sample times, Γ1, fine-sampled baselines).
     pub oscillation: oscillation::Study,
+    /// The surge read two ways, at 1 ms and 0.1 ms.
+    pub surges: Vec<surge::SurgeRun>,
 }
 
 /// Simulate every chapter-7 case.
@@ -204,5 +207,6 @@ pub fn run_all() -> Ch7Runs {
             &qd3,
         ),
         oscillation: oscillation::run_study(),
+        surges: surge::run_surges(),
     }
 }

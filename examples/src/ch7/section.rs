@@ -105,6 +105,39 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
             Some((-1.0, 1.0)),
         ),
     ));
+    if let Some(fine) = r.surges.iter().find(|s| s.ts < 1e-3 && s.dev_after > 0.0) {
+        // every 10th sample of [2.3, 3.3) s: 1 ms resolution keeps the inline SVG small
+        let idx: Vec<usize> = (0..fine.run.t.len())
+            .step_by(10)
+            .filter(|&k| (2.3..3.3).contains(&fine.run.t[k]))
+            .collect();
+        let xs: Vec<f64> = idx.iter().map(|&k| fine.run.t[k]).collect();
+        let ys: Vec<Vec<f64>> = (0..4)
+            .map(|c| {
+                idx.iter()
+                    .map(|&k| {
+                        let s = &fine.run.steps[k];
+                        [s.sigma[0], s.sigma[1], s.k[0], s.k[1]][c]
+                    })
+                    .collect()
+            })
+            .collect();
+        let series: Vec<Series> = ["σ1", "σ2", "k1", "k2"]
+            .iter()
+            .zip(&ys)
+            .map(|(l, y)| Series {
+                label: l,
+                x: &xs,
+                y,
+            })
+            .collect();
+        plots.push((
+            "Fig. 7.10 at T_s = 0.1 ms: σ and K around the surge at 2.5 s (+40 % → +25 %), now visible above the \
+             relay-cycle band"
+                .into(),
+            line_chart("surge, 0.1 ms", "t [s]", "", &series, Some((-0.15, 0.15))),
+        ));
+    }
     let w = (2.0, 2.5);
     let fmt = |v: &[f64]| {
         v.iter()
@@ -156,12 +189,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
     ));
     findings.push(gap_finding(r));
     findings.push(oscillation_finding(r));
-    let before = r.surge.max_abs_sigma(2.0, 2.5);
-    findings.push(format!(
-        "Surge at 2.5 s, true m2, I2 from +40 % to +25 % (thesis: sliding recovered after ≈ 0.5 s): max|σ| before = {before:.3}, \
-         after = {:.3}: σ never leaves its pre-surge band, so there is nothing to recover from at this surge size.",
-        r.surge.max_abs_sigma(2.5, 5.0)
-    ));
+    findings.push(surge_finding(r));
     let x = &r.three_link;
     findings.push(format!(
         "Three-link planar arm (not in the thesis; <code>planar_revolute</code>, m3, I3 ± 50 %, same surge): t_r = {:.3} s, \
@@ -301,5 +329,47 @@ fn gap_finding(r: &Ch7Runs) -> String {
         k2(p.k_at_tr.unwrap_or([f64::NAN; 2])),
         p.first_crossing(0).unwrap_or(f64::NAN),
         g.first_crossing(0).unwrap_or(f64::NAN),
+    )
+}
+
+/// The surge readings against Theorem 7.3 (surge.rs, design/robot/recovery.rs).
+fn surge_finding(r: &Ch7Runs) -> String {
+    let rep = &ArmGainShaped::REPORT;
+    let d = |n: &str| rep.derived(n).unwrap_or(f64::NAN);
+    let rows: Vec<String> = r
+        .surges
+        .iter()
+        .map(|s| {
+            format!(
+                "<tr><td>{}</td><td>{} ms</td><td>{:.4}</td><td>{:.4}</td><td>{}</td><td>{:.3}</td></tr>",
+                s.label,
+                s.ts * 1e3,
+                s.band(),
+                s.peak_after(),
+                s.recovery().map_or("— (never left)".into(), |x| format!("{x:.3} s")),
+                s.theorem_bound(),
+            )
+        })
+        .collect();
+    format!(
+        "<b>Surge at 2.5 s and Theorem 7.3</b> (thesis: sliding recovered ≈ 0.5 s after \"the parametric uncertainty is \
+         varied from 40 % to 25 % of the nominal mass properties\"). We read that as the true m2, I2 stepping from +40 % \
+         to +25 % of nominal (and, as a harder reading, to −25 %). At T<sub>s</sub> = 1 ms the +25 % step moves σ less \
+         than the sampled LPF1 relay cycle does, so nothing is observable; at 0.1 ms the cycle is ten times smaller and \
+         the excursion and its recovery show. Recovery = time after 2.5 s until max|σ| is back within 1.5 × the \
+         [2, 2.5) band for good. Theorem 7.3 as derived numbers: t_γ = T1 ln(α/(α−1)) = {:.3} s, an a-priori \
+         t_σ ≤ T1 ln((α+1)/(α−1)) = {:.3} s (the thesis leaves t_σ implicit in the excursion; dropping K ≥ 0 and \
+         bounding |u_v(t1)| ≤ |E|r̄ makes it explicit — the proof also assumes σ_i keeps its sign on [t1, t], which the \
+         sampled relay cycle does not honour), t2 − t1 = {:.3} s, then V̇ ≤ −{:.3}|σ|₁ and t3 − t2 ≤ {:.3}·‖σ(t2)‖; the \
+         bound column evaluates (t2 − t1) + {:.3}·‖σ(t2)‖ with the measured ‖σ(t2)‖.\
+         <table><tr><th>surge</th><th>T<sub>s</sub></th><th>band before</th><th>max|σ| after</th>\
+         <th>recovery</th><th>Thm 7.3 bound [s]</th></tr>{}</table>",
+        d("recovery_t_gamma"),
+        d("recovery_t_sigma"),
+        d("recovery_t2"),
+        d("recovery_rate"),
+        d("recovery_factor"),
+        d("recovery_factor"),
+        rows.join(""),
     )
 }

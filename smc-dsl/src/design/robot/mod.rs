@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod model_checks;
+pub mod recovery;
 pub mod regressor;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
@@ -489,22 +490,9 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             Severity::Hard,
             sspan,
         ));
-        let t1max = t1.iter().copied().fold(0.0, f64::max);
-        let rho_min = rho.iter().copied().fold(f64::INFINITY, f64::min);
-        let t_gamma = t1max * (alpha / (alpha - 1.0)).ln();
-        derived.push(Derived {
-            name: "recovery_t_gamma".into(),
-            value: t_gamma,
-            reference: "Theorem 7.3: α − 1 − α e^{−(t−t1)/T1} ≥ 0 from t − t1 ≥ T1 ln(α/(α−1))"
-                .into(),
-        });
-        derived.push(Derived {
-            name: "recovery_factor".into(),
-            value: lambda_max / (rho_min * (1.0 - (-t_gamma / t1max).exp())),
-            reference:
-                "Theorem 7.3: t3 ≤ t2 + λ_max/[(1 − e^{−(t2−t1)/T1})ρ]_min ‖σ(t2)‖ at t2 − t1 = t_γ"
-                    .into(),
-        });
+        let (c, d) = recovery::theorem_7_3(t1, *alpha, rho, lambda_max, &m.saturation, sspan);
+        checks.extend(c);
+        derived.extend(d);
     }
     let report = DesignReport {
         name: m.name.clone(),
