@@ -32,10 +32,12 @@ fn robot_model_properties_are_proved() {
     let pd = r.check("robot.M.posdef").unwrap();
     assert!(pd.pass && pd.kind == CheckKind::Interval && pd.lhs > 0.0);
     assert_eq!(r.check("robot.M.symmetric").unwrap().kind, CheckKind::Exact);
-    // three links: skew-symmetry is sampled (the simplifier leaves sums of products), M ≻ 0 too
+    // three links: skew-symmetry is sampled (the simplifier leaves sums of products); M ≻ 0 is
+    // proved by the vertex argument (M affine in m3, I3) and interval Cholesky over q
     let r3 = &Arm3GainShaped::REPORT;
     assert!(r3.check("robot.skew").unwrap().pass);
-    assert!(r3.check("robot.M.posdef").unwrap().pass);
+    let pd3 = r3.check("robot.M.posdef").unwrap();
+    assert!(pd3.pass && pd3.kind == CheckKind::Interval && pd3.lhs > 0.0);
 }
 
 #[test]

@@ -193,12 +193,14 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
     let x = &r.three_link;
     findings.push(format!(
         "Three-link planar arm (not in the thesis; <code>planar_revolute</code>, m3, I3 ± 50 %, same surge): t_r = {:.3} s, \
-         K_l(t_r) = [{}], mean K over [2, 2.5) = [{}], max|e| = [{}]. M ≻ 0 and Ṁ − 2C skew are <i>sampled</i> here (the \
-         interval bisection ran out of its budget; the simplifier does not reduce N + Nᵀ to zero).",
+         K_l(t_r) = [{}], mean K over [2, 2.5) = [{}], max|e| = [{}]. M ≻ 0 is <b>proved</b> (M is affine in m3, I3: \
+         interval Cholesky over q at the 4 vertices of their box, smallest pivot bound {:.1e}); Ṁ − 2C skew is <i>sampled</i> \
+         (the simplifier does not reduce N + Nᵀ to zero).",
         x.t_r.unwrap_or(f64::NAN),
         fmt(&x.k_at_tr.unwrap_or([f64::NAN; 3])),
         fmt(&x.mean_k(w.0, w.1)),
         fmt(&x.max_abs_e(w.0, w.1)),
+        Arm3GainShaped::REPORT.check("robot.M.posdef").map_or(f64::NAN, |c| c.lhs),
     ));
     let d = |label: &str, report| DesignEntry {
         label: label.into(),

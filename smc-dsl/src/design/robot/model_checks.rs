@@ -191,6 +191,63 @@ pub fn prove_posdef(a: &Arena, mass: &[Vec<Id>], dom: &[(Id, Interval)]) -> (boo
     (true, lowest)
 }
 
+/// Vertices of the box of the parameters every entry of M is affine in (at most this many).
+const MAX_VERTICES: usize = 64;
+
+/// The interval parameters in which every entry of M is affine (∂²M_ij/∂p² simplifies to 0).
+fn affine_params(a: &mut Arena, mass: &[Vec<Id>], dom: &[(Id, Interval)], nq: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    for (k, &(p, iv)) in dom.iter().enumerate().skip(nq) {
+        // a declared constant is a point up to outward rounding
+        if iv.width() <= 1e-9 * iv.lo.abs().max(iv.hi.abs()).max(1.0) {
+            continue;
+        }
+        let affine = mass.iter().flatten().all(|&e| {
+            let d2 = a.diff(e, p).and_then(|d| a.diff(d, p));
+            d2.is_ok_and(|d| {
+                let d = simplified(a, d);
+                a.as_const(d) == Some(0.0)
+            })
+        });
+        if affine {
+            out.push(k);
+        }
+    }
+    out
+}
+
+/// M ≻ 0 by the vertex argument: M is multi-affine in the parameters `affine`, so on their box
+/// M is a convex combination (weights Π t_i or 1 − t_i, all ≥ 0) of its values at the vertices,
+/// and a convex combination of positive definite matrices is positive definite. Each vertex is
+/// then proved over the remaining variables (q and any other parameter) by [`prove_posdef`].
+/// Returns None when there are too many vertices, else (proved, smallest pivot bound).
+fn prove_posdef_vertices(
+    a: &Arena,
+    mass: &[Vec<Id>],
+    dom: &[(Id, Interval)],
+    affine: &[usize],
+) -> Option<(bool, f64)> {
+    let count = 1usize.checked_shl(u32::try_from(affine.len()).ok()?)?;
+    if affine.is_empty() || count > MAX_VERTICES {
+        return None;
+    }
+    let mut lowest = f64::INFINITY;
+    for v in 0..count {
+        let mut d = dom.to_vec();
+        for (bit, &k) in affine.iter().enumerate() {
+            let iv = d[k].1;
+            let x = if v >> bit & 1 == 1 { iv.hi } else { iv.lo };
+            d[k].1 = Interval::point(x);
+        }
+        let (ok, low) = prove_posdef(a, mass, &d);
+        if !ok {
+            return Some((false, low));
+        }
+        lowest = lowest.min(low);
+    }
+    Some((true, lowest))
+}
+
 /// Smallest pivot of a plain Cholesky (None if it is not square).
 fn plain_cholesky_min_pivot(m: &[Vec<f64>]) -> Option<f64> {
     let n = m.len();
@@ -319,7 +376,15 @@ pub fn model_checks(m: &mut RobotModel) -> (Vec<Check>, f64) {
     ));
     // positive definiteness: interval Cholesky over boxes of (q, parameters)
     let dom = boxes(m);
-    let (all, min_pivot) = prove_posdef(&m.arena, &mass, &dom);
+    let (mut all, mut min_pivot) = prove_posdef(&m.arena, &mass, &dom);
+    let mut by_vertices = false;
+    if !all && min_pivot == f64::NEG_INFINITY {
+        // the plain bisection ran out: retry with the multi-affine parameters at their vertices
+        let affine = affine_params(&mut m.arena, &mass, &dom, n);
+        if let Some((ok, low)) = prove_posdef_vertices(&m.arena, &mass, &dom, &affine) {
+            (all, min_pivot, by_vertices) = (ok, low, true);
+        }
+    }
     if !all && min_pivot == f64::NEG_INFINITY {
         // the bisection budget ran out without a counterexample: say so and sample instead
         let mut rng = Lcg::new(0x09d7);
@@ -347,6 +412,17 @@ pub fn model_checks(m: &mut RobotModel) -> (Vec<Check>, f64) {
             low,
             0.0,
             CheckKind::Sampled,
+            Severity::Hard,
+            span,
+        ));
+    } else if by_vertices {
+        checks.push(Check::greater(
+            "robot.M.posdef",
+            "(7.1), (7.15)",
+            "M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: M is multi-affine in the uncertain parameters, so positive definiteness at the vertices of their box implies it on the box (convex combination); each vertex by interval Cholesky (Alefeld–Mayer) on a bisection of q; lhs = smallest pivot lower bound",
+            if all { min_pivot } else { min_pivot.min(0.0) },
+            0.0,
+            CheckKind::Interval,
             Severity::Hard,
             span,
         ));

@@ -2,6 +2,7 @@
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
+use crate::design::checks::CheckKind;
 use crate::{compile_robot_str, CodegenOptions};
 
 /// The §7.5 arm with C derived from the Christoffel symbols (see `C_PRINTED` for the thesis'
@@ -91,6 +92,19 @@ fn planar_three_link() {
         println!("r = {}  r0 = {}  rbar = {}", l.text, l.nominal, l.bound);
     }
     assert!(c.design.report.hard_failures().next().is_none());
+    // M is affine in m3 and I3: the vertex argument plus interval Cholesky over q proves M ≻ 0
+    let pd = c
+        .design
+        .report
+        .checks
+        .iter()
+        .find(|c| c.id == "robot.M.posdef")
+        .unwrap();
+    assert!(
+        pd.pass && pd.kind == CheckKind::Interval && pd.lhs > 0.0,
+        "{pd:?}"
+    );
+    assert!(pd.statement.contains("multi-affine"), "{}", pd.statement);
 }
 
 #[test]
