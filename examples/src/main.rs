@@ -86,7 +86,7 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
-    eprint!("chapter 7: simulating 6 robot runs … ");
+    eprint!("chapter 7: simulating 17 robot runs (§7.5 cases, T_s study, surges) … ");
     let _ = std::io::stderr().flush();
     let runs7 = smc_examples::ch7::run_all();
     eprintln!("done");

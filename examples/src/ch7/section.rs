@@ -234,7 +234,7 @@ fn oscillation_finding(r: &Ch7Runs) -> String {
     let row = |label: String, o: &Oscillation| {
         format!(
             "<tr><td>{label}</td><td>{:.1}</td><td>{:.1}, {:.1}</td><td>{:.4}, {:.4}</td><td>{:.4}, {:.4}</td>\
-             <td>{:.4}, {:.4}</td><td>{:.1}, {:.1}</td></tr>",
+             <td>{:.4}, {:.4}</td><td>{:.1}, {:.1}</td><td>{:.2}</td></tr>",
             o.pred_freq_hz,
             o.freq_hz[0],
             o.freq_hz[1],
@@ -246,6 +246,7 @@ fn oscillation_finding(r: &Ch7Runs) -> String {
             o.amp[1],
             o.gamma1[0],
             o.gamma1[1],
+            o.correlation,
         )
     };
     let mut rows: Vec<String> = s
@@ -266,12 +267,12 @@ fn oscillation_finding(r: &Ch7Runs) -> String {
          later) → σ̇ ≈ [M⁻¹]_jj u_v: L(z) = Γ1 [M⁻¹]_jj T_s(1 − a)/((z − a)(z − 1)), phase −90° − atan(ωT1) − ωT_s (an \
          effective delay of one sample). Harmonic balance with the relay's describing function 4/(πA): ω ≈ 1/√(T1 T_s), \
          A ≈ 4 Γ1 [M⁻¹]_jj T_s/π — frequency ∝ T_s<sup>−1/2</sup>, amplitude ∝ Γ1 T_s. Solved exactly on L(e<sup>jωT_s</sup>); \
-         the joint's own loop alone under-predicts A by ≈ 1.7×, adding the other joint's relay through the off-diagonal \
-         |[M⁻¹]_jl| Γ1,l (worst phase) matches within 25 % (σ1, σ2 are not phase-locked, correlation ≈ 0.1, so this \
+         the joint's own loop alone under-predicts A by 1.6–2×, adding the other joint's relay through the off-diagonal \
+         |[M⁻¹]_jl| Γ1,l (worst phase) matches within 25 % (σ1, σ2 are not phase-locked, see their correlation, so this \
          coupled figure is an empirical estimate, not a proved balance). Predicted A uses the true M(q(t)) and the \
          per-sample Γ1(t) (RMS over the window).\
          <table><tr><th>run</th><th>f pred [Hz]</th><th>f measured j1, j2</th><th>A pred (own loop)</th>\
-         <th>A pred (coupled)</th><th>A measured √2·RMS σ</th><th>Γ1 RMS</th></tr>{}</table>\
+         <th>A pred (coupled)</th><th>A measured √2·RMS σ</th><th>Γ1 RMS</th><th>corr(σ1, σ2)</th></tr>{}</table>\
          Consequence for the tracking comparison (max|e| over [2, 2.5)): T<sub>s</sub> = 1 ms gain-shaped {}, conventional \
          {}, sat φ = 0.05 {}; T<sub>s</sub> = 0.1 ms gain-shaped {}, conventional {}, sat φ = 0.05 {}. Both switching \
          schemes' errors fall ≈ ∝ T<sub>s</sub>, so the conventional SMC stays ≈ 2.5–3× <i>better</i> at any T<sub>s</sub>: the \
