@@ -49,8 +49,52 @@ ch3_ex1!(/// §3.5 Example 1, case 1: ρ1 = 1.8.
 ch3_ex1!(/// §3.5 Example 1, case 2: ρ1 = 3.
     HinfEx1Rho3, rho1: 3);
 
+/// One chapter-3 Example-2 controller: the two-input cascade (3.43) with the NGLC term
+/// 1 + x11² in C1 = diag(1 + x11², 0.5), the state-dependent r1 = 4ρ1²/(1 + x11²)² and P(x11)
+/// scheduled on x11 (solved on a grid, certified between the nodes).
+#[macro_export]
+#[doc(hidden)]
+macro_rules! ch3_ex2 {
+    ($(#[$doc:meta])* $name:ident, scalar: $s:ident) => {
+        $crate::ch3_ex1!(@emit $(#[$doc])* $name {
+            name: $name,
+            scalar: $s,
+            sample_time: 1e-3,
+            states: [x11, x12, x21, x22],
+            inputs: [u1, u2],
+            plant: {
+                dot(x11) = x12 + x21 + (1 + x11^2)*eta11,
+                dot(x12) = -2*x11 - 4*x12 + x22 + 0.5*eta12,
+                dot(x21) = x11*sin(x21) + (1 + db21)*(u1 + eta21),
+                dot(x22) = x12*sin(x22) + (1 + db22)*(u2 + eta22),
+            },
+            reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) },
+            uncertainty: {
+                |eta11| <= 1, |eta12| <= 1, |db21| <= 0.2, |db22| <= 0.2, |eta21| <= 1, |eta22| <= 1,
+            },
+            scheme: hinf {
+                r1: 4*0.3^2/(1 + x11^2)^2, schedule: x11,
+                rho1: 0.3, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1, phi2: 1.5,
+            },
+            domain: { x11 in [-2, 2], x12 in [-3, 3], x21 in [-3, 3], x22 in [-3, 3] },
+            simulate: {
+                x0: [0.5, 0.5, 0.2, 0.2], t_end: 30, substeps: 4,
+                eta11: exp(-0.1*t), eta12: -exp(-0.5*t), eta21: sin(pi*t), eta22: cos(pi*t),
+                db21: 0.2*cos(x12), db22: 0.2*sin(x21),
+            },
+        });
+    };
+}
+
+ch3_ex2!(/// §3.5 Example 2: the proposed controller, P(x11) scheduled (f64).
+    HinfEx2, scalar: f64);
+
+ch3_ex2!(/// §3.5 Example 2 in single precision (same design, f32 table and arithmetic).
+    HinfEx2F32, scalar: f32);
+
 /// Every chapter-3 controller: (name, description source).
 pub const SOURCES: &[(&str, &str)] = &[
     ("HinfEx1Rho18", HinfEx1Rho18::SOURCE),
     ("HinfEx1Rho3", HinfEx1Rho3::SOURCE),
+    ("HinfEx2", HinfEx2::SOURCE),
 ];

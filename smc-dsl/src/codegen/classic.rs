@@ -54,6 +54,9 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
         out_fields: TokenStream::new(),
         out_values: TokenStream::new(),
         items: TokenStream::new(),
+        inputs: 1,
+        pre: TokenStream::new(),
+        extra_leaves: Vec::new(),
     })
 }
 

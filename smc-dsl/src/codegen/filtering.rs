@@ -122,5 +122,8 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
                 self.t_r
             }
         },
+        inputs: 1,
+        pre: TokenStream::new(),
+        extra_leaves: Vec::new(),
     })
 }

@@ -113,5 +113,8 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
         },
         out_values: quote!(beta,),
         items,
+        inputs: 1,
+        pre: TokenStream::new(),
+        extra_leaves: Vec::new(),
     })
 }

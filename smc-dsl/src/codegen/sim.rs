@@ -111,6 +111,15 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let Some((u_id, u_name)) = input else {
         return Ok(TokenStream::new());
     };
+    // several inputs: `u: [f64; m]`, destructured into the input names
+    let multi = m.inputs.len() > 1;
+    let u_names: Vec<_> = m
+        .inputs
+        .iter()
+        .map(|u| format_ident!("{}", u.name))
+        .collect();
+    let u_ids: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
+    let m_inputs = proc_macro2::Literal::usize_unsuffixed(m.inputs.len());
     let before = true_plant(&mut m, spec, &spec.disturbance)?;
     let mut all = before.clone();
     let mut afters = Vec::new();
@@ -131,7 +140,13 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     } else {
         quote!(t)
     };
-    leaves.push((u_id, quote!(#u_name)));
+    if multi {
+        for (id, n) in u_ids.iter().zip(&u_names) {
+            leaves.push((*id, quote!(#n)));
+        }
+    } else {
+        leaves.push((u_id, quote!(#u_name)));
+    }
     let outs: Vec<(String, Id)> = before
         .iter()
         .enumerate()
@@ -166,6 +181,14 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     };
     let surge_times = surges.iter().map(|s| f64_tokens(s.at));
     let dist_fn = disturbance_fn(&mut m, spec, &surges)?;
+    let (u_param, u_bind) = if multi {
+        (
+            quote!(u: [f64; #m_inputs]),
+            quote!(let [#(#u_names),*] = u;),
+        )
+    } else {
+        (quote!(#u_name: f64), TokenStream::new())
+    };
     Ok(quote! {
         impl #name {
             /// Initial state of the simulation truth.
@@ -180,8 +203,9 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
             pub const SIM_SURGES: &'static [f64] = &[#(#surge_times),*];
 
             /// The true plant ẋ = f(t, x, u) with the declared disturbance and true parameters.
-            pub fn sim_plant(#t_param: f64, x: &[f64; #n], #u_name: f64) -> [f64; #n] {
+            pub fn sim_plant(#t_param: f64, x: &[f64; #n], #u_param) -> [f64; #n] {
                 #bind
+                #u_bind
                 #chain
             }
 

@@ -37,7 +37,7 @@ fn enclose(a: &Arena, e: &Entry, vars: &[Id], cell: &[Interval]) -> Result<Inter
     Ok(nat.intersect(mv).unwrap_or(nat))
 }
 
-fn eig_upper(w: &[Vec<Interval>]) -> f64 {
+pub(crate) fn eig_upper(w: &[Vec<Interval>]) -> f64 {
     let n = w.len();
     let up = |v: f64| v + v.abs() * 1e-12 + 1e-15;
     match n {

@@ -17,6 +17,8 @@
 
 pub mod bound;
 pub mod cascade;
+pub mod riccati;
+pub mod schedule;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::options::Options;
@@ -25,10 +27,47 @@ use crate::ir::{Model, OptionValue};
 use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
-use solvers::lmi::riccati::{
-    min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
-};
-use solvers::riccati::thesis::{scalar_bound, solve_thesis_riccati};
+
+/// Default κ of a scheduled P: the nodes solve (3.25) with (1 + κ)I ([`schedule`]).
+pub const DEFAULT_MARGIN: f64 = 0.01;
+
+/// The weight r1 of (3.9).
+#[derive(Clone, Copy, Debug)]
+enum R1 {
+    /// A constant.
+    Const(f64),
+    /// An expression in the scheduling state.
+    Expr(Id),
+}
+
+/// P of (3.25) as the laws use it.
+#[derive(Clone, Debug)]
+pub enum PMat {
+    /// Constant P (Remark 3.1).
+    Static {
+        /// P.
+        p: DMatrix<f64>,
+        /// C1C1ᵀ ⪯ w̄I over the domain.
+        w_bar: f64,
+        /// r1.
+        r1: f64,
+    },
+    /// P̂(x_s) interpolated from a certified table.
+    Scheduled {
+        /// The table.
+        table: Box<schedule::PTable>,
+        /// Symbols standing for P̂ᵢⱼ in the laws (symmetric: one per upper-triangle entry).
+        p: Vec<Vec<Id>>,
+        /// Symbols standing for ∂P̂ᵢⱼ/∂x_s.
+        dp: Vec<Vec<Id>>,
+        /// r1(x_s).
+        r1: Id,
+        /// x_s.
+        var: Id,
+        /// P̂ at the centre of the range.
+        p_mid: DMatrix<f64>,
+    },
+}
 
 /// The designed chapter-3 controller (expressions in the states and `t`, one per input).
 #[derive(Clone, Debug)]
@@ -39,14 +78,27 @@ pub struct HinfDesign {
     pub u_c: Vec<Id>,
     /// u_s (3.34).
     pub u_s: Vec<Id>,
-    /// The static P of (3.25).
+    /// The static P of (3.25) (for a scheduled P: P̂ at the centre of the schedule range).
     pub p: DMatrix<f64>,
-    /// The bound w̄ with C1C1ᵀ ⪯ w̄I over the domain.
+    /// The bound w̄ with C1C1ᵀ ⪯ w̄I over the domain (NaN for a scheduled P).
     pub w_bar: f64,
+    /// The scheduled P̂(x_s), when r1/C1 depend on a state (Example 2).
+    pub scheduled: Option<Scheduled>,
     /// The extracted cascaded form.
     pub cascade: cascade::Cascade,
     /// Design report.
     pub report: DesignReport,
+}
+
+/// What the code generator needs of a scheduled P.
+#[derive(Clone, Debug)]
+pub struct Scheduled {
+    /// The certified table.
+    pub table: schedule::PTable,
+    /// Symbols of P̂ᵢⱼ (upper triangle, row by row, as `(i, j, symbol)`).
+    pub p: Vec<(usize, usize, Id)>,
+    /// Symbols of ∂P̂ᵢⱼ/∂x_s, same order.
+    pub dp: Vec<(usize, usize, Id)>,
 }
 
 fn simp(a: &mut Arena, e: Id) -> Id {
@@ -54,12 +106,12 @@ fn simp(a: &mut Arena, e: Id) -> Id {
 }
 
 /// The interval a symbol ranges over in the declared domain.
-fn domain_of(m: &Model, s: Id) -> Option<Interval> {
+pub(crate) fn domain_of(m: &Model, s: Id) -> Option<Interval> {
     m.domain.iter().find(|d| d.0 == s).map(|d| d.1)
 }
 
 /// Interval enclosure over the whole domain (uncertainty symbols over their ± bound).
-fn enclose(m: &Model, e: Id, extra: &[(Id, Interval)]) -> Result<Interval, String> {
+pub(crate) fn enclose(m: &Model, e: Id, extra: &[(Id, Interval)]) -> Result<Interval, String> {
     let env = |s: Id| {
         extra
             .iter()
@@ -83,9 +135,13 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let nu = o.positive("nu", diags);
     let eps_b2_user = o.optional_num("eps_b2", diags);
     let phi2_user = o.optional_positive("phi2", diags);
-    o.finish(diags);
+    let schedule_opt = o.get("schedule");
+    let kappa = o
+        .optional_positive("margin", diags)
+        .unwrap_or(DEFAULT_MARGIN);
+    // r1: a constant, or (with `schedule: x`) an expression in the scheduling state (Example 2)
     let r1 = match r1_opt.map(|o| &o.value) {
-        Some(OptionValue::Num(v)) if *v > 0.0 => Some(*v),
+        Some(OptionValue::Num(v)) if *v > 0.0 => Some(R1::Const(*v)),
         Some(OptionValue::Num(v)) => {
             diags.error(
                 o.span_of("r1"),
@@ -93,8 +149,16 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             );
             None
         }
+        Some(OptionValue::Expr(e)) if schedule_opt.is_some() => Some(R1::Expr(*e)),
+        Some(OptionValue::Expr(_)) => {
+            diags.error(o.span_of("r1"), "a state-dependent `r1` needs a state-dependent P: add `schedule: x11` (the null-space state r1 and C1·C1ᵀ depend on; P(x11) is then solved on a grid and interpolated, thesis Example 2), or give a positive constant");
+            None
+        }
         Some(_) => {
-            diags.error(o.span_of("r1"), "a state-dependent `r1` (thesis Example 2) is not supported yet by the generated controller; give a positive constant");
+            diags.error(
+                o.span_of("r1"),
+                "`r1` of scheme `hinf` must be a positive number or an expression in the scheduling state",
+            );
             None
         }
         None => {
@@ -105,7 +169,33 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             None
         }
     };
-    let (r1, rho1, rho0, delta, eps, nu) = (r1?, rho1?, rho0?, delta?, eps?, nu?);
+    let schedule = match schedule_opt.map(|s| (&s.value, s.span)) {
+        None => Some(None),
+        Some((OptionValue::Expr(e), sp)) => match m.states.iter().find(|s| s.id == *e) {
+            Some(st) => Some(Some((st.id, st.name.clone(), sp))),
+            None => {
+                diags.error(sp, "`schedule` of scheme `hinf` must name one null-space state (e.g. `schedule: x11`)");
+                None
+            }
+        },
+        Some((OptionValue::Name(n), sp)) => match m.states.iter().find(|s| &s.name == n) {
+            Some(st) => Some(Some((st.id, st.name.clone(), sp))),
+            None => {
+                diags.error(sp, format!("`schedule: {n}`: `{n}` is not a state; name the null-space state that r1 and C1·C1ᵀ depend on"));
+                None
+            }
+        },
+        Some((_, sp)) => {
+            diags.error(
+                sp,
+                "`schedule` of scheme `hinf` must name one null-space state (e.g. `schedule: x11`)",
+            );
+            None
+        }
+    };
+    o.finish(diags);
+    let (r1, rho1, rho0, delta, eps, nu, schedule) =
+        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?);
     let c = cascade::extract(m, diags)?;
     let Some(reference) = m.reference.clone() else {
         diags.error(
@@ -141,128 +231,57 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             w[i][j] = simp(a, s);
         }
     }
-    let mut vars: Vec<Id> = Vec::new();
-    for row in &w {
-        for &e in row {
-            for s in m.arena.free_syms(e) {
-                if !vars.contains(&s) {
-                    vars.push(s);
-                }
-            }
-        }
-    }
-    let mut boxes = Vec::new();
-    for &v in &vars {
-        match domain_of(m, v) {
-            Some(b) if b.is_finite() => boxes.push(b),
-            _ => {
-                let name = m.arena.sym_name(v).unwrap_or("?").to_string();
-                diags.error(m.span, format!("C1·C1ᵀ depends on `{name}`: declare its range in `domain: {{ {name} in [lo, hi] }}` so that the Riccati inequality (3.25) can be certified over it"));
-                return None;
-            }
-        }
-    }
-    let eb = match bound::lambda_max_bound(&mut m.arena, &w, &vars, &boxes, 2e-5, 40_000) {
-        Ok(b) => b,
-        Err(e) => {
-            diags.error(
-                m.plant_span,
-                format!("bounding λmax(C1·C1ᵀ) over the domain: {e}"),
-            );
-            return None;
-        }
-    };
-    let w_bar = eb.upper;
-    derived.push(Derived { name: "w_bar".into(), value: w_bar, reference: format!("sound bound λmax(C1C1ᵀ) ≤ w̄ over the domain (branch and bound, {} cells; largest value found {:.9})", eb.cells, eb.sampled) });
-    // --- P from (3.25) with W = w̄(1 + 1e-6)·I: the stabilising solution of the equation, so
-    // R(P; w̄I) = −(1e-6·w̄)P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w̄I) on the domain.
     let b1 = c.b1.clone();
-    let w_design = scalar_bound(n, w_bar * (1.0 + 1e-6));
-    let care = solve_thesis_riccati(&g1, &b1, r1, rho1, &w_design);
-    let p = match care {
-        Ok(s) if s.status.is_stabilising() => s.x,
-        other => {
-            let status = match &other {
-                Ok(s) => format!("{:?} (residual {:.2e})", s.status, s.residual),
-                Err(e) => e.to_string(),
-            };
-            let search = min_feasible_rho(
-                &g1,
-                &b1,
-                r1,
-                &[scalar_bound(n, w_bar)],
-                &RhoSearch {
-                    lo: 1e-3,
-                    hi: 1e4,
-                    rel_tol: 1e-3,
-                    max_steps: 40,
+    let pm = match (r1, schedule) {
+        (R1::Const(r1v), None) => {
+            let (p, w_bar) = riccati::static_p(
+                m,
+                diags,
+                &riccati::Data {
+                    w: &w,
+                    g1: &g1,
+                    b1: &b1,
+                    rho1,
+                    span,
+                    rho1_span: o.span_of("rho1"),
                 },
-                &RiccatiLmiOptions::default(),
-            );
-            let at = solvers::lmi::riccati::riccati_inequality_lmi(
-                &g1,
-                &b1,
-                r1,
-                rho1,
-                &[scalar_bound(n, w_bar)],
-                &RiccatiLmiOptions::default(),
-            )
-            .map_or_else(
-                |e| e.to_string(),
-                |s| format!("{:?}, certified {}", s.lmi.status, s.certified),
-            );
-            let hint = match search {
-                Ok(r) => match r.rho {
-                    Some(rho) => format!("LMI (X = P⁻¹) at ρ1 = {rho1}: {at}; the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, or lower `r1`"),
-                    None => format!("no ρ1 ≤ 1e4 is feasible for r1 = {r1}: lower `r1`"),
-                },
-                Err(e) => format!("the ρ1 bisection failed: {e}"),
-            };
-            diags.error(o.span_of("rho1"), format!("the Riccati inequality (3.25) has no solution P ≻ 0 for ρ1 = {rho1}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: CARE status {status}; {hint}"));
-            return None;
+                r1v,
+                &mut checks,
+                &mut derived,
+            )?;
+            PMat::Static { p, w_bar, r1: r1v }
         }
+        (r1, Some((var, name, sp))) => {
+            let r1e = match r1 {
+                R1::Const(v) => m.arena.num(v),
+                R1::Expr(e) => e,
+            };
+            riccati::scheduled_p(
+                m,
+                diags,
+                &riccati::Data {
+                    w: &w,
+                    g1: &g1,
+                    b1: &b1,
+                    rho1,
+                    span,
+                    rho1_span: o.span_of("rho1"),
+                },
+                &riccati::Schedule {
+                    var,
+                    name,
+                    span: sp,
+                    r1: r1e,
+                    r1_span: o.span_of("r1"),
+                    kappa,
+                },
+                &c,
+                &mut checks,
+                &mut derived,
+            )?
+        }
+        (R1::Expr(_), None) => return None,
     };
-    let ev = p.clone().symmetric_eigenvalues();
-    checks.push(Check::greater(
-        "riccati.P_pos",
-        "Remark 3.1",
-        "λmin(P) > 0",
-        ev.min(),
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        span,
-    ));
-    let res = riccati_residual(
-        &p,
-        &RiccatiPoint {
-            g: g1.clone(),
-            b: b1.clone(),
-            r: r1,
-            w: scalar_bound(n, w_bar),
-        },
-        rho1,
-    );
-    let lam = res.symmetric_eigenvalues().max();
-    checks.push(Check::greater(
-        "riccati.3.25",
-        "(3.25) with Ṗ = 0",
-        "−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there",
-        -lam,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        span,
-    ));
-    for i in 0..n {
-        for j in 0..n {
-            derived.push(Derived {
-                name: format!("P[{}][{}]", i + 1, j + 1),
-                value: p[(i, j)],
-                reference: "(3.25) stabilising solution".into(),
-            });
-        }
-    }
     checks.push(Check::greater(
         "thm3.2.rho0",
         "Theorem 3.2",
@@ -494,13 +513,36 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             .zip(&x1d)
             .map(|(&i, &d)| a.sub(m.states[i].id, d))
             .collect();
-    let bp = b1.transpose() * &p / r1;
+    // K = B1ᵀP/r1: numbers for a static P, expressions in the P̂ symbols and r1(x_s) otherwise
+    let kmat: Vec<Vec<Id>> = match &pm {
+        PMat::Static { p, r1, .. } => {
+            let bp = b1.transpose() * p / *r1;
+            (0..mm)
+                .map(|k| (0..n).map(|q| a.num(bp[(k, q)])).collect())
+                .collect()
+        }
+        PMat::Scheduled { p, r1, .. } => (0..mm)
+            .map(|k| {
+                (0..n)
+                    .map(|q| {
+                        let mut s = zero;
+                        for r in 0..n {
+                            let bb = a.num(b1[(r, k)]);
+                            let t = a.mul(bb, p[r][q]);
+                            s = a.add(s, t);
+                        }
+                        let s = a.div(s, *r1);
+                        simp(a, s)
+                    })
+                    .collect()
+            })
+            .collect(),
+    };
     let mut sigma1 = Vec::with_capacity(mm);
     for k in 0..mm {
         let mut s = zeta[k];
         for q in 0..n {
-            let kk = a.num(bp[(k, q)]);
-            let term = a.mul(kk, e1[q]);
+            let term = a.mul(kmat[k][q], e1[q]);
             s = a.add(s, term);
         }
         sigma1.push(simp(a, s));
@@ -517,7 +559,19 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let mut s_mat = vec![vec![zero; n]; mm];
     for k in 0..mm {
         for (q, &i) in c.x1.iter().enumerate() {
-            let d = a.diff(sigma1[k], m.states[i].id).ok()?;
+            let mut d = a.diff(sigma1[k], m.states[i].id).ok()?;
+            // chain rule through P̂(x_s): + Σ ∂σ1/∂P̂ᵢⱼ · ∂P̂ᵢⱼ/∂x_s
+            if let PMat::Scheduled { p, dp, var, .. } = &pm {
+                if *var == m.states[i].id {
+                    for r in 0..n {
+                        for s2 in r..n {
+                            let g = a.diff(sigma1[k], p[r][s2]).ok()?;
+                            let t = a.mul(g, dp[r][s2]);
+                            d = a.add(d, t);
+                        }
+                    }
+                }
+            }
             s_mat[k][q] = simp(a, d);
         }
     }
@@ -675,12 +729,39 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         derived,
         laws,
     };
+    let (p, w_bar, scheduled) = match pm {
+        PMat::Static { p, w_bar, .. } => (p, w_bar, None),
+        PMat::Scheduled {
+            table,
+            p,
+            dp,
+            p_mid,
+            ..
+        } => {
+            let tri = |s: &Vec<Vec<Id>>| {
+                let mut v = Vec::new();
+                for i in 0..n {
+                    for j in i..n {
+                        v.push((i, j, s[i][j]));
+                    }
+                }
+                v
+            };
+            let sch = Scheduled {
+                table: *table,
+                p: tri(&p),
+                dp: tri(&dp),
+            };
+            (p_mid, f64::NAN, Some(sch))
+        }
+    };
     Some(HinfDesign {
         sigma,
         u_c,
         u_s,
         p,
         w_bar,
+        scheduled,
         cascade: c,
         report,
     })
