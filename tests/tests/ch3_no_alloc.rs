@@ -88,3 +88,69 @@ fn hinf_step_never_allocates_and_is_defined_at_sigma_zero() {
     check!(HinfEx1Rho18);
     check!(HinfEx1Rho3);
 }
+
+/// The two-input Example-2 controllers (scheduled P̂(x11) table): no allocation over ordinary,
+/// huge and out-of-table inputs, finite output or a fault flag, σ = 0 defined.
+macro_rules! check_ex2 {
+    ($ctl:ty, $t:ty) => {{
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut inputs: Vec<($t, [$t; 4], bool)> = Vec::new();
+        for k in 0..5000 {
+            let t = 0.01 * k as $t;
+            let x = [2.5 * rng.unit(), rng.unit(), rng.unit(), rng.unit()];
+            inputs.push((t, x.map(|v| v as $t), true));
+            let f = [rng.finite(), rng.finite(), rng.finite(), rng.finite()];
+            inputs.push((rng.finite().abs() as $t, f.map(|v| v as $t), true));
+        }
+        let mut probe = <$ctl>::new();
+        for &t in &[0.0, 1.0, 1.0e4] {
+            let s = probe.step(t, &[0.1, -0.2, 0.0, 0.0]).sigma;
+            inputs.push((t, [0.1, -0.2, -s[0], -s[1]], true));
+        }
+        for bad in [<$t>::NAN, <$t>::INFINITY, <$t>::NEG_INFINITY] {
+            inputs.push((bad, [0.0; 4], false));
+            inputs.push((0.3, [bad, 0.0, 0.0, 0.0], false));
+            inputs.push((0.3, [0.0, 0.0, 0.0, bad], false));
+        }
+        let mut c = <$ctl>::new();
+        let mut problem = None;
+        let mut tiny_sigma = 0;
+        let (allocs, ()) = counted(|| {
+            for (i, &(t, x, finite)) in inputs.iter().enumerate() {
+                let o = c.step(t, &x);
+                if o.sigma.iter().all(|s| s.abs() < 1e-5) && !o.fault {
+                    tiny_sigma += 1;
+                }
+                let ok =
+                    o.u.iter()
+                        .chain(&o.sigma)
+                        .chain(&o.u_c)
+                        .chain(&o.u_s)
+                        .all(|v| v.is_finite());
+                let bad = if !finite && !o.fault {
+                    Some("non-finite input without fault flag")
+                } else if finite && !o.fault && !ok {
+                    Some("non-finite output")
+                } else if o.fault && o.u != [0.0; 2] {
+                    Some("fault with non-zero u")
+                } else {
+                    None
+                };
+                if problem.is_none() {
+                    problem = bad.map(|b| (b, i));
+                }
+            }
+        });
+        assert_eq!(allocs, 0, "step() allocated {allocs} times");
+        assert!(tiny_sigma >= 3, "σ = 0 was not exercised ({tiny_sigma})");
+        if let Some((what, i)) = problem {
+            panic!("{what} at input {i}: {:?}", inputs[i]);
+        }
+    }};
+}
+
+#[test]
+fn hinf_ex2_step_never_allocates_and_stays_defined() {
+    check_ex2!(smc_examples::ch3::HinfEx2, f64);
+    check_ex2!(smc_examples::ch3::HinfEx2F32, f32);
+}

@@ -126,3 +126,81 @@ fn example2_suboptimal_vsc_escapes() {
         "the suboptimal VSC should diverge (Fig. 3.4)"
     );
 }
+
+#[test]
+fn example2_generated_design_is_certified_and_reports_the_pdot_gap() {
+    use smc_runtime::report::CheckKind;
+    let r = &ch3::HinfEx2::REPORT;
+    print(r);
+    assert!(r.hard_checks_pass());
+    let ric = r.check("riccati.3.25").expect("(3.25) check");
+    assert!(ric.pass && ric.lhs > 0.0 && ric.kind == CheckKind::Interval);
+    assert!(r.check("riccati.r1_pos").is_some_and(|c| c.pass));
+    // the ½Ṗ term of (3.25) is not covered by the certified margin over the declared domain:
+    // reported (soft), not hidden — the thesis' closed form takes Ṗ = 0 as well
+    let pdot = r.check("riccati.pdot").expect("Ṗ check");
+    assert!(!pdot.pass, "margin {} vs ½·dP·rate {}", pdot.lhs, pdot.rhs);
+    assert_eq!(r.derived("grid_nodes"), Some(33.0));
+    // |ẋ11| ≤ |x12| + |x21| + (1 + x11²)·|η11| = 3 + 5 + 5 over the declared domain
+    assert_eq!(r.derived("rate_bound").map(|v| v.round()), Some(13.0));
+}
+
+#[test]
+fn example2_table_against_the_thesis_closed_form() {
+    use smc_examples::ch3::ex2;
+    // the table solves (3.25) with (1 + κ)I, κ = 0.01, so it sits slightly above the closed
+    // form (which is the κ = 0 solution, see the test above); at and between the nodes
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for k in 0..=400 {
+        let x11 = -2.0 + 0.01 * f64::from(k);
+        let (p, _) = ch3::HinfEx2::p_schedule(x11).expect("finite");
+        let th = ex2::thesis_p(x11);
+        for (v, t) in p.iter().zip([th[0], th[1], th[2]]) {
+            let rel = (v - t) / t;
+            lo = lo.min(rel);
+            hi = hi.max(rel);
+        }
+    }
+    println!("table − closed form, relative: [{lo:.4}, {hi:.4}]");
+    assert!(lo > 0.0 && hi < 0.015, "[{lo}, {hi}]");
+    // clamped outside the domain, with zero slope
+    let (p3, d3) = ch3::HinfEx2::p_schedule(3.0).unwrap();
+    let (p2, _) = ch3::HinfEx2::p_schedule(2.0).unwrap();
+    assert_eq!(p3, p2);
+    assert_eq!(d3, [0.0; 3]);
+    assert!(ch3::HinfEx2::p_schedule(f64::NAN).is_none());
+}
+
+#[test]
+fn example2_generated_controller_tracks_where_the_vsc_escapes() {
+    use smc_examples::ch3::ex2;
+    let ours = ex2::simulate_proposed(30.0);
+    let vsc = ex2::simulate_vsc(30.0);
+    println!(
+        "proposed: escape {:?}, max |x| {:.3}, max ‖e1‖ after 5 s {:.4}, after 20 s {:.4}, ∫‖e1‖²(30) {:.4}, max |ẋ11| {:.3}; VSC escape at {:?}",
+        ours.escape,
+        ours.max_state,
+        ours.max_e_after(5.0),
+        ours.max_e_after(20.0),
+        ours.int_e.last().copied().unwrap_or(f64::NAN),
+        ours.max_rate,
+        vsc.escape
+    );
+    // Fig. 3.3: bounded and converging, inside the tabulated range, no fault
+    assert_eq!(ours.escape, None);
+    assert_eq!(ours.faults, 0);
+    assert_eq!(ours.outside_table, 0);
+    assert!(ours.max_state < 4.0, "{}", ours.max_state);
+    // the run stays inside the declared domain the design was certified over
+    println!("max |x_i| = {:?}", ours.max_abs);
+    for (m, bound) in ours.max_abs.iter().zip([2.0, 3.0, 5.0, 5.0]) {
+        assert!(*m < bound, "{:?}", ours.max_abs);
+    }
+    assert!(ours.max_e_after(20.0) < 0.05, "{}", ours.max_e_after(20.0));
+    assert!(ours.max_e_after(20.0) < 0.2 * ours.max_e_after(0.0));
+    let ie = ours.int_e.last().copied().unwrap_or(f64::NAN);
+    assert!(ie < 1.5, "∫‖e1‖² = {ie}");
+    // Fig. 3.4: the suboptimal VSC escapes in finite time on the same plant
+    let t = vsc.escape.expect("the VSC escapes");
+    assert!((1.2..1.5).contains(&t), "escape at {t}");
+}

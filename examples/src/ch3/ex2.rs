@@ -165,6 +165,8 @@ pub struct ProposedRun {
     pub sigma: Vec<f64>,
     /// max |x| over the run.
     pub max_state: f64,
+    /// max |x_i| per state over the run (against the declared `domain`).
+    pub max_abs: [f64; 4],
     /// max |dx11/dt| over the run (sampled, against the design's rate bound).
     pub max_rate: f64,
     /// Samples where x11 left the tabulated range.
@@ -237,6 +239,9 @@ pub fn simulate_proposed(t_end: f64) -> ProposedRun {
         }
         ie += ts * (e[0] * e[0] + e[1] * e[1]);
         r.max_state = x.iter().fold(r.max_state, |m, v| m.max(v.abs()));
+        for (m, v) in r.max_abs.iter_mut().zip(&x) {
+            *m = m.max(v.abs());
+        }
         if !x.iter().all(|v| v.is_finite() && v.abs() < 1e6) {
             r.escape = Some(t + ts);
             break;

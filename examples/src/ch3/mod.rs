@@ -76,7 +76,7 @@ macro_rules! ch3_ex2 {
                 r1: 4*0.3^2/(1 + x11^2)^2, schedule: x11,
                 rho1: 0.3, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1, phi2: 1.5,
             },
-            domain: { x11 in [-2, 2], x12 in [-3, 3], x21 in [-3, 3], x22 in [-3, 3] },
+            domain: { x11 in [-2, 2], x12 in [-3, 3], x21 in [-5, 5], x22 in [-5, 5] },
             simulate: {
                 x0: [0.5, 0.5, 0.2, 0.2], t_end: 30, substeps: 4,
                 eta11: exp(-0.1*t), eta12: -exp(-0.5*t), eta21: sin(pi*t), eta22: cos(pi*t),

@@ -38,8 +38,16 @@ fn schedule_tokens(
         Literal::usize_unsuffixed(2 * k),
         Literal::usize_unsuffixed(cells),
     );
-    let lo = lit(t.lo, s);
+    // u = (x − lo)/h in cells, written x·(1/h) ± |lo/h|
     let inv_h = lit(1.0 / t.h(), s);
+    let off = -t.lo / t.h();
+    let off_lit = lit(off.abs(), s);
+    let cell_of = if off >= 0.0 {
+        quote!(x * #inv_h + #off_lit)
+    } else {
+        quote!(x * #inv_h - #off_lit)
+    };
+    let last = Literal::usize_unsuffixed(cells - 1);
     let cells_f = lit(cells as f64, s);
     let zero = lit(0.0, s);
     let one = lit(1.0, s);
@@ -59,14 +67,14 @@ fn schedule_tokens(
 
         #[doc = #doc_fn]
         pub fn p_schedule(x: #ty) -> ::core::option::Option<([#ty; #k_lit], [#ty; #k_lit])> {
-            let u = (x - #lo) * #inv_h;
+            let u = #cell_of;
             if !<#ty as ::smc_runtime::Real>::is_finite(u) {
                 return ::core::option::Option::None;
             }
             let (cell, f, slope) = if u <= #zero {
                 (0usize, #zero, #zero)
             } else if u >= #cells_f {
-                (#nc - 1, #one, #zero)
+                (#last, #one, #zero)
             } else {
                 let c = u as usize;
                 (c, u - c as #ty, #inv_h)

@@ -717,6 +717,18 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             (1.0 + eps_b2) * phi2 + delta
         ),
     ));
+    if let PMat::Scheduled { table, .. } = &pm {
+        laws.push((
+            "P".into(),
+            format!(
+                "P̂({0}) = p_schedule({0}), linear in P_TABLE ({1} nodes on [{2}, {3}]); __smc_p_i_j are its entries, __smc_dp_i_j their derivatives in {0}",
+                table.var_name,
+                table.nodes.len(),
+                table.lo,
+                table.hi
+            ),
+        ));
+    }
     let _ = (c.symbolic, SpanRange::single);
     if !c.symbolic {
         checks.push(Check::at_least("cascade.form", "(3.1)", "the plant equals f1 + B1x2 + C1η1 and f2 + B2(I+ΔB2)(u + η2) (verified at 64 sample points, not symbolically)", 0.0, 0.0, CheckKind::Sampled, Severity::Soft, m.plant_span));
