@@ -204,3 +204,23 @@ fn example2_generated_controller_tracks_where_the_vsc_escapes() {
     let t = vsc.escape.expect("the VSC escapes");
     assert!((1.2..1.5).contains(&t), "escape at {t}");
 }
+
+#[test]
+fn chapter3_report_section_has_both_examples() {
+    let runs = runs();
+    let s = ch3::section::section(&runs);
+    assert_eq!(s.designs.len(), 3);
+    for fig in ["Fig. 3.3(a)", "Fig. 3.3(b)", "Fig. 3.4"] {
+        assert!(
+            s.plots.iter().any(|p| p.0.starts_with(fig)),
+            "{fig} missing"
+        );
+    }
+    assert!(s
+        .findings
+        .iter()
+        .any(|f| f.contains("Not certified: the ½Ṗ term")));
+    let json = smc_examples::report::report_json(&[s]);
+    let text = serde_json::to_string(&json).expect("json");
+    assert!(text.contains("HinfEx2") && text.contains("riccati.pdot"));
+}

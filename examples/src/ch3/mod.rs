@@ -2,11 +2,13 @@
 //! with the unmatched disturbance η1 = [e^{−0.1t}, −e^{−0.5t}] entering through the
 //! state-dependent C1 = [[cos x12, sin x12], [sin x11, cos x11]], the matched η2 = sin πt and the
 //! input-gain uncertainty Δb2 = 0.2 cos x12; r1 = 0.1, ρ0 = 3.5, δ = 0.5, ε = 1, ν = 0.1, for
-//! ρ1 = 1.8 and ρ1 = 3 (Figs. 3.1–3.2).
+//! ρ1 = 1.8 and ρ1 = 3 (Figs. 3.1–3.2); §3.5 Example 2 (Figs. 3.3–3.4): [`HinfEx2`], with r1(x11)
+//! and P(x11) scheduled, against the suboptimal VSC in [`ex2`].
 
 pub mod ex2;
 pub mod run;
 pub mod section;
+pub mod section_ex2;
 
 /// One chapter-3 Example-1 controller: the plant (3.39), the reference and the bounds.
 #[macro_export]

@@ -1,4 +1,5 @@
-//! The chapter-3 section of the thesis report: §3.5 Example 1, Figs. 3.1–3.2.
+//! The chapter-3 section of the thesis report: §3.5 Example 1, Figs. 3.1–3.2, and Example 2,
+//! Figs. 3.3–3.4 ([`super::section_ex2`]).
 
 use super::run::{p_of, Ch3Run};
 use super::{HinfEx1Rho18, HinfEx1Rho3};
@@ -105,25 +106,32 @@ pub fn section(runs: &[Ch3Run]) -> Section<'_> {
          ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ = 0.2|u_c| + 1.7 with δ = 0.5 — generated per the theorem."
             .into(),
     );
+    let (p2, f2, entry2) = super::section_ex2::parts(&super::section_ex2::run());
+    plots.extend(p2);
+    findings.extend(f2);
+    let mut designs: Vec<DesignEntry> = runs
+        .iter()
+        .map(|r| {
+            let rep = report_of(r.name);
+            let p = p_of(rep);
+            DesignEntry {
+                label: format!("hinf ρ1 = {}", r.rho1),
+                report: rep,
+                run: None,
+                matrices: vec![("P".into(), p.iter().map(|row| row.to_vec()).collect())],
+            }
+        })
+        .collect();
+    designs.push(entry2);
     Section {
         chapter: 3,
         title: "Nonlinear H∞ sliding surface for cascaded systems".into(),
         intro: "§3.5 Example 1: the cascaded plant (3.39) with the unmatched L2 disturbance η1 through the state-dependent \
-                C1, r1 = 0.1, ρ0 = 3.5, δ = 0.5, smoothing σ/(|σ| + e^(−0.1t)), ρ1 = 1.8 and ρ1 = 3; T<sub>s</sub> = 1 ms."
+                C1, r1 = 0.1, ρ0 = 3.5, δ = 0.5, smoothing σ/(|σ| + e^(−0.1t)), ρ1 = 1.8 and ρ1 = 3; T<sub>s</sub> = 1 ms. \
+                §3.5 Example 2: the two-input cascade (3.43) with C1 = diag(1 + x11², 0.5), r1 = 4ρ1²/(1 + x11²)², ρ1 = 0.3, \
+                P(x11) scheduled, against the suboptimal VSC of (Xu and Zhang, 2001)."
             .into(),
-        designs: runs
-            .iter()
-            .map(|r| {
-                let rep = report_of(r.name);
-                let p = p_of(rep);
-                DesignEntry {
-                    label: format!("hinf ρ1 = {}", r.rho1),
-                    report: rep,
-                    run: None,
-                    matrices: vec![("P".into(), p.iter().map(|row| row.to_vec()).collect())],
-                }
-            })
-            .collect(),
+        designs,
         plots,
         findings,
     }
