@@ -62,6 +62,23 @@ smc_macros::controller! {
     scheme: classic { k: 2, switching: new_fractional { delta: 0.1, alpha: 0.1, delta1: 0.3 } },
 }
 
+smc_macros::controller! {
+    /// Chapter-3 `hinf`, f32, two inputs, r1(x11) and the scheduled P̂(x11) table (Example 2).
+    name: LintHinf2, scalar: f32, sample_time: 0.001,
+    states: [x11, x12, x21, x22], inputs: [u1, u2],
+    plant: {
+        dot(x11) = x12 + x21 + (1 + x11^2)*eta11,
+        dot(x12) = -2*x11 - 4*x12 + x22 + 0.5*eta12,
+        dot(x21) = x11*sin(x21) + (1 + db21)*(u1 + eta21),
+        dot(x22) = x12*sin(x22) + (1 + db22)*(u2 + eta22),
+    },
+    reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) },
+    uncertainty: { |eta11| <= 1, |eta12| <= 1, |db21| <= 0.2, |db22| <= 0.2, |eta21| <= 1, |eta22| <= 1 },
+    scheme: hinf { r1: 4*0.3^2/(1 + x11^2)^2, schedule: x11, rho1: 0.3, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1 },
+    domain: { x11 in [-2, 2] },
+    simulate: { x0: [0.5, 0.5, 0.2, 0.2], t_end: 1, eta11: exp(-0.1*t), eta21: sin(pi*t) },
+}
+
 /// Uses every generated item, so that an unused-item warning would point at a real problem.
 pub fn exercise() -> f64 {
     let mut acc = 0.0f64;
@@ -103,5 +120,15 @@ pub fn exercise() -> f64 {
     acc += o.u + o.sigma + o.u_c + o.u_s + f64::from(u8::from(o.fault));
     e.reset();
     acc += f64::from(e.faults()) + LintNew3::SAMPLE_TIME + LintNew3::STATES.len() as f64;
-    acc + LintNew3::REPORT.derived("delta1").unwrap_or(0.0)
+    acc += LintNew3::REPORT.derived("delta1").unwrap_or(0.0);
+
+    let mut h = LintHinf2::new();
+    let o = h.step(0.0, &[0.5, 0.5, 0.2, 0.2]);
+    acc += f64::from(o.u[0] + o.u[1] + o.sigma[0] + o.u_c[1] + o.u_s[0]) + f64::from(u8::from(o.fault));
+    h.reset();
+    acc += f64::from(h.faults()) + f64::from(LintHinf2::SAMPLE_TIME) + LintHinf2::STATES.len() as f64;
+    acc += f64::from(LintHinf2::p_schedule(0.3).map_or(0.0, |p| p.0[0] + p.1[2]) + LintHinf2::P_TABLE[0][0]);
+    acc += f64::from(LintHinf2::reference(0.0)[0]) + LintHinf2::sim_plant(0.0, &LintHinf2::SIM_X0, [0.0, 0.0])[0];
+    acc += LintHinf2::sim_disturbance(0.0, &LintHinf2::SIM_X0)[0] + LintHinf2::SIM_T_END + f64::from(LintHinf2::SIM_SUBSTEPS);
+    acc + LintHinf2::SIM_BAND.unwrap_or(0.0) + LintHinf2::SIM_SURGES.len() as f64
 }

@@ -84,6 +84,8 @@ pub struct HinfDesign {
     pub w_bar: f64,
     /// The scheduled P̂(x_s), when r1/C1 depend on a state (Example 2).
     pub scheduled: Option<Scheduled>,
+    /// Seconds spent bounding C1C1ᵀ and solving (3.25) (or tabulating and certifying P̂).
+    pub solver_seconds: f64,
     /// The extracted cascaded form.
     pub cascade: cascade::Cascade,
     /// Design report.
@@ -232,6 +234,9 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         }
     }
     let b1 = c.b1.clone();
+    // wall time of the numerical part (λmax bound + CARE, or the grid solve + certification):
+    // for the expansion-time report only, never in REPORT (snapshots stay deterministic)
+    let solver_start = std::time::Instant::now();
     let pm = match (r1, schedule) {
         (R1::Const(r1v), None) => {
             let (p, w_bar) = riccati::static_p(
@@ -282,6 +287,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         }
         (R1::Expr(_), None) => return None,
     };
+    let solver_seconds = solver_start.elapsed().as_secs_f64();
     checks.push(Check::greater(
         "thm3.2.rho0",
         "Theorem 3.2",
@@ -774,6 +780,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         p,
         w_bar,
         scheduled,
+        solver_seconds,
         cascade: c,
         report,
     })

@@ -270,7 +270,7 @@ pub fn scheduled_p(
             }
         }
     }
-    if !(r1_lo > 0.0) {
+    if r1_lo.is_nan() || r1_lo <= 0.0 {
         diags.error(s.r1_span, format!("`r1` must be positive over the domain `{name}` ∈ [{}, {}] (it weighs the control in the H∞ cost of (3.9)), but its interval enclosure reaches {r1_lo:.6}: change r1 or narrow the domain of `{name}`", range.lo, range.hi));
         return None;
     }
@@ -368,11 +368,13 @@ pub fn scheduled_p(
             }
         }
     }
-    match enclose(m, m.plant[si], &unc) {
-        Ok(iv) if iv.is_finite() => {
-            let rate = iv.mag();
-            derived.push(Derived { name: "rate_bound".into(), value: rate, reference: format!("|d{name}/dt| ≤ rate_bound over the domain (interval enclosure of its plant row, uncertainties at their bounds)") });
-            checks.push(Check::at_least(
+    if let Some(iv) = enclose(m, m.plant[si], &unc)
+        .ok()
+        .filter(|iv| iv.is_finite())
+    {
+        let rate = iv.mag();
+        derived.push(Derived { name: "rate_bound".into(), value: rate, reference: format!("|d{name}/dt| ≤ rate_bound over the domain (interval enclosure of its plant row, uncertainties at their bounds)") });
+        checks.push(Check::at_least(
                 "riccati.pdot",
                 "(3.25), ½Ṗ term",
                 &format!("certified margin ≥ ½·dP_max·max|d{name}/dt| over the domain, so (3.25) holds with Ṗ = (∂P̂/∂{name})·d{name}/dt (the thesis takes Ṗ = 0)"),
@@ -382,8 +384,6 @@ pub fn scheduled_p(
                 Severity::Soft,
                 s.span,
             ));
-        }
-        _ => {}
     }
     let centre = 0.5 * (table.lo + table.hi);
     let p_mid = table.at(centre);

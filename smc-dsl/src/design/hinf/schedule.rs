@@ -286,7 +286,6 @@ fn certify_cell(
 pub fn build(a: &mut Arena, p: &Problem) -> Result<PTable, ScheduleError> {
     let m = m_exprs(a, p);
     let a: &Arena = a;
-    let n = p.g.nrows();
     let (lo, hi) = (p.range.lo, p.range.hi);
     let mut last = None;
     for (tried, &count) in GRIDS.iter().enumerate() {
@@ -334,7 +333,6 @@ pub fn build(a: &mut Arena, p: &Problem) -> Result<PTable, ScheduleError> {
             .iter()
             .map(|pn| pn.clone().symmetric_eigenvalues().min())
             .fold(f64::INFINITY, f64::min);
-        let _ = n;
         return Ok(PTable {
             var: p.var,
             var_name: p.var_name.to_string(),
