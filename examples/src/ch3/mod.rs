@@ -6,6 +6,7 @@
 //! and P(x11) scheduled, against the suboptimal VSC in [`ex2`].
 
 pub mod ex2;
+pub mod hand;
 pub mod run;
 pub mod section;
 pub mod section_ex2;

@@ -53,6 +53,10 @@ fn schedule_tokens(
     let one = lit(1.0, s);
     let a: Vec<_> = (0..k).map(|i| format_ident!("a{i}")).collect();
     let b: Vec<_> = (0..k).map(|i| format_ident!("b{i}")).collect();
+    // named before the arrays: a binary expression as an array element trips clippy's
+    // `possible_missing_comma` in macro-generated code
+    let pv: Vec<_> = (0..k).map(|i| format_ident!("p{i}")).collect();
+    let dv: Vec<_> = (0..k).map(|i| format_ident!("d{i}")).collect();
     let var = &t.var_name;
     let doc_table = format!(
         "P̂({var}) of (3.25) on {} uniform nodes over [{}, {}], certified between the nodes (interval arithmetic): per cell the upper triangles of P at its two ends.",
@@ -80,10 +84,9 @@ fn schedule_tokens(
                 (c, u - c as #ty, #inv_h)
             };
             let [#(#a,)* #(#b),*] = *Self::P_TABLE.get(cell)?;
-            ::core::option::Option::Some((
-                [#(#a + f * (#b - #a)),*],
-                [#((#b - #a) * slope),*],
-            ))
+            #(let #pv = #a + f * (#b - #a);)*
+            #(let #dv = (#b - #a) * slope;)*
+            ::core::option::Option::Some(([#(#pv),*], [#(#dv),*]))
         }
     };
     let state = m
@@ -143,6 +146,7 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
             (1..=mm).map(|k| format_ident!("{p}{k}")).collect()
         };
         let (sg, uc, us) = (names("sigma"), names("u_c"), names("u_s"));
+        let uk = names("__u");
         for k in 0..mm {
             outs.push((sg[k].to_string(), d.sigma[k]));
             outs.push((uc[k].to_string(), d.u_c[k]));
@@ -151,7 +155,8 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
         (
             outs,
             quote! {
-                let u = [#(#uc + #us),*];
+                #(let #uk = #uc + #us;)*
+                let u = [#(#uk),*];
                 let sigma = [#(#sg),*];
                 let u_c = [#(#uc),*];
                 let u_s = [#(#us),*];

@@ -63,6 +63,11 @@ pub(crate) fn scalar_ty(s: Scalar) -> TokenStream {
 
 /// A typed numeric literal of the scalar type.
 pub(crate) fn lit(v: f64, s: Scalar) -> TokenStream {
+    if v.is_finite() && emit::looks_like_known_constant(v, emit_scalar(s)) {
+        if let Ok(t) = emit::literal(v, emit_scalar(s)) {
+            return t;
+        }
+    }
     let mag = match s {
         Scalar::F32 => proc_macro2::Literal::f32_suffixed(v.abs() as f32),
         Scalar::F64 => proc_macro2::Literal::f64_suffixed(v.abs()),

@@ -13,6 +13,10 @@ pub fn f64_tokens(v: f64) -> TokenStream {
         quote!(f64::INFINITY)
     } else if v == f64::NEG_INFINITY {
         quote!(f64::NEG_INFINITY)
+    } else if crate::sym::emit::looks_like_known_constant(v, crate::sym::emit::Scalar::F64) {
+        // e.g. a bound √2 = 1.4142…: a plain literal would trip clippy's `approx_constant`
+        crate::sym::emit::literal(v, crate::sym::emit::Scalar::F64)
+            .unwrap_or_else(|_| quote!(f64::NAN))
     } else {
         let lit = proc_macro2::Literal::f64_suffixed(v.abs());
         if v.is_sign_negative() {

@@ -399,6 +399,17 @@ fn grouped(v: u64, suffix: &str) -> String {
     format!("{}_{suffix}", groups.join("_"))
 }
 
+/// Whether the shortest text of |v| in `scalar` would trip clippy's `approx_constant` (callers
+/// that print their own literals route such values through [`literal`]).
+pub fn looks_like_known_constant(v: f64, scalar: Scalar) -> bool {
+    let a = match scalar {
+        Scalar::F32 => f64::from(v as f32).abs(),
+        Scalar::F64 => v.abs(),
+    };
+    let text = digits(a, scalar);
+    KNOWN.iter().any(|k| looks_like(k.0, &text, k.2))
+}
+
 /// A typed literal for `v` (`-1.5_f32` as `-` + literal); an error for non-finite values.
 pub fn literal(v: f64, scalar: Scalar) -> Result<TokenStream, SymError> {
     let in_type = match scalar {
