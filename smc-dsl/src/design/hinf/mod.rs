@@ -2,8 +2,11 @@
 //!
 //! From the cascaded form (3.1) (extracted by [`cascade`]) the design solves the Riccati
 //! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1), with the
-//! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]), and
-//! derives symbolically
+//! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]) —
+//! or, with `schedule: x_s` (Example 2: r1(x_s), C1(x_s)), for a P̂(x_s) tabulated on a grid and
+//! certified between the nodes ([`schedule`]; P̂ and ∂P̂/∂x_s enter the laws as symbols that the
+//! generated code binds from the table, and S = D_x1σ1 gets the chain-rule term) — ([`riccati`]
+//! holds both), and derives symbolically
 //!
 //! - σ1 = (1/r1)B1ᵀPe1 + ζ (3.9)/(3.26) with ζ from Assumption 3.4,
 //! - σ = σ1 + φ(x2), φ(x2) = x2 (3.8),
