@@ -264,17 +264,20 @@ fn certify_cell(
     pa: &DMatrix<f64>,
     pb: &DMatrix<f64>,
 ) -> Result<Result<(f64, usize), f64>, ScheduleError> {
-    let mut stack = vec![((0.0, 1.0), 0u32)];
+    // (θ-span, depth, bound inherited from the parent box: it covers the child too)
+    let mut stack = vec![((0.0, 1.0), 0u32, f64::INFINITY)];
     let (mut worst, mut boxes) = (f64::NEG_INFINITY, 0usize);
-    while let Some((span, depth)) = stack.pop() {
-        let ub = cell_bound(a, p, m, xa, h, pa, pb, span)?;
+    while let Some((span, depth, parent)) = stack.pop() {
+        let ub = cell_bound(a, p, m, xa, h, pa, pb, span)?.min(parent);
         boxes += 1;
-        if ub < 0.0 {
+        // keep bisecting a box that is negative but not by κ/2, so that the reported margin
+        // says how much room is proven, not merely that the sign is
+        if ub < -0.5 * p.kappa || (ub < 0.0 && depth == MAX_DEPTH) {
             worst = worst.max(ub);
         } else if depth < MAX_DEPTH {
             let mid = 0.5 * (span.0 + span.1);
-            stack.push(((span.0, mid), depth + 1));
-            stack.push(((mid, span.1), depth + 1));
+            stack.push(((span.0, mid), depth + 1, ub));
+            stack.push(((mid, span.1), depth + 1, ub));
         } else {
             return Ok(Err(ub));
         }
