@@ -71,6 +71,31 @@ smc_macros::controller! {
 }
 
 smc_macros::controller! {
+    /// §3.5 Example 2, f32: two inputs, r1 = 4ρ1²/(1 + x11²)² and the certified P(x11) table
+    /// (`P_TABLE`, clamped lookup) of `examples/src/ch3/mod.rs`.
+    name: HinfEx2,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [x11, x12, x21, x22],
+    inputs: [u1, u2],
+    plant: {
+        dot(x11) = x12 + x21 + (1 + x11^2)*eta11,
+        dot(x12) = -2*x11 - 4*x12 + x22 + 0.5*eta12,
+        dot(x21) = x11*sin(x21) + (1 + db21)*(u1 + eta21),
+        dot(x22) = x12*sin(x22) + (1 + db22)*(u2 + eta22),
+    },
+    reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) },
+    uncertainty: {
+        |eta11| <= 1, |eta12| <= 1, |db21| <= 0.2, |db22| <= 0.2, |eta21| <= 1, |eta22| <= 1,
+    },
+    scheme: hinf {
+        r1: 4*0.3^2/(1 + x11^2)^2, schedule: x11,
+        rho1: 0.3, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1, phi2: 1.5,
+    },
+    domain: { x11 in [-2, 2], x12 in [-3, 3], x21 in [-5, 5], x22 in [-5, 5] },
+}
+
+smc_macros::controller! {
     /// §7.5 case 3, f32: gain-shaped SMC of the two-link arm (E r0, [|E| r̄], [|E_d| r̄], Γ1 of
     /// (7.20), LPF1/LPF2 per joint, ψ) of `examples/src/ch7/mod.rs`.
     name: ArmGainShaped,

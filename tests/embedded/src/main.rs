@@ -1,5 +1,6 @@
-//! A `#![no_std]` consumer of generated f32 controllers (chapter 6, the chapter-3 H∞ surface,
-//! the chapter-4 ISMC and the chapter-7 gain-shaped two-link arm), for a Cortex-M4F.
+//! A `#![no_std]` consumer of generated f32 controllers (chapter 6, the chapter-3 H∞ surfaces of
+//! Examples 1 and 2, the chapter-4 ISMC and the chapter-7 gain-shaped two-link arm), for a
+//! Cortex-M4F.
 //!
 //! Why it exists: building it proves the generated code needs only `core` + `smc-runtime`, and its
 //! link proves `step()` has no panic path. The `#[panic_handler]` calls an `extern "C"` function
@@ -15,7 +16,7 @@ mod controllers;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    IsmcCase1,
+    HinfEx2, IsmcCase1,
 };
 
 // RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
@@ -28,6 +29,8 @@ const _: () = {
     assert!(core::mem::size_of::<Case2bSat>() == 4);
     // chapter 3: σ, u_c, u_s are memoryless; the fault counter only
     assert!(core::mem::size_of::<HinfEx1>() == 4);
+    // Example 2: memoryless too (the P(x11) table is const data in flash)
+    assert!(core::mem::size_of::<HinfEx2>() == 4);
     // chapter 7, two joints: phase flags and reached[2] (4 bytes), σ_prev, K, u_v (2 f32 each),
     // t_r and the fault counter
     assert!(core::mem::size_of::<ArmGainShaped>() == 36);
@@ -96,6 +99,24 @@ pub unsafe extern "C" fn smc_hinf_ex1_step(
     o.fault as u32
 }
 
+/// One sample of the chapter-3 Example-2 controller: `x` the four measured states
+/// (x11, x12, x21, x22), `out` receives `[u1, u2, sigma1, sigma2]`; returns 1 on a fault sample.
+///
+/// # Safety
+/// The pointers must be valid and aligned (the C caller's contract).
+#[no_mangle]
+pub unsafe extern "C" fn smc_hinf_ex2_step(
+    state: *mut HinfEx2,
+    t: f32,
+    x: *const [f32; 4],
+    out: *mut [f32; 4],
+) -> u32 {
+    let c = &mut *state;
+    let o = c.step(t, &*x);
+    *out = [o.u[0], o.u[1], o.sigma[0], o.sigma[1]];
+    o.fault as u32
+}
+
 /// One sample of the chapter-7 two-link controller: joint positions `q` and velocities `dq`,
 /// `out` receives `[u1, u2, sigma1, sigma2, k1, k2]` (ψ(u), σ, K); returns 1 on a fault sample,
 /// 2 in the sliding phase.
@@ -119,7 +140,7 @@ pub unsafe extern "C" fn smc_arm_gain_shaped_step(
 /// The ELF entry symbol: references every step entry point so `--gc-sections` keeps them all.
 #[no_mangle]
 pub extern "C" fn smc_entry() -> usize {
-    let fns: [usize; 9] = [
+    let fns: [usize; 10] = [
         smc_case1_new_step as *const () as usize,
         smc_case1_sat_step as *const () as usize,
         smc_case1_zinober_step as *const () as usize,
@@ -128,6 +149,7 @@ pub extern "C" fn smc_entry() -> usize {
         smc_case2b_sat_step as *const () as usize,
         smc_ismc_case1_step as *const () as usize,
         smc_hinf_ex1_step as *const () as usize,
+        smc_hinf_ex2_step as *const () as usize,
         smc_arm_gain_shaped_step as *const () as usize,
     ];
     fns.iter().fold(0, |a, &f| a ^ core::hint::black_box(f))
