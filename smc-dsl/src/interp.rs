@@ -148,17 +148,25 @@ impl Interpreter {
                 };
                 (d.sigma, d.u_c, law)
             }
-            Design::Integral(d) => (
-                d.s_lin,
-                d.kappa,
-                Law::Integral {
-                    drift: d.drift,
-                    hb: d.hb,
-                    beta: d.beta,
-                    phi: d.phi,
-                    integral: d.form == crate::design::integral::SurfaceForm::Integral,
-                },
-            ),
+            Design::Integral(d) => match (&d.s_lin[..], &d.kappa[..], &d.drift[..], &d.hb[..]) {
+                ([s_lin], [kappa], [drift], [hb]) => (
+                    *s_lin,
+                    *kappa,
+                    Law::Integral {
+                        drift: *drift,
+                        hb: *hb,
+                        beta: d.beta,
+                        phi: d.phi,
+                        integral: d.form == crate::design::integral::SurfaceForm::Integral,
+                    },
+                ),
+                _ => {
+                    return Err(InterpError::Unsupported(format!(
+                    "the multi-input `integral` scheme ({} inputs; use the generated controller)",
+                    d.kappa.len()
+                )))
+                }
+            },
             Design::Hinf(_) => {
                 return Err(InterpError::Unsupported(
                     "the chapter-3 `hinf` scheme (use the generated controller)".into(),

@@ -197,3 +197,60 @@ fn sigma_overflow_near_f32_max_is_a_fault() {
         );
     }
 }
+
+/// The two-input ISMC (m = 2, arrays in and out): no allocation, finite outputs for finite input
+/// (including the first sample, where σ = 0 and ν = (HB)ᵀσ = 0 exactly), faults for non-finite.
+#[test]
+fn two_input_ismc_never_allocates() {
+    use smc_examples::ch4::mimo::{IsmcTwoInput, LinearTwoInput};
+    let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+    let mut v: Vec<(f64, [f64; 3], bool)> = Vec::with_capacity(20_016);
+    for k in 0..10_000 {
+        let t = 0.01 * f64::from(k);
+        v.push((
+            t,
+            [0.5 * rng.unit(), 0.5 * rng.unit(), 0.5 * rng.unit()],
+            true,
+        ));
+        v.push((
+            rng.finite().abs(),
+            [rng.finite(), rng.finite(), rng.finite()],
+            true,
+        ));
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        v.push((bad, [0.0; 3], false));
+        v.push((0.3, [bad, 0.0, 0.0], false));
+        v.push((0.3, [0.0, 0.0, bad], false));
+    }
+    macro_rules! go {
+        ($ctl:ty) => {{
+            let mut c = <$ctl>::new();
+            let first = c.step(0.0, &[0.5, -0.5, 0.3]);
+            let mut problem = None;
+            for (i, &(t, x, finite)) in v.iter().enumerate() {
+                let o = c.step(t, &x);
+                let fin =
+                    o.u.iter()
+                        .chain(&o.sigma)
+                        .chain(&o.u_c)
+                        .chain(&o.u_s)
+                        .all(|x| x.is_finite());
+                if (finite && (o.fault || !fin))
+                    || (!finite && !o.fault)
+                    || (o.fault && o.u != [0.0; 2])
+                {
+                    problem.get_or_insert(i);
+                }
+            }
+            (first, problem)
+        }};
+    }
+    let (allocs, (a, b)) = counted(|| (go!(IsmcTwoInput), go!(LinearTwoInput)));
+    assert_eq!(allocs, 0, "step() allocated {allocs} times");
+    assert_eq!(a.0.sigma, [0.0, 0.0], "σ(0) = 0");
+    assert_eq!(a.0.u_s, [0.0, 0.0], "u_s = 0 at ν = 0");
+    assert!(!a.0.fault);
+    assert_eq!(a.1, None, "ISMC: first bad sample");
+    assert_eq!(b.1, None, "linear: first bad sample");
+}

@@ -79,3 +79,17 @@ fn ch4_generated_code() {
         }
     }
 }
+
+#[test]
+fn ch4_two_input_generated_code() {
+    use smc_examples::ch4::mimo::{IsmcTwoInput, LinearTwoInput};
+    for (name, source) in [
+        ("IsmcTwoInput", IsmcTwoInput::SOURCE),
+        ("LinearTwoInput", LinearTwoInput::SOURCE),
+    ] {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}

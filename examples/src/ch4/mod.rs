@@ -10,6 +10,7 @@
 //! is our choice (the thesis does not give α).
 
 pub mod hand;
+pub mod mimo;
 pub mod section;
 
 /// One chapter-4 controller: plant, bounds and domain of §4.4.

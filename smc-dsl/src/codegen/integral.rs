@@ -16,6 +16,9 @@ use quote::quote;
 
 /// The controller.
 pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStream, String> {
+    if d.kappa.len() != 1 {
+        return super::integral_mimo::controller(m, d, s);
+    }
     let ty = scalar_ty(s);
     let zero = lit(0.0, s);
     let one = lit(1.0, s);
@@ -57,10 +60,10 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
                 }
             },
             vec![
-                ("s_lin".to_string(), d.s_lin),
-                ("drift".to_string(), d.drift),
-                ("u_c".to_string(), d.kappa),
-                ("hb".to_string(), d.hb),
+                ("s_lin".to_string(), d.s_lin[0]),
+                ("drift".to_string(), d.drift[0]),
+                ("u_c".to_string(), d.kappa[0]),
+                ("hb".to_string(), d.hb[0]),
                 ("beta".to_string(), d.beta),
             ],
         ),
@@ -70,9 +73,9 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
             TokenStream::new(),
             TokenStream::new(),
             vec![
-                ("sigma".to_string(), d.s_lin),
-                ("u_c".to_string(), d.kappa),
-                ("hb".to_string(), d.hb),
+                ("sigma".to_string(), d.s_lin[0]),
+                ("u_c".to_string(), d.kappa[0]),
+                ("hb".to_string(), d.hb[0]),
                 ("beta".to_string(), d.beta),
             ],
         ),

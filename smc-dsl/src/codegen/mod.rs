@@ -8,6 +8,7 @@ mod classic;
 mod filtering;
 mod hinf;
 mod integral;
+mod integral_mimo;
 mod refmodel;
 pub mod report;
 pub mod robot;

@@ -11,11 +11,15 @@
 //! in the original coordinates; κ = −(1/r)BᵀPe (4.10); the per-sample gain β (4.5). The
 //! conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4's baseline) is `surface: linear`.
 //!
-//! Single input only (m = 1, as the thesis example): HB is then a scalar and the unit vector is
-//! sign(HB·σ).
+//! m ≥ 1 inputs: H is m×n, HB m×m (see [`super::integral_hb`] for its inverse and the gain of β)
+//! and the unit vector is u_s = −β(HB)ᵀσ/‖(HB)ᵀσ‖ (4.5); with m = 1 it is −β·sign(HB·σ). With a
+//! boundary layer φ the magnitude is scaled by min(1, ‖σ‖/φ), which for m = 1 is
+//! −β·sign(HB)·sat(σ/φ). ΔB = δ·I_m for one scalar `input_uncertainty` δ (‖ΔB‖ = |δ|); η_m has one
+//! named component per input (`matched: [eta1, eta2]`).
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::classic::eval_over_domain;
+use super::integral_hb;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -41,14 +45,14 @@ pub enum SurfaceForm {
 pub struct IntegralDesign {
     /// Surface form.
     pub form: SurfaceForm,
-    /// He(x).
-    pub s_lin: Id,
-    /// H(f + Bκ): the integrand of (4.4).
-    pub drift: Id,
-    /// κ(e).
-    pub kappa: Id,
-    /// HB(e) (m = 1).
-    pub hb: Id,
+    /// He (m entries).
+    pub s_lin: Vec<Id>,
+    /// H(f + Bκ): the integrand of (4.4) (m entries).
+    pub drift: Vec<Id>,
+    /// κ(e) (m entries).
+    pub kappa: Vec<Id>,
+    /// HB(e), row-major m×m.
+    pub hb: Vec<Id>,
     /// β(e, t) of (4.5).
     pub beta: Id,
     /// Boundary layer φ of the saturation (None: the unit vector itself).
@@ -89,6 +93,34 @@ fn role(
             format!("`{key}` must name one declared uncertainty (`{key}: eta` with `uncertainty: {{ |eta| <= … }}`)"),
         ),
     }
+}
+
+/// A role option naming one uncertainty per input (`matched: eta` for m = 1,
+/// `matched: [eta1, eta2]` for m = 2).
+fn roles(
+    o: &Options,
+    key: &str,
+    m: &Model,
+    diags: &mut Diagnostics,
+) -> Option<Option<(Vec<usize>, SpanRange)>> {
+    let Some(opt) = o.get(key) else {
+        return Some(None);
+    };
+    if let OptionValue::Names(v) = &opt.value {
+        let idx: Option<Vec<usize>> = v
+            .iter()
+            .map(|(_, id)| m.uncertainties.iter().position(|w| w.sym.id == *id))
+            .collect();
+        return match idx {
+            Some(i) => Some(Some((i, opt.span))),
+            None => err(
+                diags,
+                opt.span,
+                format!("`{key}` must name declared uncertainties"),
+            ),
+        };
+    }
+    role(o, key, m, diags).map(|r| r.map(|(i, sp)| (vec![i], sp)))
 }
 
 /// Points of the domain grid (3 per state) for sampled structural checks.
@@ -304,13 +336,18 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let q = o.optional_positive("gamma3", diags).unwrap_or(1.0);
     let alpha = o.positive("alpha", diags);
     let phi = o.optional_positive("boundary_layer", diags);
-    let matched = role(&o, "matched", m, diags);
+    let matched = roles(&o, "matched", m, diags);
     let input_unc = role(&o, "input_uncertainty", m, diags);
     let h_opt = list(&o, "H", diags);
     o.finish(diags);
     let (form, alpha, matched, input_unc, h_opt) = (form?, alpha?, matched?, input_unc?, h_opt?);
-    if m.inputs.len() != 1 {
-        return err(diags, m.span, format!("scheme `integral` is implemented for one input (m = 1, as §4.4); found {} inputs — the m×m unit vector (HB)ᵀσ/‖(HB)ᵀσ‖ is not generated yet", m.inputs.len()));
+    let mi = m.inputs.len();
+    if mi == 0 {
+        return err(
+            diags,
+            m.span,
+            "scheme `integral` needs an input: `input: u` or `inputs: [u1, u2]`",
+        );
     }
     if m.reference.is_some() {
         return err(diags, m.span, "scheme `integral` works in error coordinates as (4.1): declare the plant in the errors (the states are e) and leave out `reference`");
@@ -327,11 +364,18 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         (SurfaceForm::Linear, r, rho) => (r.unwrap_or(1.0), rho.unwrap_or(1.0)),
     };
     let n = m.states.len();
-    let u = m.inputs[0].id;
+    let us: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
     let xs: Vec<Id> = m.states.iter().map(|s| s.id).collect();
     // H: from `H: [...]` or the linear surface σ = Σ h_i e_i
     let h: Vec<f64> = match h_opt {
         Some(h) => h,
+        None if mi > 1 => {
+            return err(
+                diags,
+                scheme.span,
+                format!("with {mi} inputs H is {mi}×{n}: give it as `H: [[h11, …, h1{n}], …]` (one row per input)"),
+            )
+        }
         None => {
             let Some(sf) = m.surface.clone() else {
                 return err(
@@ -357,11 +401,15 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             h
         }
     };
-    if h.len() != n {
+    if h.len() != mi * n {
         return err(
             diags,
-            scheme.span,
-            format!("H has {} entries; the plant has {n} states", h.len()),
+            o.span_of("H"),
+            format!(
+                "H has {} entries; with {n} states and {mi} input(s) it is {mi}×{n} ({} entries, one row per input)",
+                h.len(),
+                mi * n
+            ),
         );
     }
     // f, B, E by differentiation; parameters at their nominal values
@@ -385,25 +433,32 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         .map(|&e| a.substitute(e, &zero_all))
         .collect::<Result<_, _>>()
         .ok()?;
-    zero_all.push((u, zero));
+    zero_all.extend(us.iter().map(|&u| (u, zero)));
     let f: Vec<Id> = plant
         .iter()
         .map(|&e| a.substitute(e, &zero_all))
         .collect::<Result<_, _>>()
         .ok()?;
-    let b: Vec<Id> = nominal
+    // b[i][k] = ∂ė_i/∂u_k
+    let b: Vec<Vec<Id>> = nominal
         .iter()
-        .map(|&e| a.diff(e, u))
+        .map(|&e| {
+            us.iter()
+                .map(|&u| a.diff(e, u))
+                .collect::<Result<Vec<_>, _>>()
+        })
         .collect::<Result<_, _>>()
         .ok()?;
     let mut checks: Vec<Check> = Vec::new();
     let ps = m.plant_span;
     // affine in u
     let mut affine = (true, CheckKind::Exact);
-    for &bi in &b {
-        let d = m.arena.diff(bi, u).ok()?;
-        let z = is_zero(m, d);
-        affine = (affine.0 && z.0, worse(affine.1, z.1));
+    for &bik in b.iter().flatten() {
+        for &u in &us {
+            let d = m.arena.diff(bik, u).ok()?;
+            let z = is_zero(m, d);
+            affine = (affine.0 && z.0, worse(affine.1, z.1));
+        }
     }
     checks.push(flag(
         "plant.affine",
@@ -413,7 +468,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         ps,
     ));
     // roles of the uncertainties
-    let (mut db_idx, mut eta_idx) = (None, None);
+    let (mut db_idx, mut eta_idx): (Option<usize>, Vec<usize>) = (None, Vec::new());
     if let Some((i, span)) = input_unc {
         db_idx = Some(i);
         let d = unc[i];
@@ -426,7 +481,12 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 .collect();
             let e0 = m.arena.substitute(e, &others).ok()?;
             let de = m.arena.diff(e0, d).ok()?;
-            let bu = m.arena.mul(b[k], u);
+            // ΔB = δ·I_m: ∂ė/∂δ = B·u
+            let mut bu = zero;
+            for (&bik, &u) in b[k].iter().zip(&us) {
+                let t = m.arena.mul(bik, u);
+                bu = m.arena.add(bu, t);
+            }
             let diff = m.arena.sub(de, bu);
             let z = is_zero(m, diff);
             ok = (ok.0 && z.0, worse(ok.1, z.1));
@@ -439,14 +499,26 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             span,
         ));
     }
-    if let Some((i, span)) = matched {
-        eta_idx = Some(i);
+    if let Some((idx, span)) = matched {
+        if idx.len() != mi {
+            return err(
+                diags,
+                span,
+                format!(
+                    "η_m ∈ R^m has one component per input: name {mi} uncertainties, `matched: [{}]`",
+                    (1..=mi).map(|k| format!("eta{k}")).collect::<Vec<_>>().join(", ")
+                ),
+            );
+        }
+        eta_idx.clone_from(&idx);
         let mut ok = (true, CheckKind::Exact);
         for (k, &e) in plant.iter().enumerate() {
-            let de = m.arena.diff(e, unc[i]).ok()?;
-            let diff = m.arena.sub(de, b[k]);
-            let z = is_zero(m, diff);
-            ok = (ok.0 && z.0, worse(ok.1, z.1));
+            for (c, &i) in idx.iter().enumerate() {
+                let de = m.arena.diff(e, unc[i]).ok()?;
+                let diff = m.arena.sub(de, b[k][c]);
+                let z = is_zero(m, diff);
+                ok = (ok.0 && z.0, worse(ok.1, z.1));
+            }
         }
         checks.push(flag(
             "plant.matched",
@@ -457,7 +529,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         ));
     }
     let w_idx: Vec<usize> = (0..unc.len())
-        .filter(|i| Some(*i) != db_idx && Some(*i) != eta_idx)
+        .filter(|i| Some(*i) != db_idx && !eta_idx.contains(i))
         .collect();
     // E columns
     let mut e_cols: Vec<Vec<Id>> = Vec::new();
@@ -469,7 +541,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             .collect::<Result<_, _>>()
             .ok()?;
         for &c in &col {
-            for s in std::iter::once(u).chain(unc.iter().copied()) {
+            for s in us.iter().copied().chain(unc.iter().copied()) {
                 let d = m.arena.diff(c, s).ok()?;
                 let z = is_zero(m, d);
                 lin_w = (lin_w.0 && z.0, worse(lin_w.1, z.1));
@@ -484,39 +556,60 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         lin_w,
         ps,
     ));
-    // HB
-    let a = &mut m.arena;
-    let mut hb = zero;
-    for (hi, &bi) in h.iter().zip(&b) {
-        let hc = a.num(*hi);
-        let t = a.mul(hc, bi);
-        hb = a.add(hb, t);
-    }
-    let (hb_mig, hb_kind) = match m.arena.as_const(hb) {
-        Some(c) => (c.abs(), CheckKind::Exact),
-        None => match eval_over_domain(m, hb) {
-            Ok(iv) => (iv.mig(), CheckKind::Interval),
-            Err(msg) => return err(diags, ps, msg),
-        },
+    // HB: a scalar for m = 1 (kept as the thesis writes it), an m×m matrix otherwise
+    let (hb_vec, hb_mimo, hb_mig) = if mi == 1 {
+        let a = &mut m.arena;
+        let mut hb = zero;
+        for (hi, bi) in h.iter().zip(&b) {
+            let hc = a.num(*hi);
+            let t = a.mul(hc, bi[0]);
+            hb = a.add(hb, t);
+        }
+        let (hb_mig, hb_kind) = match m.arena.as_const(hb) {
+            Some(c) => (c.abs(), CheckKind::Exact),
+            None => match eval_over_domain(m, hb) {
+                Ok(iv) => (iv.mig(), CheckKind::Interval),
+                Err(msg) => return err(diags, ps, msg),
+            },
+        };
+        checks.push(Check::greater(
+            "hb.invertible",
+            "(4.4)/(4.5): HB uniformly invertible",
+            "min |HB| over the domain > 0",
+            hb_mig,
+            0.0,
+            hb_kind,
+            Severity::Hard,
+            scheme.span,
+        ));
+        (vec![hb], None, hb_mig)
+    } else {
+        match integral_hb::hb_parts(m, &h, &b, mi, scheme.span) {
+            Ok(parts) => {
+                checks.push(parts.check.clone());
+                (parts.hb.clone(), Some(parts.clone()), parts.margin)
+            }
+            Err(msg) => return err(diags, o.span_of("H"), msg),
+        }
     };
-    checks.push(Check::greater(
-        "hb.invertible",
-        "(4.4)/(4.5): HB uniformly invertible",
-        "min |HB| over the domain > 0",
-        hb_mig,
-        0.0,
-        hb_kind,
-        Severity::Hard,
-        scheme.span,
-    ));
     // bounds β_b, β_m, β_u
     let beta_b = match db_idx {
         Some(i) => bound_of(m, i, diags)?,
         None => zero,
     };
-    let beta_m = match eta_idx {
-        Some(i) => bound_of(m, i, diags)?,
-        None => zero,
+    // ‖η_m‖ ≤ √Σ β_{m,k}²
+    let beta_m = match eta_idx.as_slice() {
+        [] => zero,
+        [i] => bound_of(m, *i, diags)?,
+        idx => {
+            let mut s2 = zero;
+            for &i in idx {
+                let bk = bound_of(m, i, diags)?;
+                let sq = m.arena.mul(bk, bk);
+                s2 = m.arena.add(s2, sq);
+            }
+            m.arena.sqrt(s2)
+        }
     };
     let mut wbar2 = zero;
     for &j in &w_idx {
@@ -561,7 +654,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let mut solver_seconds = 0.0;
     let a = &mut m.arena;
     let kappa = match form {
-        SurfaceForm::Linear => {
+        SurfaceForm::Linear if mi == 1 => {
             // κ = −(HB)⁻¹ H f
             let mut hf = zero;
             for (hi, &fi) in h.iter().zip(&f) {
@@ -569,13 +662,35 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 let t = a.mul(hc, fi);
                 hf = a.add(hf, t);
             }
-            let q = a.div(hf, hb);
-            a.neg(q)
+            let q = a.div(hf, hb_vec[0]);
+            vec![a.neg(q)]
+        }
+        SurfaceForm::Linear => {
+            // κ = −(HB)⁻¹ H f, m entries
+            let hf: Vec<Id> = (0..mi)
+                .map(|r| {
+                    let mut s = zero;
+                    for (i, &fi) in f.iter().enumerate() {
+                        let hc = h[r * n + i];
+                        if hc != 0.0 {
+                            let hn = a.num(hc);
+                            let t = a.mul(hn, fi);
+                            s = a.add(s, t);
+                        }
+                    }
+                    s
+                })
+                .collect();
+            let inv = hb_mimo.as_ref().map(|p| p.inv.clone()).unwrap_or_default();
+            integral_hb::inv_times(a, &inv, &hf)
+                .into_iter()
+                .map(|q| a.neg(q))
+                .collect()
         }
         SurfaceForm::Integral => {
             // F: f must be linear F e with constant F for the constant-P LMI (Remark 4.4)
             let mut fm = DMatrix::zeros(n, n);
-            let mut bm = DMatrix::zeros(n, 1);
+            let mut bm = DMatrix::zeros(n, mi);
             for i in 0..n {
                 for j in 0..n {
                     let d = m.arena.diff(f[i], xs[j]).ok()?;
@@ -584,24 +699,38 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                         None => return err(diags, ps, format!("f(e) must be F·e with constant F for the constant-P design of Remark 4.4 (∂f{}/∂{} = {} is not constant)", i + 1, m.states[j].name, m.arena.display(d))),
                     }
                 }
-                match m.arena.as_const(b[i]) {
-                    Some(c) => bm[(i, 0)] = c,
-                    None => {
-                        return err(
-                            diags,
-                            ps,
-                            "B(e) must be constant for the constant-P design of Remark 4.4",
-                        )
+                for k in 0..mi {
+                    match m.arena.as_const(b[i][k]) {
+                        Some(c) => bm[(i, k)] = c,
+                        None => {
+                            return err(
+                                diags,
+                                ps,
+                                "B(e) must be constant for the constant-P design of Remark 4.4",
+                            )
+                        }
                     }
                 }
             }
-            // N = (I − B(HB)⁻¹H)E with the constant M = I − B H/(HB)
-            let hbc = m.arena.as_const(hb).unwrap_or(f64::NAN);
+            // N = (I − B(HB)⁻¹H)E with the constant M = I − B(HB)⁻¹H
             let mut mm = DMatrix::identity(n, n);
-            for i in 0..n {
-                for j in 0..n {
-                    mm[(i, j)] -= bm[(i, 0)] * h[j] / hbc;
+            if mi == 1 {
+                let hbc = m.arena.as_const(hb_vec[0]).unwrap_or(f64::NAN);
+                for i in 0..n {
+                    for j in 0..n {
+                        mm[(i, j)] -= bm[(i, 0)] * h[j] / hbc;
+                    }
                 }
+            } else {
+                let hm = DMatrix::from_row_slice(mi, n, &h);
+                let Some(inv) = (&hm * &bm).try_inverse() else {
+                    return err(
+                        diags,
+                        o.span_of("H"),
+                        "HB = H·B is singular; choose H with H·B invertible",
+                    );
+                };
+                mm -= &bm * inv * hm;
             }
             let a = &mut m.arena;
             let mut nmat: Vec<Vec<Id>> = vec![Vec::new(); n];
@@ -735,11 +864,14 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     reference: "(4.15) solved by the LMI layer (smallest-gain P)".into(),
                 });
             }
-            // the thesis' reading NNᵀ = I, for comparison with its printed P
+            // the thesis' reading NNᵀ = I, for comparison with its printed P (single input: the
+            // §4.4 example)
             let t0 = std::time::Instant::now();
-            let th = riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts);
+            let th = (mi == 1).then(|| {
+                riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts)
+            });
             solver_seconds += t0.elapsed().as_secs_f64();
-            if let Ok(th) = th {
+            if let Some(Ok(th)) = th {
                 if let Some(pth) = th.p {
                     let pth = pth * q;
                     derived.push(Derived {
@@ -769,41 +901,64 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
 
             // κ = −(1/r) Bᵀ P e
             let a = &mut m.arena;
-            let mut k = zero;
-            for i in 0..n {
-                for j in 0..n {
-                    let c = -bm[(i, 0)] * p[(i, j)] / r;
-                    if c != 0.0 {
-                        let cn = a.num(c);
-                        let t = a.mul(cn, xs[j]);
-                        k = a.add(k, t);
+            let mut kappa = Vec::with_capacity(mi);
+            for kk in 0..mi {
+                let mut k = zero;
+                for i in 0..n {
+                    for j in 0..n {
+                        let c = -bm[(i, kk)] * p[(i, j)] / r;
+                        if c != 0.0 {
+                            let cn = a.num(c);
+                            let t = a.mul(cn, xs[j]);
+                            k = a.add(k, t);
+                        }
                     }
                 }
+                kappa.push(k);
             }
             p_out = Some(p);
-            k
+            kappa
         }
     };
     // drift H(f + Bκ), s_lin = He
     let a = &mut m.arena;
-    let mut drift = zero;
-    let mut s_lin = zero;
-    for i in 0..n {
-        let hc = a.num(h[i]);
-        let bk = a.mul(b[i], kappa);
-        let fi = a.add(f[i], bk);
-        let t = a.mul(hc, fi);
-        drift = a.add(drift, t);
-        let t = a.mul(hc, xs[i]);
-        s_lin = a.add(s_lin, t);
+    let (mut drift, mut s_lin) = (Vec::with_capacity(mi), Vec::with_capacity(mi));
+    for row in 0..mi {
+        let mut dr = zero;
+        let mut sl = zero;
+        for i in 0..n {
+            let hc = a.num(h[row * n + i]);
+            let mut fi = f[i];
+            for (&bik, &kk) in b[i].iter().zip(&kappa) {
+                let bk = a.mul(bik, kk);
+                fi = a.add(fi, bk);
+            }
+            let t = a.mul(hc, fi);
+            dr = a.add(dr, t);
+            let t = a.mul(hc, xs[i]);
+            sl = a.add(sl, t);
+        }
+        drift.push(dr);
+        s_lin.push(sl);
     }
-    // β = (β_b|κ| + β_m + ‖H‖/|HB|·β_u + α)/(1 − β_b)
-    let hn = h.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let hnc = a.num(hn);
-    let ahb = a.abs(hb);
-    let hgain = a.div(hnc, ahb);
-    let t1 = a.abs(kappa);
-    let t1 = a.mul(beta_b, t1);
+    // β = (β_b‖κ‖ + β_m + ‖(HB)⁻¹H‖·β_u + α)/(1 − β_b); for m = 1 ‖(HB)⁻¹H‖ = ‖H‖/|HB|
+    let (hgain, knorm) = match &hb_mimo {
+        None => {
+            let hn = h.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let hnc = a.num(hn);
+            let ahb = a.abs(hb_vec[0]);
+            (a.div(hnc, ahb), a.abs(kappa[0]))
+        }
+        Some(parts) => {
+            let mut k2 = zero;
+            for &k in &kappa {
+                let sq = a.mul(k, k);
+                k2 = a.add(k2, sq);
+            }
+            (parts.gain, a.sqrt(k2))
+        }
+    };
+    let t1 = a.mul(beta_b, knorm);
     let t3 = a.mul(hgain, beta_u);
     let al = a.num(alpha);
     let s = a.add(t1, beta_m);
@@ -815,21 +970,51 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     derived.push(Derived {
         name: "hb_min".into(),
         value: hb_mig,
-        reference: "min |HB| over the domain".into(),
+        reference: if mi == 1 {
+            "min |HB| over the domain".into()
+        } else if hb_mimo.as_ref().is_some_and(|p| p.constant.is_some()) {
+            "σ_min(HB) (HB constant)".into()
+        } else {
+            "min |det HB(e)| over the domain (interval)".into()
+        },
     });
-    let sigma_law = match form {
-        SurfaceForm::Integral => format!("H e - H e(0) - integral of {}", m.arena.display(drift)),
-        SurfaceForm::Linear => m.arena.display(s_lin),
+    if let Some(parts) = &hb_mimo {
+        if let Some(g) = m.arena.as_const(parts.gain) {
+            derived.push(Derived {
+                name: "hb_inv_h_norm".into(),
+                value: g,
+                reference: "‖(HB)⁻¹H‖ (spectral, padded) in β of (4.5)".into(),
+            });
+        }
+    }
+    let show = |m: &Model, v: &[Id]| -> String {
+        if v.len() == 1 {
+            m.arena.display(v[0]).to_string()
+        } else {
+            format!(
+                "[{}]",
+                v.iter()
+                    .map(|&x| m.arena.display(x).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     };
-    let sw = match phi {
-        Some(p) => format!("sat(sigma/{p})"),
-        None => "sign(HB*sigma)".to_string(),
+    let sigma_law = match form {
+        SurfaceForm::Integral => format!("H e - H e(0) - integral of {}", show(m, &drift)),
+        SurfaceForm::Linear => show(m, &s_lin),
+    };
+    let sw = match (phi, mi) {
+        (Some(p), 1) => format!("sat(sigma/{p})"),
+        (None, 1) => "sign(HB*sigma)".to_string(),
+        (Some(p), _) => format!("(HB)^T sigma/|(HB)^T sigma| * min(1, |sigma|/{p})"),
+        (None, _) => "(HB)^T sigma/|(HB)^T sigma|".to_string(),
     };
     let laws = vec![
         ("sigma".to_string(), sigma_law),
-        ("kappa".to_string(), m.arena.display(kappa)),
-        ("HB".to_string(), m.arena.display(hb)),
-        ("beta".to_string(), m.arena.display(beta)),
+        ("kappa".to_string(), show(m, &kappa)),
+        ("HB".to_string(), show(m, &hb_vec)),
+        ("beta".to_string(), m.arena.display(beta).to_string()),
         ("u".to_string(), format!("kappa - beta*{sw}")),
     ];
     let report = DesignReport {
@@ -848,7 +1033,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         s_lin,
         drift,
         kappa,
-        hb,
+        hb: hb_vec,
         beta,
         phi,
         p: p_out,

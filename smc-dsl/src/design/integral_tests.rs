@@ -94,7 +94,7 @@ fn hb_zero_is_an_error() {
 }
 
 #[test]
-fn unknown_role_and_multi_input_are_errors() {
+fn unknown_role_and_missing_alpha_are_errors() {
     let e = err_of(&src(
         PLANT,
         UNC,
@@ -120,4 +120,61 @@ fn linear_surface_needs_no_lmi() {
     )
     .expect("compiles");
     assert!(c.design.report().checks.iter().all(|c| c.id != "eq4.15"));
+}
+
+/// A two-input plant (not in the thesis): n = 3, m = 2, B = [[0, 0], [1, 0], [½, 1]].
+pub(super) const MIMO: &str =
+    "name: M, sample_time: 0.001, states: [x1, x2, x3], inputs: [u1, u2], \
+    plant: { dot(x1) = x2 + cos(x3)*w1, \
+             dot(x2) = -x1 + x3 + (1 + db)*u1 + eta1 + 0.5*sin(x1)*w1, \
+             dot(x3) = -2*x2 - x3 + (1 + db)*(0.5*u1 + u2) + 0.5*eta1 + eta2 }, \
+    uncertainty: { |db| <= 0.2, |eta1| <= 1, |eta2| <= 0.5, |w1| <= 0.1 }, \
+    domain: { x1 in [-2, 2], x2 in [-2, 2], x3 in [-2, 2] }, \
+    scheme: integral { H: [[1, 1, 0], [0, 0, 1]], r: 0.1, rho: RHO, alpha: 0.5, \
+                       matched: [eta1, eta2], input_uncertainty: db, boundary_layer: 0.02 },";
+
+#[test]
+fn two_input_design_is_certified() {
+    let c = compile_str(&MIMO.replace("RHO", "1.5"), CodegenOptions::default());
+    let c = match c {
+        Ok(c) => c,
+        Err(e) => panic!(
+            "{}",
+            e.into_iter()
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+                .join("\n")
+        ),
+    };
+    let Design::Integral(d) = &c.design else {
+        panic!("not integral")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    assert_eq!(d.kappa.len(), 2);
+}
+
+#[test]
+fn two_input_errors_name_the_fix() {
+    let ok = MIMO.replace("RHO", "1.5");
+    // H·B singular: both rows of H see only u2's column
+    let e = err_of(&ok.replace("H: [[1, 1, 0], [0, 0, 1]]", "H: [[0, 0, 1], [0, 0, 2]]"));
+    assert!(e.contains("HB = H·B is singular"), "{e}");
+    // H of the wrong size
+    let e = err_of(&ok.replace("H: [[1, 1, 0], [0, 0, 1]]", "H: [1, 1, 0]"));
+    assert!(e.contains("it is 2×3 (6 entries"), "{e}");
+    // ragged rows
+    let e = err_of(&ok.replace("H: [[1, 1, 0], [0, 0, 1]]", "H: [[1, 1, 0], [0, 1]]"));
+    assert!(
+        e.contains("give every row of the matrix the same length"),
+        "{e}"
+    );
+    // one matched name for two inputs
+    let e = err_of(&ok.replace("matched: [eta1, eta2]", "matched: eta1"));
+    assert!(e.contains("`matched: [eta1, eta2]`"), "{e}");
+    // η_2 entering through the wrong column
+    let e = err_of(&ok.replace("matched: [eta1, eta2]", "matched: [eta2, eta1]"));
+    assert!(e.contains("plant.matched"), "{e}");
+    // no H for two inputs
+    let e = err_of(&ok.replace("H: [[1, 1, 0], [0, 0, 1]], ", ""));
+    assert!(e.contains("one row per input"), "{e}");
 }

@@ -98,8 +98,10 @@ pub enum OptionValue {
     Expr(Id),
     /// A name (e.g. `sign`, `worst_case_bound`).
     Name(String),
-    /// A list of numbers.
+    /// A list of numbers; a list of equal-length rows `[[1, 2], [3, 4]]` is flattened row by row.
     List(Vec<f64>),
+    /// A list of declared uncertainty names `[eta1, eta2]` (one role per input, chapter 4).
+    Names(Vec<(String, Id)>),
     /// A named block `name { … }`.
     Block(String, Vec<SchemeOption>),
 }

@@ -445,11 +445,7 @@ impl Cx {
             }
         }
         if let ExprKind::List(items) = &e.kind {
-            let mut v = Vec::new();
-            for it in items {
-                v.push(self.constant(it, "a list entry")?);
-            }
-            return Some(OptionValue::List(v));
+            return self.option_list(items);
         }
         let id = self.expr(e, ALL_KINDS, "a scheme option")?;
         let params = self.param_values.clone();
@@ -466,6 +462,56 @@ impl Cx {
             }
             Err(_) => Some(OptionValue::Expr(id)),
         }
+    }
+
+    /// `[1, 2]`, `[[1, 2, 0], [0, 1, 1]]` (rows flattened, equal lengths) or `[eta1, eta2]`
+    /// (declared uncertainties).
+    fn option_list(&mut self, items: &[ast::Expr]) -> Option<OptionValue> {
+        let unc = |me: &Self, it: &ast::Expr| match &it.kind {
+            ExprKind::Var(i) => me
+                .names
+                .get(&i.to_string())
+                .copied()
+                .filter(|n| n.kind == NameKind::Uncertainty)
+                .map(|n| (i.to_string(), n.id)),
+            _ => None,
+        };
+        if !items.is_empty() && items.iter().all(|it| unc(self, it).is_some()) {
+            return Some(OptionValue::Names(
+                items.iter().filter_map(|it| unc(self, it)).collect(),
+            ));
+        }
+        let mut v = Vec::new();
+        let mut row_len: Option<usize> = None;
+        for it in items {
+            if let ExprKind::List(row) = &it.kind {
+                if row_len.is_some_and(|l| l != row.len()) {
+                    self.diags.error(
+                        it.span,
+                        format!(
+                            "this row has {} entries, the first row {}; give every row of the matrix the same length",
+                            row.len(),
+                            row_len.unwrap_or(0)
+                        ),
+                    );
+                    return None;
+                }
+                row_len = Some(row.len());
+                for x in row {
+                    v.push(self.constant(x, "a matrix entry")?);
+                }
+            } else if row_len.is_some() || items.iter().any(|x| matches!(x.kind, ExprKind::List(_)))
+            {
+                self.diags.error(
+                    it.span,
+                    "a matrix is a list of rows `[[1, 2], [3, 4]]`; write this entry as a row",
+                );
+                return None;
+            } else {
+                v.push(self.constant(it, "a list entry")?);
+            }
+        }
+        Some(OptionValue::List(v))
     }
 
     pub(super) fn lower_domain(
