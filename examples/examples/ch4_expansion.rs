@@ -3,7 +3,10 @@
 //! `solver_seconds` the design records). Run: `cargo run --example ch4_expansion` (debug build, as
 //! the proc macro runs, with dependencies at opt-level 2) or with `--release`.
 fn main() {
-    for &(name, src) in smc_examples::ch4::SOURCES {
+    let all = smc_examples::ch4::SOURCES
+        .iter()
+        .chain(smc_examples::ch4::mimo::SOURCES);
+    for &(name, src) in all {
         let reps = 5;
         let mut best = f64::INFINITY;
         let mut lmi = 0.0;
@@ -21,7 +24,7 @@ fn main() {
             }
         }
         println!(
-            "{name:<12} expansion {:>8.2} ms, LMI solver {:>7.2} ms ({:.0} %)",
+            "{name:<14} expansion {:>8.2} ms, LMI solver {:>7.2} ms ({:.0} %)",
             best * 1e3,
             lmi * 1e3,
             100.0 * lmi / best

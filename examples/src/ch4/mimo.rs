@@ -39,6 +39,12 @@ ch4_mimo!(/// Two-input baseline: linear surface σ = He, κ = −(HB)⁻¹Hf (n
     LinearTwoInput,
     scheme: { surface: linear });
 
+/// The two-input controllers: (name, description source).
+pub const SOURCES: &[(&str, &str)] = &[
+    ("IsmcTwoInput", IsmcTwoInput::SOURCE),
+    ("LinearTwoInput", LinearTwoInput::SOURCE),
+];
+
 /// A two-input closed-loop run.
 #[derive(Clone, Debug)]
 pub struct MimoRun {

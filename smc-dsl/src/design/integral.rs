@@ -19,6 +19,7 @@
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::classic::eval_over_domain;
+use super::integral_bounds;
 use super::integral_hb;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
@@ -339,7 +340,26 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let matched = roles(&o, "matched", m, diags);
     let input_unc = role(&o, "input_uncertainty", m, diags);
     let h_opt = list(&o, "H", diags);
+    let want = match o.get("bound_conditions") {
+        None => Some(None),
+        Some(opt) => match &opt.value {
+            OptionValue::Name(nm) => match integral_bounds::Wanted::parse(nm) {
+                Some(w) => Some(Some((w, opt.span))),
+                None => err(
+                    diags,
+                    opt.span,
+                    "`bound_conditions` is `all`, `a`, `b` or `c` (the conditions after (4.8))",
+                ),
+            },
+            _ => err(
+                diags,
+                opt.span,
+                "`bound_conditions` is `all`, `a`, `b` or `c` (the conditions after (4.8))",
+            ),
+        },
+    };
     o.finish(diags);
+    let want = want?;
     let (form, alpha, matched, input_unc, h_opt) = (form?, alpha?, matched?, input_unc?, h_opt?);
     let mi = m.inputs.len();
     if mi == 0 {
@@ -351,6 +371,9 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     }
     if m.reference.is_some() {
         return err(diags, m.span, "scheme `integral` works in error coordinates as (4.1): declare the plant in the errors (the states are e) and leave out `reference`");
+    }
+    if let (SurfaceForm::Linear, Some((_, sp))) = (form, want) {
+        return err(diags, sp, "`bound_conditions` ((4.8)(a)–(c)) are about V = ½eᵀPe of the integral surface: use them with `surface: integral`");
     }
     let (r, rho) = match (form, r, rho) {
         (SurfaceForm::Integral, Some(r), Some(rho)) => (r, rho),
@@ -915,6 +938,23 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     }
                 }
                 kappa.push(k);
+            }
+            if let Some((w, sp)) = want {
+                let inp = integral_bounds::BoundInput {
+                    p: &p,
+                    mm: &mm,
+                    nmat: &nmat,
+                    beta_u,
+                    q,
+                    rho,
+                };
+                match integral_bounds::bound_checks(m, &inp, w, sp) {
+                    Ok((c, d)) => {
+                        checks.extend(c);
+                        derived.extend(d);
+                    }
+                    Err(msg) => return err(diags, sp, msg),
+                }
             }
             p_out = Some(p);
             kappa

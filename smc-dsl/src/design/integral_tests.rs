@@ -178,3 +178,90 @@ fn two_input_errors_name_the_fix() {
     let e = err_of(&ok.replace("H: [[1, 1, 0], [0, 0, 1]], ", ""));
     assert!(e.contains("one row per input"), "{e}");
 }
+
+#[test]
+fn bound_conditions_of_4_8() {
+    let s = src(
+        PLANT,
+        "|db| <= 0.2, |eta| <= 1, |w1| <= 0.05, |w2| <= 0.05",
+        &format!("{SCHEME}, bound_conditions: all"),
+    );
+    let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
+    let r = c.design.report();
+    let chk = |id: &str| r.checks.iter().find(|c| c.id == id).expect(id).clone();
+    let der = |n: &str| r.derived.iter().find(|x| x.name == n).expect(n).value;
+    // w ∈ L∞ with β_u(0) > 0: (a) fails (a counterexample), (b) and (c) hold
+    assert!(!chk("bound.a").pass && chk("bound.a").lhs < 0.0);
+    assert!(chk("bound.b").pass && chk("bound.c").pass);
+    let (eta1, rb, cx) = (
+        der("bound_c_eta1"),
+        der("bound_b_radius"),
+        der("bound_a_counterexample_norm"),
+    );
+    // the counterexample lies inside the uncertified ball, which lies inside the radius of (b)
+    // (γ3 ≥ q‖e‖² and β_a ≤ ‖PM‖‖e‖β̄_u put every L ≤ 0 point within it), up to one box
+    assert!(cx > 0.0 && cx <= eta1, "{cx} {eta1}");
+    assert!(eta1 <= rb + 1e-3, "{eta1} {rb}");
+    // independent: L = γ3 + γ4 − β_a > 0 at many points of η1 < ‖e‖ < 2, from P, M = I − bH/(Hb)
+    // = [[1, 0], [−½, 0]], N = ME and β_u = ‖E‖_F·‖w̄‖ = √2·0.05·√2 = 0.1 written out here
+    let (p11, p12, p22) = (der("P11"), der("P12"), der("P22"));
+    let mut worst = f64::INFINITY;
+    let mut seed = 0x2545_F491_4F6C_DD1Du64;
+    for _ in 0..200_000 {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let ang = (seed % 1_000_000) as f64 * 1e-6 * std::f64::consts::TAU;
+        let rad = eta1 + (2.0 - eta1) * ((seed >> 20) % 1_000_000) as f64 * 1e-6;
+        let (e1, e2) = (rad * ang.cos(), rad * ang.sin());
+        let (v1, v2) = (p11 * e1 + p12 * e2, p12 * e1 + p22 * e2);
+        // eᵀPM = [v1 − v2/2, 0]
+        let beta_a = (v1 - 0.5 * v2).abs() * 0.1;
+        // Nᵀ Pe with N = M E, E = [[cos e2, sin e2], [sin e1, cos e1]]: (ME) rows [E1, −E1/2]
+        let (n1, n2) = (e2.cos(), e2.sin());
+        let g4 = ((n1 * v1 - 0.5 * n1 * v2).powi(2) + (n2 * v1 - 0.5 * n2 * v2).powi(2))
+            / (4.0 * 1.2 * 1.2);
+        worst = worst.min(e1 * e1 + e2 * e2 + g4 - beta_a);
+    }
+    assert!(worst > 0.0, "L = {worst} in the certified annulus");
+}
+
+#[test]
+fn bound_conditions_with_two_inputs() {
+    let s = MIMO.replace("RHO", "1.5").replace(
+        "boundary_layer: 0.02",
+        "boundary_layer: 0.02, bound_conditions: all",
+    );
+    let t0 = std::time::Instant::now();
+    let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
+    let dt = t0.elapsed().as_secs_f64();
+    let r = c.design.report();
+    for ch in r.checks.iter().filter(|c| c.id.starts_with("bound.")) {
+        eprintln!(
+            "{} pass={} lhs={} rhs={} {:?}",
+            ch.id, ch.pass, ch.lhs, ch.rhs, ch.kind
+        );
+    }
+    for x in r.derived.iter().filter(|x| x.name.starts_with("bound_")) {
+        eprintln!("{} = {}", x.name, x.value);
+    }
+    eprintln!("{dt} s");
+    let chk = |id: &str| r.checks.iter().find(|c| c.id == id).expect(id).pass;
+    assert!(!chk("bound.a") && chk("bound.b") && chk("bound.c"));
+}
+
+#[test]
+fn bound_condition_errors() {
+    let e = err_of(&src(PLANT, UNC, &format!("{SCHEME}, bound_conditions: d")));
+    assert!(
+        e.contains("`bound_conditions` is `all`, `a`, `b` or `c`"),
+        "{e}"
+    );
+    let lin = "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear, bound_conditions: all";
+    let e = err_of(&src(PLANT, UNC, lin));
+    assert!(e.contains("use them with `surface: integral`"), "{e}");
+    let off = src(PLANT, UNC, &format!("{SCHEME}, bound_conditions: c"))
+        .replace("x1 in [-2, 2]", "x1 in [0.5, 2]");
+    let e = err_of(&off);
+    assert!(e.contains("must contain 0 in its interior"), "{e}");
+}

@@ -6,6 +6,7 @@ pub mod filtering;
 pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
+pub mod integral_bounds;
 pub mod integral_hb;
 pub mod options;
 pub mod robot;
