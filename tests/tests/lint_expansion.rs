@@ -10,4 +10,6 @@ fn expanded_controllers_run() {
     assert!(exercise().is_finite());
     assert!(LintSign::REPORT.hard_checks_pass());
     assert!(LintNew3::REPORT.hard_checks_pass());
+    assert!(LintIsmc2::REPORT.hard_checks_pass());
+    assert!(LintIsmc2::REPORT.check("bound.c").is_some_and(|c| c.pass));
 }

@@ -6,6 +6,10 @@
 //! w in η_u = E(e)w (§4.3). The toolkit extracts f(e) = ė|_{u=0, uncertainties=0}, B(e) = ∂ė/∂u and
 //! E(e) = ∂ė/∂w symbolically and checks each structural claim.
 //!
+//! f may be nonlinear with f(0) = 0 (Remark 4.4's F(e)e; (4.15) is then certified at the vertices
+//! of the Jacobian's interval hull, see [`super::integral_nonlinear`]); B must be constant for the
+//! integral surface (the linear baseline accepts B(e)).
+//!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
 //! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked
 //! in the original coordinates; κ = −(1/r)BᵀPe (4.10); the per-sample gain β (4.5). The
@@ -21,6 +25,7 @@ use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::classic::eval_over_domain;
 use super::integral_bounds;
 use super::integral_hb;
+use super::integral_nonlinear;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -28,8 +33,8 @@ use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
 use solvers::lmi::riccati::{
-    min_feasible_rho, riccati_inequality_lmi, riccati_residual, RhoSearch, RiccatiLmiOptions,
-    RiccatiPoint,
+    min_feasible_rho_points, riccati_inequality_lmi, riccati_inequality_lmi_points,
+    riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
 };
 
 /// Which sliding surface.
@@ -711,17 +716,16 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 .collect()
         }
         SurfaceForm::Integral => {
-            // F: f must be linear F e with constant F for the constant-P LMI (Remark 4.4)
-            let mut fm = DMatrix::zeros(n, n);
+            // f = F(e)e (Remark 4.4) with a constant P: F(e) = ∫₀¹ ∂f/∂e(se) ds lies in the
+            // interval hull of the Jacobian over the domain (a box about 0), and (4.15) is affine
+            // in F, so the vertices of that hull are the LMI points (see `integral_nonlinear`)
+            let fv = match integral_nonlinear::f_vertices(m, &f, ps) {
+                Ok(v) => v,
+                Err(msg) => return err(diags, ps, msg),
+            };
+            let fm = fv.centre.clone();
             let mut bm = DMatrix::zeros(n, mi);
             for i in 0..n {
-                for j in 0..n {
-                    let d = m.arena.diff(f[i], xs[j]).ok()?;
-                    match m.arena.as_const(d) {
-                        Some(c) => fm[(i, j)] = c,
-                        None => return err(diags, ps, format!("f(e) must be F·e with constant F for the constant-P design of Remark 4.4 (∂f{}/∂{} = {} is not constant)", i + 1, m.states[j].name, m.arena.display(d))),
-                    }
-                }
                 for k in 0..mi {
                     match m.arena.as_const(b[i][k]) {
                         Some(c) => bm[(i, k)] = c,
@@ -729,12 +733,18 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                             return err(
                                 diags,
                                 ps,
-                                "B(e) must be constant for the constant-P design of Remark 4.4",
+                                format!(
+                                    "B(e) depends on the states (∂ė{}/∂{} = {}); the integral design solves (4.15) with a constant B (Remark 4.4): a state-dependent B(e) needs (4.15) with B(e)B(e)ᵀ over the domain, which is not implemented — make B constant (move the state dependence into f or into `input_uncertainty`), or use `surface: linear`, which supports B(e)",
+                                    i + 1,
+                                    m.inputs[k].name,
+                                    m.arena.display(b[i][k])
+                                ),
                             )
                         }
                     }
                 }
             }
+            checks.extend(fv.checks.iter().cloned());
             // N = (I − B(HB)⁻¹H)E with the constant M = I − B(HB)⁻¹H
             let mut mm = DMatrix::identity(n, n);
             if mi == 1 {
@@ -806,8 +816,17 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             let opts = RiccatiLmiOptions::default();
             let (rs, rhos) = (r / q, rho / q.sqrt());
             let t0 = std::time::Instant::now();
-            let sol =
-                riccati_inequality_lmi(&fm, &bm, rs, rhos, std::slice::from_ref(&wbar), &opts);
+            let scaled: Vec<RiccatiPoint> = fv
+                .vertices
+                .iter()
+                .map(|g| RiccatiPoint {
+                    g: g.clone(),
+                    b: bm.clone(),
+                    r: rs,
+                    w: wbar.clone(),
+                })
+                .collect();
+            let sol = riccati_inequality_lmi_points(&scaled, rhos, &opts);
             solver_seconds += t0.elapsed().as_secs_f64();
             let sol = match sol {
                 Ok(s) => s,
@@ -827,8 +846,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     rel_tol: 1e-3,
                     max_steps: 40,
                 };
-                let best =
-                    min_feasible_rho(&fm, &bm, rs, std::slice::from_ref(&wbar), &search, &opts);
+                let best = min_feasible_rho_points(&scaled, &search, &opts);
                 let hint = match best {
                     Ok(b) => match b.rho {
                         Some(rmin) => format!("the smallest ρ the toolkit certifies for r = {r} is {:.4} (bisection over [1e-3, 1e3]): raise `rho` to at least that, or lower `r`", rmin * q.sqrt()),
@@ -863,13 +881,32 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 r,
                 w: wbar.clone(),
             };
-            // γ3 = q·eᵀe adds (q − 1)·I to the residual with γ3 = eᵀe
-            let res = riccati_residual(&p, &pt, rho) + DMatrix::identity(n, n) * (q - 1.0);
-            let lmax = res.symmetric_eigen().eigenvalues.max();
+            // γ3 = q·eᵀe adds (q − 1)·I to the residual with γ3 = eᵀe; the worst vertex of F
+            let lmax = fv
+                .vertices
+                .iter()
+                .map(|g| {
+                    let pv = RiccatiPoint {
+                        g: g.clone(),
+                        ..pt.clone()
+                    };
+                    let res = riccati_residual(&p, &pv, rho) + DMatrix::identity(n, n) * (q - 1.0);
+                    res.symmetric_eigen().eigenvalues.max()
+                })
+                .fold(f64::NEG_INFINITY, f64::max);
+            let w_kind = if fv.vertices.len() > 1 {
+                CheckKind::Interval
+            } else {
+                w_kind
+            };
             checks.push(Check::greater(
                 "eq4.15",
                 "(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0",
-                "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain",
+                if fv.vertices.len() > 1 {
+                    "−max_v λ_max(R(P)) > 0 over the vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain"
+                } else {
+                    "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain"
+                },
                 -lmax,
                 0.0,
                 w_kind,
@@ -890,7 +927,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             // the thesis' reading NNᵀ = I, for comparison with its printed P (single input: the
             // §4.4 example)
             let t0 = std::time::Instant::now();
-            let th = (mi == 1).then(|| {
+            let th = (mi == 1 && fv.vertices.len() == 1).then(|| {
                 riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts)
             });
             solver_seconds += t0.elapsed().as_secs_f64();

@@ -265,3 +265,69 @@ fn bound_condition_errors() {
     let e = err_of(&off);
     assert!(e.contains("must contain 0 in its interior"), "{e}");
 }
+
+const NL_PLANT: &str = "dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2, \
+     dot(x2) = -2*x1 - 4*x2 - 0.5*sin(x1) + (1 + db)*u + eta + sin(x1)*w1 + cos(x1)*w2";
+
+#[test]
+fn nonlinear_f_is_certified_at_the_jacobian_vertices() {
+    let c = compile_str(&src(NL_PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
+    let Design::Integral(d) = &c.design else {
+        panic!()
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    let chk = d
+        .report
+        .checks
+        .iter()
+        .find(|c| c.id == "eq4.15")
+        .expect("eq4.15");
+    assert!(
+        chk.pass && chk.statement.contains("vertices"),
+        "{}",
+        chk.statement
+    );
+    let p = d.p.clone().expect("P");
+    // independent: the HJI (4.11) pointwise, eᵀP f(e) − ‖bᵀPe‖²/r + eᵀe + ‖NᵀPe‖²/(4ρ²) ≤ 0,
+    // with the nonlinear f and N = [[cos e2, sin e2], [−½cos e2, −½sin e2]], on a grid
+    let mut worst = f64::NEG_INFINITY;
+    for i in 0..=200 {
+        for j in 0..=200 {
+            let (e1, e2) = (-2.0 + 0.02 * f64::from(i), -2.0 + 0.02 * f64::from(j));
+            let (v1, v2) = (
+                p[(0, 0)] * e1 + p[(0, 1)] * e2,
+                p[(1, 0)] * e1 + p[(1, 1)] * e2,
+            );
+            let f = [e2, -2.0 * e1 - 4.0 * e2 - 0.5 * e1.sin()];
+            let nt = [
+                e2.cos() * v1 - 0.5 * e2.cos() * v2,
+                e2.sin() * v1 - 0.5 * e2.sin() * v2,
+            ];
+            let h = v1 * f[0] + v2 * f[1] - v2 * v2 / 0.1
+                + e1 * e1
+                + e2 * e2
+                + (nt[0] * nt[0] + nt[1] * nt[1]) / (4.0 * 1.2 * 1.2);
+            worst = worst.max(h);
+        }
+    }
+    assert!(worst <= 1e-12, "(4.11) violated: {worst}");
+}
+
+#[test]
+fn unsupported_nonlinear_forms_are_errors() {
+    let t_dep = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*sin(t)*x1");
+    let e = err_of(&src(&t_dep, UNC, SCHEME));
+    assert!(e.contains("depends on t"), "{e}");
+    let offset = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*cos(x1)");
+    let e = err_of(&src(&offset, UNC, SCHEME));
+    assert!(e.contains("f(0) ≠ 0"), "{e}");
+    let b_of_e = PLANT.replace(
+        "(1 + db)*u + eta",
+        "(2 + cos(x1))*(1 + db)*u + (2 + cos(x1))*eta",
+    );
+    let e = err_of(&src(&b_of_e, UNC, SCHEME));
+    assert!(e.contains("B(e) depends on the states"), "{e}");
+    // the linear surface accepts B(e)
+    let lin = "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear";
+    compile_str(&src(&b_of_e, UNC, lin), CodegenOptions::default()).expect("linear with B(e)");
+}

@@ -8,6 +8,7 @@ pub mod hurwitz;
 pub mod integral;
 pub mod integral_bounds;
 pub mod integral_hb;
+pub mod integral_nonlinear;
 pub mod options;
 pub mod robot;
 pub mod smoothing;
@@ -97,6 +98,11 @@ fn remedy(id: &str) -> &'static str {
             "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
         }
         "thm3.2.rho0" => "raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)",
+        "plant.matched" => "write each matched uncertainty as entering through its input's column of B (`… + b*(u + eta)`), or leave it out of `matched` so it becomes a component of w in η_u = E(e)w",
+        "plant.delta_b" => "write the input uncertainty as `(1 + db)*u` wherever u enters (ΔB = δ·I), or leave it out of `input_uncertainty`",
+        "plant.unmatched" => "each unmatched uncertainty w_j must enter linearly, multiplied by a function of the states only (η_u = E(e)w)",
+        "plant.affine" => "the plant must be affine in the inputs (ė = f + B(e)u + …)",
+        "hb.invertible" => "choose H so that H·B is invertible over the whole domain (or shrink the domain where HB(e) vanishes)",
         _ => "change the design constants the condition depends on",
     }
 }

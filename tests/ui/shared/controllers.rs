@@ -62,6 +62,20 @@ smc_macros::controller! {
     scheme: classic { k: 2, switching: new_fractional { delta: 0.1, alpha: 0.1, delta1: 0.3 } },
 }
 
+smc_macros::controller! {
+    /// Two-input integral SMC, f32, nonlinear f (Jacobian vertices), with the bound conditions.
+    name: LintIsmc2, scalar: f32, sample_time: 0.001,
+    states: [x1, x2, x3], inputs: [u1, u2],
+    plant: { dot(x1) = x2 + cos(x3)*w1,
+             dot(x2) = -x1 + x3 - 0.2*sin(x1) + (1 + db)*u1 + eta1,
+             dot(x3) = -2*x2 - x3 + (1 + db)*(0.5*u1 + u2) + 0.5*eta1 + eta2 },
+    uncertainty: { |db| <= 0.2, |eta1| <= 1, |eta2| <= 0.5, |w1| <= 0.1 },
+    domain: { x1 in [-2, 2], x2 in [-2, 2], x3 in [-2, 2] },
+    scheme: integral { H: [[1, 1, 0], [0, 0, 1]], r: 0.1, rho: 1.5, alpha: 0.5,
+                       matched: [eta1, eta2], input_uncertainty: db, boundary_layer: 0.02,
+                       bound_conditions: c },
+}
+
 /// Uses every generated item, so that an unused-item warning would point at a real problem.
 pub fn exercise() -> f64 {
     let mut acc = 0.0f64;
@@ -103,5 +117,14 @@ pub fn exercise() -> f64 {
     acc += o.u + o.sigma + o.u_c + o.u_s + f64::from(u8::from(o.fault));
     e.reset();
     acc += f64::from(e.faults()) + LintNew3::SAMPLE_TIME + LintNew3::STATES.len() as f64;
-    acc + LintNew3::REPORT.derived("delta1").unwrap_or(0.0)
+    acc += LintNew3::REPORT.derived("delta1").unwrap_or(0.0);
+
+    let mut g = LintIsmc2::new();
+    let o = g.step(0.0, &[0.5, -0.5, 0.3]);
+    let s: f32 = o.u.iter().chain(&o.sigma).chain(&o.u_c).chain(&o.u_s).sum();
+    acc += f64::from(s + o.beta) + f64::from(u8::from(o.fault)) + f64::from(g.integral_state()[0]);
+    g.reset();
+    acc += f64::from(g.faults()) + f64::from(LintIsmc2::SAMPLE_TIME);
+    acc += (LintIsmc2::STATES.len() + LintIsmc2::INPUTS.len()) as f64;
+    acc + f64::from(u8::from(LintIsmc2::REPORT.hard_checks_pass()))
 }
