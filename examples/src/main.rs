@@ -86,6 +86,17 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
+    let names = ["w = 0.1 sin 0.5t", "w = 0.1 sin 0.5t", "w = 0"];
+    for (r, w) in smc_examples::ch4::mimo::run_all().iter().zip(names) {
+        println!(
+            "ch4  {:<14} (two inputs, not in the thesis; {w}) max‖e‖ [10,20]={:<8.4} first ‖e‖≤0.1 at {:<7} max‖σ‖={:.4} faults={}",
+            r.name,
+            r.max_norm(10.0, 20.0),
+            r.first_below(0.1).map_or("-".into(), |t| format!("{t:.2}")),
+            r.max_sigma(0.0, 20.0),
+            r.faults
+        );
+    }
     eprint!("chapter 7: simulating 6 robot runs … ");
     let _ = std::io::stderr().flush();
     let runs7 = smc_examples::ch7::run_all();
