@@ -19,6 +19,7 @@ fn ui() {
         "entries",
         "functions",
         "hinf",
+        "integral",
         "limits",
         "lmi",
         "multi",
