@@ -34,7 +34,7 @@ pub struct HbParts {
     pub margin: f64,
 }
 
-/// HB = H·B with H row-major m×n and B as rows b[i][k] (n×m).
+/// HB = H·B with H row-major m×n and B as rows `b[i][k]` (n×m).
 pub fn hb_entries(a: &mut Arena, h: &[f64], b: &[Vec<Id>], mi: usize) -> Vec<Id> {
     let n = b.len();
     let zero = a.num(0.0);
