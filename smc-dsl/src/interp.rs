@@ -123,55 +123,62 @@ impl Interpreter {
         let mut model = c.model.clone();
         let zoh =
             |tau: f64, gamma: f64, ts: f64| ((-ts / tau).exp(), -(-ts / tau).exp_m1() * gamma);
-        let (sigma, u_c, law) =
-            match &c.design {
-                Design::Classic(d) => {
-                    let gain = model.arena.as_const(d.gain).ok_or_else(|| {
-                        InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
-                    })?;
-                    (
-                        d.sigma,
-                        d.u_c,
-                        Law::Classic {
-                            gain,
-                            switching: d.switching,
-                        },
-                    )
-                }
-                Design::Filtering(d) => {
-                    let ts = model.sample_time;
-                    let law = Law::Filtering {
-                        rho: d.rho,
-                        k0: d.k0,
-                        tr_factor: 1.0 / (d.beta_k * d.rho_min),
-                        reaching: d.reaching,
-                        lpf1: zoh(d.tau1, d.gamma1, ts),
-                        lpf2: d.lpf2.map(|g| {
-                            let (a, b) = zoh(g.tau, g.gamma * g.kg, ts);
-                            (a, b, g.q)
-                        }),
-                    };
-                    (d.sigma, d.u_c, law)
-                }
-                Design::Integral(d) => (
-                    d.s_lin,
-                    d.kappa,
+        let (sigma, u_c, law) = match &c.design {
+            Design::Classic(d) => {
+                let gain = model.arena.as_const(d.gain).ok_or_else(|| {
+                    InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
+                })?;
+                (
+                    d.sigma,
+                    d.u_c,
+                    Law::Classic {
+                        gain,
+                        switching: d.switching,
+                    },
+                )
+            }
+            Design::Filtering(d) => {
+                let ts = model.sample_time;
+                let law = Law::Filtering {
+                    rho: d.rho,
+                    k0: d.k0,
+                    tr_factor: 1.0 / (d.beta_k * d.rho_min),
+                    reaching: d.reaching,
+                    lpf1: zoh(d.tau1, d.gamma1, ts),
+                    lpf2: d.lpf2.map(|g| {
+                        let (a, b) = zoh(g.tau, g.gamma * g.kg, ts);
+                        (a, b, g.q)
+                    }),
+                };
+                (d.sigma, d.u_c, law)
+            }
+            Design::Integral(d) => match (&d.s_lin[..], &d.kappa[..], &d.drift[..], &d.hb[..]) {
+                ([s_lin], [kappa], [drift], [hb]) => (
+                    *s_lin,
+                    *kappa,
                     Law::Integral {
-                        drift: d.drift,
-                        hb: d.hb,
+                        drift: *drift,
+                        hb: *hb,
                         beta: d.beta,
                         phi: d.phi,
                         integral: d.form == crate::design::integral::SurfaceForm::Integral,
                     },
                 ),
-                Design::Hinf(d) => match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
+                _ => return Err(InterpError::Unsupported(format!(
+                    "the multi-input `integral` scheme ({} inputs; use the generated controller)",
+                    d.kappa.len()
+                ))),
+            },
+            Design::Hinf(d) => {
+                match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
                     ([sigma], [u_c], [u_s]) => (*sigma, *u_c, Law::Hinf { u_s: *u_s }),
                     _ => return Err(InterpError::Unsupported(
-                        "`hinf` with a vector x2 (the multi-input law is designed, not emitted)"
+                        "`hinf` with a vector x2 (several inputs; use the generated controller)"
                             .into(),
                     )),
-                },
-            };
+                }
+            }
+        };
         let memory = Memory {
             xd: model
                 .reference
