@@ -1,7 +1,7 @@
 //! `step()` of the chapter-3 controllers never touches the heap, stays finite for finite input
 //! (including σ = 0 after ε e^{−νt} has underflowed) and flags non-finite measurements.
 
-use smc_examples::ch3::{HinfEx1Rho18, HinfEx1Rho3};
+use smc_examples::ch3::{HinfEx1Model, HinfEx1Rho18, HinfEx1Rho3};
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
@@ -153,4 +153,47 @@ macro_rules! check_ex2 {
 fn hinf_ex2_step_never_allocates_and_stays_defined() {
     check_ex2!(smc_examples::ch3::HinfEx2, f64);
     check_ex2!(smc_examples::ch3::HinfEx2F32, f32);
+}
+
+/// The reference-model controller (3.2) carries x_d in its state, so a fresh probe does not know
+/// the σ of the running controller: the σ = 0 inputs are computed on a copy of it, right before.
+#[test]
+fn hinf_reference_model_step_never_allocates_and_is_defined_at_sigma_zero() {
+    let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+    let mut c = HinfEx1Model::new();
+    let mut problem = None;
+    let mut tiny_sigma = 0;
+    let mut inputs: Vec<(f64, [f64; 3])> = Vec::new();
+    for k in 0..5000 {
+        let t = 0.01 * f64::from(k);
+        inputs.push((t, [0.5 * rng.unit(), 0.5 * rng.unit(), rng.unit()]));
+        inputs.push((
+            rng.finite().abs(),
+            [rng.finite(), rng.finite(), rng.finite()],
+        ));
+    }
+    let (allocs, ()) = counted(|| {
+        for (i, &(t, x)) in inputs.iter().enumerate() {
+            let o = c.step(t, &x);
+            let ok =
+                o.u.is_finite() && o.sigma.is_finite() && o.u_c.is_finite() && o.u_s.is_finite();
+            if problem.is_none() && ((!o.fault && !ok) || (o.fault && o.u != 0.0)) {
+                problem = Some(i);
+            }
+        }
+        for &t in &[0.0, 1.0, 1.0e4] {
+            let s = c.clone().step(t, &[0.1, -0.2, 0.0]).sigma;
+            let o = c.step(t, &[0.1, -0.2, -s]);
+            if o.sigma.abs() < 1e-12 && !o.fault && o.u.is_finite() {
+                tiny_sigma += 1;
+            }
+        }
+        for bad in [f64::NAN, f64::INFINITY] {
+            assert!(c.step(bad, &[0.0; 3]).fault && c.step(0.3, &[0.0, bad, 0.0]).fault);
+        }
+    });
+    assert_eq!(allocs, 0, "step() allocated {allocs} times");
+    assert_eq!(tiny_sigma, 3, "σ = 0 was not exercised");
+    assert!(problem.is_none(), "bad output at input {problem:?}");
+    assert!(c.reference_state().iter().all(|v| v.is_finite()));
 }

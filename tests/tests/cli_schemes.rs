@@ -148,6 +148,19 @@ fn sim_hinf_tracks_the_reference() {
     );
 }
 
+/// `smc sim` integrates the reference model (3.2) of a `hinf` design: written as the oscillator
+/// whose solution is Example 1's explicit x1d, the run equals the explicit one (the total
+/// variation of u agrees to 1e-9 relative; the RK4 reference differs from the sine by ~1e-11).
+#[test]
+fn sim_hinf_reference_model_equals_explicit_reference() {
+    let (m, e) = (sim_json("hinf_ex1_model"), sim_json("hinf_ex1"));
+    assert_eq!(m["status"], "completed");
+    assert_eq!(m["samples"], 10000);
+    let tv = |v: &serde_json::Value| v["metrics"]["chattering_index"].as_f64().expect("tv");
+    let (a, b) = (tv(&m), tv(&e));
+    assert!(a > 0.0 && (a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+}
+
 #[test]
 fn sim_integral_has_no_fake_tracking_error() {
     let r = smc_within(

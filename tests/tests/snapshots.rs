@@ -54,7 +54,7 @@ fn ch2_generated_code() {
 fn ch3_generated_code() {
     assert_eq!(
         smc_examples::ch3::SOURCES.len(),
-        3,
+        4,
         "every §3.5 controller is snapshotted"
     );
     for &(name, source) in smc_examples::ch3::SOURCES {

@@ -12,7 +12,9 @@
 //! - σ = σ1 + φ(x2), φ(x2) = x2 (3.8),
 //! - u_c = −Γ⁻¹[D_tσ1 + D_x1dσ1·ẋ1d + S(f1 + B1φ) + (D_x2φ)f2 + SC1C1ᵀSᵀσ/(4ρm²)] (3.16) — the
 //!   thesis prints "D_x2 f2"; its proof (3.19) and Example 1 (3.41) use (D_x2φ)f2, which is what is
-//!   generated,
+//!   generated. For an explicit x1d(t), D_tσ1 is the total t-derivative (ẋ1d folded in); for a
+//!   reference model (3.2) the x_d are symbols the controller integrates, ẋ1d = ψ(x_d, t) enters ζ
+//!   and D_x1dσ1·ẋ1d is the chain-rule sum D_xdσ1·ψ,
 //! - u_s = −ψ/(1 − ε_b2)·Γᵀσ/(‖Γᵀσ‖ + ε e^{−νt}) (3.34), ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ.
 
 // Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
@@ -205,14 +207,10 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let Some(reference) = m.reference.clone() else {
         diags.error(
             m.span,
-            "scheme `hinf` needs `reference: { x11 = f(t), … }`: the trajectory x1d of (3.2)",
+            "scheme `hinf` needs `reference: { x11 = f(t), … }` or `reference: model { dot(x11d) = …, … } with { … }`: the trajectory x1d of (3.2)",
         );
         return None;
     };
-    if reference.model.is_some() {
-        diags.error(reference.span, "scheme `hinf` takes an explicit reference x1d(t) for now; a reference-model ODE (3.2) is not supported yet");
-        return None;
-    }
     let Some(g1) = c.g1.clone() else {
         diags.error(m.plant_span, "f1 (the x1 equations without x2 and η1) must be linear in x1 with constant coefficients: the static-P design takes g1 = G1·e1 (Remark 3.1)");
         return None;
@@ -452,10 +450,17 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let a = &mut m.arena;
     let t = m.t;
     let x1d: Vec<Id> = c.x1.iter().map(|&i| reference.signals[i]).collect();
+    // ẋ1d: the model's right-hand side ψ(x_d, t) for a reference model (3.2) (the x_d are then
+    // symbols integrated by the controller), d/dt of the explicit x1d(t) otherwise
     let mut dx1d = Vec::with_capacity(n);
-    for &s in &x1d {
-        let d = a.diff(s, t).ok()?;
-        dx1d.push(d);
+    match &reference.model {
+        Some(rm) => dx1d.extend(c.x1.iter().map(|&i| rm.rhs[i])),
+        None => {
+            for &s in &x1d {
+                let d = a.diff(s, t).ok()?;
+                dx1d.push(d);
+            }
+        }
     }
     let x1_zero: Vec<(Id, Id)> = c.x1.iter().map(|&i| (m.states[i].id, zero)).collect();
     let mut v = Vec::with_capacity(n);
@@ -599,6 +604,14 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let mut bracket = Vec::with_capacity(mm);
     for k in 0..mm {
         let mut s = a.diff(sigma1[k], t).ok()?;
+        // σ1 depends on t also through the reference-model state: + D_xd σ1 · ψ(x_d, t)
+        if let Some(rm) = &reference.model {
+            for (sym, &psi) in reference.syms.iter().zip(&rm.rhs) {
+                let g = a.diff(sigma1[k], sym.id).ok()?;
+                let term = a.mul(g, psi);
+                s = a.add(s, term);
+            }
+        }
         for q in 0..n {
             let term = a.mul(s_mat[k][q], c.f1_phi[q]);
             s = a.add(s, term);
