@@ -95,6 +95,7 @@ fn remedy(id: &str) -> &'static str {
             "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
         }
         "thm3.2.rho0" => "raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)",
+        "ass3.4.zeta" => "make the reference compatible with the x1 equations: ẋ1d − f1(0) − G1·x1d must lie in the range of B1 (for a reference model, its x1 rows without x2 must equal the plant's, e.g. `dot(x11d) = x12d` for `dot(x11) = x12 + …`)",
         _ => "change the design constants the condition depends on",
     }
 }
