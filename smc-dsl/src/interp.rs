@@ -164,10 +164,12 @@ impl Interpreter {
                         integral: d.form == crate::design::integral::SurfaceForm::Integral,
                     },
                 ),
-                _ => return Err(InterpError::Unsupported(format!(
+                _ => {
+                    return Err(InterpError::Unsupported(format!(
                     "the multi-input `integral` scheme ({} inputs; use the generated controller)",
                     d.kappa.len()
-                ))),
+                )))
+                }
             },
             Design::Hinf(d) => {
                 match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
