@@ -71,6 +71,18 @@ fn main() {
             r.faults
         );
     }
+    let (ours2, vsc2) = (
+        smc_examples::ch3::ex2::simulate_proposed(30.0),
+        smc_examples::ch3::ex2::simulate_vsc(30.0),
+    );
+    println!(
+        "ch3  HinfEx2 (P(x11) table) ∫‖e1‖²={:<8.3} max‖e1‖ after 20 s={:<8.4} escape={} faults={}; suboptimal VSC escapes at t={}",
+        ours2.int_e.last().copied().unwrap_or(f64::NAN),
+        ours2.max_e_after(20.0),
+        ours2.escape.map_or("none".into(), |t| format!("{t:.3} s")),
+        ours2.faults,
+        vsc2.escape.map_or("never".into(), |t| format!("{t:.3} s"))
+    );
     eprint!("chapter 4: simulating 5 controllers … ");
     let _ = std::io::stderr().flush();
     let runs4 = smc_examples::ch4::run_all();
