@@ -134,6 +134,43 @@ pub(super) fn show(v: Option<f64>, unit: &str) -> String {
 }
 
 /// Run `smc sim`.
+/// The text lines every `smc sim` run ends with (SISO and robot): chattering, recovery after the
+/// first surge, share of time in the band. `u_note` qualifies "total variation of u per second".
+pub(super) fn write_chattering_and_recovery(
+    out: &mut dyn Write,
+    m: &MetricsReport,
+    first_surge: Option<f64>,
+    u_note: &str,
+) {
+    let _ = writeln!(
+        out,
+        "  chattering index           {:.6} (total variation of u per second{u_note})",
+        m.chattering_index
+    );
+    let _ = writeln!(
+        out,
+        "  chattering after reaching  {}",
+        show(m.chattering_index_after_reach, "")
+    );
+    match first_surge {
+        Some(at) => {
+            let _ = writeln!(
+                out,
+                "  recovery after surge {at} s  {}",
+                show(m.recovery_time, " s")
+            );
+        }
+        None => {
+            let _ = writeln!(out, "  recovery time              — (no surge declared)");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "  share of time in band      {:.4}",
+        m.share_inside_bound
+    );
+}
+
 pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let src = match super::read(&args.file, err) {
         Ok(s) => s,
@@ -279,33 +316,7 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
                 "  tracking error             — (no reference declared: the states are the errors, see max |σ|)"
             );
         }
-        let _ = writeln!(
-            out,
-            "  chattering index           {:.6} (total variation of u per second)",
-            m.chattering_index
-        );
-        let _ = writeln!(
-            out,
-            "  chattering after reaching  {}",
-            show(m.chattering_index_after_reach, "")
-        );
-        match first_surge {
-            Some(at) => {
-                let _ = writeln!(
-                    out,
-                    "  recovery after surge {at} s  {}",
-                    show(m.recovery_time, " s")
-                );
-            }
-            None => {
-                let _ = writeln!(out, "  recovery time              — (no surge declared)");
-            }
-        }
-        let _ = writeln!(
-            out,
-            "  share of time in band      {:.4}",
-            m.share_inside_bound
-        );
+        write_chattering_and_recovery(out, m, first_surge, "");
     }
     if blew_up {
         1

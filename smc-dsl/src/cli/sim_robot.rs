@@ -7,7 +7,7 @@
 // Per-joint loops over several parallel arrays read as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
-use super::sim::{opt, show, SimArgs, MAX_RK4_STEPS, MAX_SAMPLES};
+use super::sim::{opt, show, write_chattering_and_recovery, SimArgs, MAX_RK4_STEPS, MAX_SAMPLES};
 use crate::interp::robot::RobotInterpreter;
 use crate::CompiledRobot;
 use smc_runtime::sim::{
@@ -313,33 +313,7 @@ pub(super) fn sim(
             "  max |e_i| after reaching   {}",
             show(m.max_error_after_reach, " rad")
         );
-        let _ = writeln!(
-            out,
-            "  chattering index           {:.6} (total variation of u per second, summed over joints)",
-            m.chattering_index
-        );
-        let _ = writeln!(
-            out,
-            "  chattering after reaching  {}",
-            show(m.chattering_index_after_reach, "")
-        );
-        match first_surge {
-            Some(at) => {
-                let _ = writeln!(
-                    out,
-                    "  recovery after surge {at} s  {}",
-                    show(m.recovery_time, " s")
-                );
-            }
-            None => {
-                let _ = writeln!(out, "  recovery time              — (no surge declared)");
-            }
-        }
-        let _ = writeln!(
-            out,
-            "  share of time in band      {:.4}",
-            m.share_inside_bound
-        );
+        write_chattering_and_recovery(out, m, first_surge, ", summed over joints");
         if trace.faults > 0 {
             let _ = writeln!(out, "  fault samples              {}", trace.faults);
         }
