@@ -36,8 +36,8 @@ fn shared_subexpressions_are_computed_once() {
     assert_eq!(code.matches("::sin(").count(), 1, "{code}");
     assert_eq!(
         code,
-        "let t0: f32 = <f32 as ::smc_runtime::Real>::sin(self.x);\n\
-         let u: f32 = t0 * self.y + t0 * t0 * t0 / self.z;"
+        "let __t0: f32 = <f32 as ::smc_runtime::Real>::sin(self.x);\n\
+         let u: f32 = __t0 * self.y + __t0 * __t0 * __t0 / self.z;"
     );
 }
 
@@ -49,9 +49,9 @@ fn outputs_share_temporaries() {
     let code = emit(&ar, &[("a", a), ("b", b)], Scalar::F64);
     assert_eq!(
         code,
-        "let t0: f64 = <f64 as ::smc_runtime::Real>::exp(self.x);\n\
-         let a: f64 = t0 + 1.0_f64;\n\
-         let b: f64 = 2.0_f64 * t0;"
+        "let __t0: f64 = <f64 as ::smc_runtime::Real>::exp(self.x);\n\
+         let a: f64 = __t0 + 1.0_f64;\n\
+         let b: f64 = 2.0_f64 * __t0;"
     );
 }
 
@@ -61,7 +61,7 @@ fn operators_print_as_plain_rust() {
         ("x - 2*y", "self.x - 2.0_f32 * self.y"),
         ("-x", "-self.x"),
         ("x^2", "self.x * self.x"),
-        ("(x + y)^2", "t0 * t0"),
+        ("(x + y)^2", "__t0 * __t0"),
         ("x^5", "<f32 as ::smc_runtime::Real>::powi(self.x, 5)"),
         ("1/x", "1.0_f32 / self.x"),
         ("x/(y*z)", "self.x / (self.y * self.z)"),

@@ -48,7 +48,7 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
         outputs: vec![("sigma".into(), d.sigma), ("u_c".into(), d.u_c)],
         law: quote! {
             let u_s = #k * #sw;
-            let u = u_c + u_s;
+            let __u = u_c + u_s;
         },
         post: TokenStream::new(),
         out_fields: TokenStream::new(),

@@ -31,14 +31,14 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
                     self.started = true;
                     self.t_r = t + #real::abs(sigma) * #inv;
                 }
-                let reached = t >= self.t_r;
+                let __reached = t >= self.t_r;
             }
         }
         Reaching::Detect { eps } => {
             let eps = lit(eps, s);
             quote! {
-                let reached = #real::abs(sigma) <= #eps;
-                if reached && !self.sliding {
+                let __reached = #real::abs(sigma) <= #eps;
+                if __reached && !self.sliding {
                     self.t_r = t;
                 }
             }
@@ -85,24 +85,24 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
         outputs: vec![
             ("sigma".into(), d.sigma),
             ("u_c".into(), d.u_c),
-            ("rho".into(), d.rho),
+            ("__rho".into(), d.rho),
         ],
         law: quote! {
             #start_rule
-            if !self.sliding && reached {
+            if !self.sliding && __reached {
                 // LPF1 starts from u_v(t_r) = 0, LPF2 from k(t_r) = β0 + βk (2.6)–(2.8)
                 self.sliding = true;
                 self.u_v = #zero;
                 self.k = #k0;
             }
-            let u_sw = -::smc_runtime::switching::sign(sigma * rho);
-            let (k_s, u_v) = if self.sliding { (self.k, self.u_v) } else { (#k0, #zero) };
-            let u_s = k_s * u_sw;
-            let u = u_c + u_s + u_v;
+            let __u_sw = -::smc_runtime::switching::sign(sigma * __rho);
+            let (__k_s, __u_v) = if self.sliding { (self.k, self.u_v) } else { (#k0, #zero) };
+            let u_s = __k_s * __u_sw;
+            let __u = u_c + u_s + __u_v;
         },
         post: quote! {
             if self.sliding {
-                self.u_v = #a1 * self.u_v + #b1 * u_sw;
+                self.u_v = #a1 * self.u_v + #b1 * __u_sw;
                 #lpf2
             }
         },
@@ -114,7 +114,7 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
             /// Whether the reaching phase is over.
             pub sliding: bool,
         },
-        out_values: quote!(u_v, k: k_s, sliding: self.sliding,),
+        out_values: quote!(u_v: __u_v, k: __k_s, sliding: self.sliding,),
         items: quote! {
             /// The reaching time t_r in force (the worst-case bound from the first sample, or the
             /// detection time); 0 before the first sample.

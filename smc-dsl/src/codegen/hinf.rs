@@ -51,12 +51,12 @@ fn schedule_tokens(
     let cells_f = lit(cells as f64, s);
     let zero = lit(0.0, s);
     let one = lit(1.0, s);
-    let a: Vec<_> = (0..k).map(|i| format_ident!("a{i}")).collect();
-    let b: Vec<_> = (0..k).map(|i| format_ident!("b{i}")).collect();
+    let a: Vec<_> = (0..k).map(|i| format_ident!("__a{i}")).collect();
+    let b: Vec<_> = (0..k).map(|i| format_ident!("__b{i}")).collect();
     // named before the arrays: a binary expression as an array element trips clippy's
     // `possible_missing_comma` in macro-generated code
-    let pv: Vec<_> = (0..k).map(|i| format_ident!("p{i}")).collect();
-    let dv: Vec<_> = (0..k).map(|i| format_ident!("d{i}")).collect();
+    let pv: Vec<_> = (0..k).map(|i| format_ident!("__p{i}")).collect();
+    let dv: Vec<_> = (0..k).map(|i| format_ident!("__d{i}")).collect();
     let var = &t.var_name;
     let doc_table = format!(
         "P̂({var}) of (3.25) on {} uniform nodes over [{}, {}], certified between the nodes (interval arithmetic): per cell the upper triangles of P at its two ends.",
@@ -71,21 +71,21 @@ fn schedule_tokens(
 
         #[doc = #doc_fn]
         pub fn p_schedule(x: #ty) -> ::core::option::Option<([#ty; #k_lit], [#ty; #k_lit])> {
-            let u = #cell_of;
-            if !<#ty as ::smc_runtime::Real>::is_finite(u) {
+            let __u = #cell_of;
+            if !<#ty as ::smc_runtime::Real>::is_finite(__u) {
                 return ::core::option::Option::None;
             }
-            let (cell, f, slope) = if u <= #zero {
+            let (__cell, __f, __slope) = if __u <= #zero {
                 (0usize, #zero, #zero)
-            } else if u >= #cells_f {
+            } else if __u >= #cells_f {
                 (#last, #one, #zero)
             } else {
-                let c = u as usize;
-                (c, u - c as #ty, #inv_h)
+                let __c = __u as usize;
+                (__c, __u - __c as #ty, #inv_h)
             };
-            let [#(#a,)* #(#b),*] = *Self::P_TABLE.get(cell)?;
-            #(let #pv = #a + f * (#b - #a);)*
-            #(let #dv = (#b - #a) * slope;)*
+            let [#(#a,)* #(#b),*] = *Self::P_TABLE.get(__cell)?;
+            #(let #pv = #a + __f * (#b - #a);)*
+            #(let #dv = (#b - #a) * __slope;)*
             ::core::option::Option::Some(([#(#pv),*], [#(#dv),*]))
         }
     };
@@ -137,7 +137,7 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
                 ("u_s".into(), d.u_s[0]),
             ],
             quote! {
-                let u = u_c + u_s;
+                let __u = u_c + u_s;
             },
         )
     } else {
@@ -145,7 +145,7 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
         let names = |p: &str| -> Vec<proc_macro2::Ident> {
             (1..=mm).map(|k| format_ident!("{p}{k}")).collect()
         };
-        let (sg, uc, us) = (names("sigma"), names("u_c"), names("u_s"));
+        let (sg, uc, us) = (names("__sigma"), names("__u_c"), names("__u_s"));
         let uk = names("__u");
         for k in 0..mm {
             outs.push((sg[k].to_string(), d.sigma[k]));
@@ -156,7 +156,7 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
             outs,
             quote! {
                 #(let #uk = #uc + #us;)*
-                let u = [#(#uk),*];
+                let __u = [#(#uk),*];
                 let sigma = [#(#sg),*];
                 let u_c = [#(#uc),*];
                 let u_s = [#(#us),*];

@@ -26,16 +26,16 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
     // u_s = −β·ν/|ν| with ν = (HB)ᵀσ (m = 1), 0 at σ = 0; or −β·sign(HB)·sat(σ/φ)
     let switch = match d.phi {
         None => quote! {
-            let nu = hb * sigma;
-            let unit = if nu > #zero { #one } else if nu < #zero { -#one } else { #zero };
+            let __nu = __hb * sigma;
+            let __unit = if __nu > #zero { #one } else if __nu < #zero { -#one } else { #zero };
         },
         Some(phi) => {
             let inv = lit(1.0 / phi, s);
             quote! {
-                let q = sigma * #inv;
-                let q = if q > #one { #one } else if q < -#one { -#one } else { q };
-                let sg = if hb > #zero { #one } else if hb < #zero { -#one } else { #zero };
-                let unit = sg * q;
+                let __q = sigma * #inv;
+                let __q = if __q > #one { #one } else if __q < -#one { -#one } else { __q };
+                let __sg = if __hb > #zero { #one } else if __hb < #zero { -#one } else { #zero };
+                let __unit = __sg * __q;
             }
         }
     };
@@ -45,26 +45,26 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
                 if !self.started {
                     // σ(0) = 0: remember H e(0) at the first sample (4.4)
                     self.started = true;
-                    self.s0 = s_lin;
+                    self.s0 = __s_lin;
                 }
-                let sigma = s_lin - self.s0 - self.z;
+                let sigma = __s_lin - self.s0 - self.z;
             },
             quote!(started: bool, s0: #ty, z: #ty,),
             quote!(started: false, s0: #zero, z: #zero,),
             // a non-finite integrand (states far outside the domain) leaves z as it was, so one
             // bad sample does not latch every later sample into a fault
             quote! {
-                let z = self.z + #ts * drift;
-                if <#ty as ::smc_runtime::Real>::is_finite(z) {
-                    self.z = z;
+                let __z = self.z + #ts * __drift;
+                if <#ty as ::smc_runtime::Real>::is_finite(__z) {
+                    self.z = __z;
                 }
             },
             vec![
-                ("s_lin".to_string(), d.s_lin[0]),
-                ("drift".to_string(), d.drift[0]),
+                ("__s_lin".to_string(), d.s_lin[0]),
+                ("__drift".to_string(), d.drift[0]),
                 ("u_c".to_string(), d.kappa[0]),
-                ("hb".to_string(), d.hb[0]),
-                ("beta".to_string(), d.beta),
+                ("__hb".to_string(), d.hb[0]),
+                ("__beta".to_string(), d.beta),
             ],
         ),
         SurfaceForm::Linear => (
@@ -75,8 +75,8 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
             vec![
                 ("sigma".to_string(), d.s_lin[0]),
                 ("u_c".to_string(), d.kappa[0]),
-                ("hb".to_string(), d.hb[0]),
-                ("beta".to_string(), d.beta),
+                ("__hb".to_string(), d.hb[0]),
+                ("__beta".to_string(), d.beta),
             ],
         ),
     };
@@ -106,15 +106,15 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
         law: quote! {
             #sigma_stmt
             #switch
-            let u_s = -beta * unit;
-            let u = u_c + u_s;
+            let u_s = -__beta * __unit;
+            let __u = u_c + u_s;
         },
         post,
         out_fields: quote! {
             /// The gain β(e, t) of (4.5) at this sample.
             pub beta: #ty,
         },
-        out_values: quote!(beta,),
+        out_values: quote!(beta: __beta,),
         items,
         inputs: 1,
         pre: TokenStream::new(),

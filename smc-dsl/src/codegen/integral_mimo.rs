@@ -16,8 +16,10 @@ use crate::ir::{Model, Scalar};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
+/// `__{p}_0`, `__{p}_1`, …: generated locals carry the `__` prefix the DSL reserves, so they
+/// never shadow a user's state.
 fn names(p: &str, k: usize) -> Vec<Ident> {
-    (0..k).map(|i| format_ident!("{}_{}", p, i)).collect()
+    (0..k).map(|i| format_ident!("__{}_{}", p, i)).collect()
 }
 
 /// The controller.
@@ -56,11 +58,11 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
         for c in 0..mi {
             let e = d.hb[r * mi + c];
             if m.arena.as_const(e).is_none() {
-                outputs.push((format!("hb_{r}_{c}"), e));
+                outputs.push((format!("__hb_{r}_{c}"), e));
             }
         }
     }
-    outputs.push(("beta".into(), d.beta));
+    outputs.push(("__beta".into(), d.beta));
     let used: Vec<_> = outputs.iter().map(|o| o.1).collect();
     let (bind, leaves) = state_bindings(m, &used);
     let body = emit_block(m, &outputs, s, &leaves)?;
@@ -92,7 +94,7 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
                         Some(quote!(#l * #sg))
                     }
                     None => {
-                        let h = format_ident!("hb_{}_{}", r, c);
+                        let h = format_ident!("__hb_{}_{}", r, c);
                         Some(quote!(#h * #sg))
                     }
                 }
@@ -110,8 +112,8 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
         Some(phi) => {
             let inv = lit(1.0 / phi, s);
             quote! {{
-                let sn = #real::sqrt(#(#sigma * #sigma)+*) * #inv;
-                if sn < #one { sn } else { #one }
+                let __sn = #real::sqrt(#(#sigma * #sigma)+*) * #inv;
+                if __sn < #one { __sn } else { #one }
             }}
         }
     };
@@ -119,20 +121,20 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
     let law = quote! {
         #sigma_stmt
         #(#nu_stmts)*
-        let mu = {
-            let mut mu = #zero;
-            #(let q = #real::abs(#nu); if q > mu { mu = q; })*
-            mu
+        let __mu = {
+            let mut __mu = #zero;
+            #(let __q = #real::abs(#nu); if __q > __mu { __mu = __q; })*
+            __mu
         };
-        let (#(#a),*) = if mu > #zero && #real::is_finite(mu) {
-            #(let #a = #nu / mu;)*
-            let norm = #real::sqrt(#(#a * #a)+*);
-            let k = #scale / norm;
-            (#(#a * k),*)
+        let (#(#a),*) = if __mu > #zero && #real::is_finite(__mu) {
+            #(let #a = #nu / __mu;)*
+            let __norm = #real::sqrt(#(#a * #a)+*);
+            let __k = #scale / __norm;
+            (#(#a * __k),*)
         } else {
             (#(#zeros),*)
         };
-        #(let #u_s = -beta * #a;)*
+        #(let #u_s = -__beta * #a;)*
         #(let #u = #u_c + #u_s;)*
     };
     let post = if integral {
@@ -240,7 +242,7 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
             #[inline]
             pub fn step(&mut self, t: #ty, x: &[#ty; #n]) -> #out_name {
                 #bind
-                if !(#real::is_finite(t) && x.iter().all(|v| #real::is_finite(*v))) {
+                if !(#real::is_finite(t) && x.iter().all(|__v| #real::is_finite(*__v))) {
                     return self.fault();
                 }
                 #body
@@ -254,7 +256,7 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
                     sigma: [#(#sigma),*],
                     u_c: [#(#u_c),*],
                     u_s: [#(#u_s),*],
-                    beta,
+                    beta: __beta,
                     fault: false,
                 }
             }

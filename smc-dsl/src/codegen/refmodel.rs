@@ -48,10 +48,10 @@ pub fn reference_model(m: &Model, s: Scalar) -> Result<RefModelCode, String> {
         .rhs
         .iter()
         .enumerate()
-        .map(|(i, &e)| (format!("d{i}"), e))
+        .map(|(i, &e)| (format!("__d{i}"), e))
         .collect();
     let body = emit_block(m, &outs, s, &fleaves)?;
-    let ds: Vec<_> = (0..r.syms.len()).map(|i| format_ident!("d{i}")).collect();
+    let ds: Vec<_> = (0..r.syms.len()).map(|i| format_ident!("__d{i}")).collect();
     let used_t = model.rhs.iter().any(|&e| m.arena.depends_on(e, m.t));
     let tpat = if used_t { quote!(t) } else { quote!(_t) };
     let pats = r.syms.iter().zip(&names).map(|(x, n)| {
@@ -72,28 +72,28 @@ pub fn reference_model(m: &Model, s: Scalar) -> Result<RefModelCode, String> {
         leaves,
         update: quote! {
             // one RK4 step of the reference model over [t, t + T_s]
-            let psi = |#tpat: #ty, xd: &[#ty; #n]| -> [#ty; #n] {
-                let [#(#pats),*] = *xd;
+            let __psi = |#tpat: #ty, __xd: &[#ty; #n]| -> [#ty; #n] {
+                let [#(#pats),*] = *__xd;
                 #body
                 [#(#ds),*]
             };
-            let axpy = |a: &[#ty; #n], c: #ty, b: &[#ty; #n]| -> [#ty; #n] {
-                let mut out = *a;
-                for (o, bi) in out.iter_mut().zip(b.iter()) {
-                    *o += c * *bi;
+            let __axpy = |__a: &[#ty; #n], __c: #ty, __b: &[#ty; #n]| -> [#ty; #n] {
+                let mut __out = *__a;
+                for (__o, __bi) in __out.iter_mut().zip(__b.iter()) {
+                    *__o += __c * *__bi;
                 }
-                out
+                __out
             };
-            let x0 = self.xd;
-            let k1 = psi(t, &x0);
-            let k2 = psi(t + #half, &axpy(&x0, #half, &k1));
-            let k3 = psi(t + #half, &axpy(&x0, #half, &k2));
-            let k4 = psi(t + #h, &axpy(&x0, #h, &k3));
-            let mut next = x0;
-            for (((xn, a), (b, c)), d) in next.iter_mut().zip(k1.iter()).zip(k2.iter().zip(k3.iter())).zip(k4.iter()) {
-                *xn += #sixth * (*a + #two * *b + #two * *c + *d);
+            let __x0 = self.xd;
+            let __k1 = __psi(t, &__x0);
+            let __k2 = __psi(t + #half, &__axpy(&__x0, #half, &__k1));
+            let __k3 = __psi(t + #half, &__axpy(&__x0, #half, &__k2));
+            let __k4 = __psi(t + #h, &__axpy(&__x0, #h, &__k3));
+            let mut __next = __x0;
+            for (((__xn, __a), (__b, __c)), __d) in __next.iter_mut().zip(__k1.iter()).zip(__k2.iter().zip(__k3.iter())).zip(__k4.iter()) {
+                *__xn += #sixth * (*__a + #two * *__b + #two * *__c + *__d);
             }
-            self.xd = next;
+            self.xd = __next;
         },
         accessor: quote! {
             /// The reference model's current state x_d (advanced one sample per `step`).

@@ -39,8 +39,10 @@ fn block(
     })
 }
 
+/// `__{p}1`, `__{p}2`, …: generated locals carry the `__` prefix the DSL reserves, so they never
+/// shadow a user's joint or parameter name.
 fn idents(p: &str, n: usize) -> Vec<proc_macro2::Ident> {
-    (1..=n).map(|i| format_ident!("{}{}", p, i)).collect()
+    (1..=n).map(|i| format_ident!("__{}{}", p, i)).collect()
 }
 
 /// The controller tokens.
@@ -129,8 +131,8 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
                 #( let #g1 = #zero; )*
                 #( let #u = #uc + #sw_terms; )*
                 let [#(#uv),*] = [#zero; #n];
-                let sliding = false;
-                let k_now = [#(#kk),*];
+                let __sliding = false;
+                let __k_now = [#(#kk),*];
             }
         }
         RobotLaw::GainShaped {
@@ -163,28 +165,28 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
                 // a joint has reached its surface once σ_i changed sign (thesis §7.5: the scheme
                 // stays conventional SMC until every σ_i has reached zero)
                 #( let #rr = #rr || (self.started && #sig * #ps <= #zero); )*
-                let entering = !self.sliding && #(#rr)&&*;
+                let __entering = !self.sliding && #(#rr)&&*;
                 #( let #kk = if self.sliding { #kk } else { #eb + #eps }; )*
                 let [#(#uv),*] = if self.sliding { [#(#uv),*] } else { [#zero; #n] };
                 #( let #us = if #sig > #zero { -#one } else if #sig < #zero { #one } else { #zero }; )*
                 #( let #g1 = #al * #eb + #t1l * #edb + #rhol; )*
                 #( let #u = #uc + #kk * #us + #uv; )*
-                let sliding = self.sliding || entering;
-                let k_now = [#(#kk),*];
-                let next_k = if sliding { [#(#a2 * #kk + #b2 * <#ty as ::smc_runtime::Real>::abs(#sig)),*] } else { k_now };
-                let next_uv = if sliding { [#(#a1 * #uv + #b1 * #g1 * #us),*] } else { [#zero; #n] };
+                let __sliding = self.sliding || __entering;
+                let __k_now = [#(#kk),*];
+                let __next_k = if __sliding { [#(#a2 * #kk + #b2 * <#ty as ::smc_runtime::Real>::abs(#sig)),*] } else { __k_now };
+                let __next_uv = if __sliding { [#(#a1 * #uv + #b1 * #g1 * #us),*] } else { [#zero; #n] };
             }
         }
     };
     let commit = if gain_shaped {
         quote! {
-            if entering { self.t_r = t; }
-            self.sliding = sliding;
+            if __entering { self.t_r = t; }
+            self.sliding = __sliding;
             self.started = true;
             self.reached = [#(#rr),*];
             self.prev_sigma = [#(#sig),*];
-            self.k = next_k;
-            self.uv = next_uv;
+            self.k = __next_k;
+            self.uv = __next_uv;
         }
     } else {
         quote!()
@@ -281,15 +283,15 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
                 let [#(#dqpat),*] = *dq;
                 #body
                 #law
-                let u = [#(#psat),*];
+                let __u = [#(#psat),*];
                 let sigma = [#(#sig),*];
-                let uv_now = [#(#uv),*];
-                let gamma1 = [#(#g1),*];
-                if !(u.iter().chain(sigma.iter()).chain(k_now.iter()).chain(gamma1.iter()).all(|v| <#ty as ::smc_runtime::Real>::is_finite(*v))) {
+                let __uv_now = [#(#uv),*];
+                let __gamma1 = [#(#g1),*];
+                if !(__u.iter().chain(sigma.iter()).chain(__k_now.iter()).chain(__gamma1.iter()).all(|__v| <#ty as ::smc_runtime::Real>::is_finite(*__v))) {
                     return self.fault();
                 }
                 #commit
-                #out_name { u, sigma, k: k_now, uv: uv_now, gamma1, sliding, fault: false }
+                #out_name { u: __u, sigma, k: __k_now, uv: __uv_now, gamma1: __gamma1, sliding: __sliding, fault: false }
             }
 
             fn fault(&mut self) -> #out_name {
@@ -309,7 +311,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
     let mut outs = Vec::new();
     for i in 0..n {
         for j in 0..n {
-            outs.push((format!("m{}_{}", i + 1, j + 1), m.mass[i][j]));
+            outs.push((format!("__m{}_{}", i + 1, j + 1), m.mass[i][j]));
         }
     }
     let mut bias = Vec::new();
@@ -319,7 +321,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
             let t = a.mul(m.coriolis[i][k], m.dq[k].id);
             s = a.add(s, t);
         }
-        bias.push((format!("b{}", i + 1), s));
+        bias.push((format!("__b{}", i + 1), s));
     }
     let mut leaves: Vec<(Id, TokenStream)> = Vec::new();
     for s in m.q.iter().chain(m.dq.iter()) {
@@ -353,7 +355,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
     let rows: Vec<TokenStream> = (0..n)
         .map(|i| {
             let r: Vec<_> = (0..n)
-                .map(|j| format_ident!("m{}_{}", i + 1, j + 1))
+                .map(|j| format_ident!("__m{}_{}", i + 1, j + 1))
                 .collect();
             quote!([#(#r),*])
         })
@@ -363,7 +365,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
     let sats: Vec<TokenStream> = m
         .saturation
         .iter()
-        .zip(idents("__u", n))
+        .zip(idents("u", n))
         .map(|(&s, x)| {
             if s.is_finite() {
                 let v = f64_tokens(s);
@@ -373,7 +375,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
             }
         })
         .collect();
-    let un = idents("__u", n);
+    let un = idents("u", n);
     Ok(quote! {
         /// The declared inertia matrix M(q) with the parameters `p` (order of `PARAM_NAMES`).
         pub fn mass_matrix(p: &[f64; #np], q: &[f64; #n]) -> [[f64; #n]; #n] {
@@ -420,11 +422,11 @@ impl StepExprs {
     fn outputs(&self) -> Vec<(String, Id)> {
         let mut outs = Vec::new();
         for i in 0..self.sigma.len() {
-            outs.push((format!("sigma{}", i + 1), self.sigma[i]));
-            outs.push((format!("uc{}", i + 1), self.uc[i]));
-            outs.push((format!("eb{}", i + 1), self.eb[i]));
+            outs.push((format!("__sigma{}", i + 1), self.sigma[i]));
+            outs.push((format!("__uc{}", i + 1), self.uc[i]));
+            outs.push((format!("__eb{}", i + 1), self.eb[i]));
             if let Some(&x) = self.edb.get(i) {
-                outs.push((format!("edb{}", i + 1), x));
+                outs.push((format!("__edb{}", i + 1), x));
             }
         }
         outs

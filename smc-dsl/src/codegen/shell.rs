@@ -26,7 +26,9 @@ pub struct Shell<'a> {
     pub init: TokenStream,
     /// Expressions computed by the shared block (σ, u_c …), bound as `let name`.
     pub outputs: Vec<(String, Id)>,
-    /// The law: statements after the block that define at least `u` and `u_s`.
+    /// The law: statements after the block that define at least `__u` and `u_s`. Every local a
+    /// scheme binds is `__`-prefixed (reserved in the DSL) or a reserved name (`sigma`, `u_c`,
+    /// `u_s`), so it can never shadow a user's state of the same name.
     pub law: TokenStream,
     /// State updates after `u` was found finite.
     pub post: TokenStream,
@@ -77,12 +79,12 @@ pub fn shell(sh: Shell) -> Result<TokenStream, String> {
         let k = proc_macro2::Literal::usize_unsuffixed(sh.inputs);
         (
             quote!([#ty; #k]),
-            quote!(u.iter().chain(sigma.iter()).chain(u_c.iter()).all(|v| <#ty as ::smc_runtime::Real>::is_finite(*v))),
+            quote!(__u.iter().chain(sigma.iter()).chain(u_c.iter()).all(|__v| <#ty as ::smc_runtime::Real>::is_finite(*__v))),
         )
     } else {
         (
             ty.clone(),
-            quote!(<#ty as ::smc_runtime::Real>::is_finite(u)
+            quote!(<#ty as ::smc_runtime::Real>::is_finite(__u)
                 && <#ty as ::smc_runtime::Real>::is_finite(sigma)
                 && <#ty as ::smc_runtime::Real>::is_finite(u_c)),
         )
@@ -160,7 +162,7 @@ pub fn shell(sh: Shell) -> Result<TokenStream, String> {
             pub fn step(&mut self, t: #ty, x: &[#ty; #n]) -> #out_name {
                 #bind
                 #rm_bind
-                if !(<#ty as ::smc_runtime::Real>::is_finite(t) && x.iter().all(|v| <#ty as ::smc_runtime::Real>::is_finite(*v))) {
+                if !(<#ty as ::smc_runtime::Real>::is_finite(t) && x.iter().all(|__v| <#ty as ::smc_runtime::Real>::is_finite(*__v))) {
                     return self.fault();
                 }
                 #pre
@@ -171,7 +173,7 @@ pub fn shell(sh: Shell) -> Result<TokenStream, String> {
                 }
                 #post
                 #rm_update
-                #out_name { u, sigma, u_c, u_s, #out_values fault: false }
+                #out_name { u: __u, sigma, u_c, u_s, #out_values fault: false }
             }
 
             #reference

@@ -71,12 +71,12 @@ fn disturbance_fn(
     } else {
         quote!(t)
     };
-    let names: Vec<_> = (0..nd).map(|i| format_ident!("w{i}")).collect();
+    let names: Vec<_> = (0..nd).map(|i| format_ident!("__w{i}")).collect();
     let block = |m: &Model, v: &[Id]| -> Result<TokenStream, String> {
         let outs: Vec<(String, Id)> = v
             .iter()
             .enumerate()
-            .map(|(i, &e)| (format!("w{i}"), e))
+            .map(|(i, &e)| (format!("__w{i}"), e))
             .collect();
         let b = emit_block(m, &outs, Scalar::F64, &leaves)?;
         Ok(quote!({ #b [#(#names),*] }))
@@ -150,11 +150,11 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let outs: Vec<(String, Id)> = before
         .iter()
         .enumerate()
-        .map(|(i, &r)| (format!("dx{i}"), r))
+        .map(|(i, &r)| (format!("__dx{i}"), r))
         .collect();
     let mut body = emit_block(&m, &outs, s, &leaves)?;
     let dx: Vec<_> = (0..m.states.len())
-        .map(|i| format_ident!("dx{i}"))
+        .map(|i| format_ident!("__dx{i}"))
         .collect();
     body = quote!({ #body [#(#dx),*] });
     // surges in time order: the latest one whose time has passed is in force
@@ -163,7 +163,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         let outs: Vec<(String, Id)> = after
             .iter()
             .enumerate()
-            .map(|(i, &r)| (format!("dx{i}"), r))
+            .map(|(i, &r)| (format!("__dx{i}"), r))
             .collect();
         let b = emit_block(&m, &outs, s, &leaves)?;
         let at = lit(sg.at, s);
@@ -183,8 +183,8 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let dist_fn = disturbance_fn(&mut m, spec, &surges)?;
     let (u_param, u_bind) = if multi {
         (
-            quote!(u: [f64; #m_inputs]),
-            quote!(let [#(#u_names),*] = u;),
+            quote!(__u: [f64; #m_inputs]),
+            quote!(let [#(#u_names),*] = __u;),
         )
     } else {
         (quote!(#u_name: f64), TokenStream::new())

@@ -193,6 +193,13 @@ impl Arena {
         }
     }
 
+    /// Every symbol name created in this arena (the description's names and the derived ones
+    /// such as `e1`, `x1d`): generated code may bind a local without the reserved `__` prefix
+    /// only under one of these names (tested in `tests/tests/hygiene.rs`).
+    pub fn symbol_names(&self) -> impl Iterator<Item = &str> {
+        self.names.iter().map(String::as_str)
+    }
+
     /// The symbol called `name` if it has been created.
     pub fn lookup_sym(&self, name: &str) -> Option<Id> {
         self.name_ids

@@ -39,9 +39,10 @@ pub struct Block {
 /// rustc meets pathological nesting.
 pub const MAX_INLINE_DEPTH: u32 = 32;
 
-/// [`lower_with_prefix`] with temporaries named `t0`, `t1`, ….
+/// [`lower_with_prefix`] with temporaries named `__t0`, `__t1`, …: the `__` prefix is reserved
+/// in the DSL, so a temporary can never shadow a user's state or parameter of the same name.
 pub fn lower(arena: &Arena, outputs: &[(String, Id)]) -> Block {
-    lower_with_prefix(arena, outputs, "t")
+    lower_with_prefix(arena, outputs, "__t")
 }
 
 /// Lowers `outputs` to a [`Block`]. A node gets a temporary (named `prefix` + number) when it is
