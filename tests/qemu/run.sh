@@ -12,7 +12,9 @@ mkdir -p "$OUT"
 
 if ! command -v qemu-system-arm >/dev/null; then
   echo "-- installing qemu-system-arm (Debian)"
-  if ! (DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends qemu-system-arm >"$OUT/apt.log" 2>&1); then
+  install() { DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends qemu-system-arm >>"$OUT/apt.log" 2>&1; }
+  # a fresh machine may have no package lists yet: refresh them once if the first try fails
+  if ! install && ! (apt-get update -q >>"$OUT/apt.log" 2>&1 && install); then
     tail -5 "$OUT/apt.log" || true
     echo "SKIPPED: qemu-system-arm is not installed and could not be installed; the QEMU run did not happen"
     exit 0
