@@ -5,7 +5,8 @@
 //! single-precision FPU) and brackets every `step()` with two marker stores that the
 //! instruction-count plugin (`plugin/insn_count.c`) watches; the host binary (`bin/host.rs`) runs
 //! it natively and compares. Same source, same `libm`-free f32 routines of `smc-runtime`: the two
-//! must agree to f32 precision (in practice bit for bit).
+//! must agree to f32 precision (in practice bit for bit). Two hand-written laws (`hand.rs`) run on
+//! the same inputs as their generated counterparts: the instruction-count baseline of SPEC §6.
 //!
 //! Inside a bracket the inputs pass through `black_box` after the begin marker and the outputs
 //! before the end marker, so the optimiser cannot move any of the step's work out of it.
@@ -13,6 +14,7 @@
 
 #[path = "../../embedded/src/controllers.rs"]
 pub mod controllers;
+pub mod hand;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
@@ -204,6 +206,48 @@ pub fn run(sink: &mut impl Sink) {
                 k,
                 o.fault as u32 | (o.sliding as u32) << 1,
                 &v,
+            );
+        }
+    }
+    // the hand-written baselines, on the same inputs as their generated counterparts
+    {
+        sink.group("HandCase1Sat");
+        let c = hand::HandCase1Sat {
+            k: 10.1,
+            alpha: 0.1,
+        };
+        let mut r = Lcg(0x5eed_0001);
+        for k in 0..STEPS {
+            let t = k as f32 * 1e-3;
+            let x = [r.next(-2.0, 2.0), r.next(-2.0, 2.0)];
+            sink.begin();
+            let o = black_box(c.step(t, &black_box(x)));
+            sink.end();
+            emit(
+                sink,
+                "HandCase1Sat",
+                k,
+                o.fault as u32,
+                &[o.u, o.sigma, o.u_c, o.u_s],
+            );
+        }
+    }
+    {
+        sink.group("HandHinfEx1");
+        let c = hand::HandHinfEx1::from_report(&HinfEx1::REPORT, 0.1, 1.0, 0.1);
+        let mut r = Lcg(0x5eed_0002);
+        for k in 0..STEPS {
+            let t = k as f32 * 1e-3;
+            let x = [r.next(-1.0, 1.0), r.next(-1.0, 1.0), r.next(-2.0, 2.0)];
+            sink.begin();
+            let o = black_box(c.step(t, &black_box(x)));
+            sink.end();
+            emit(
+                sink,
+                "HandHinfEx1",
+                k,
+                o.fault as u32,
+                &[o.u, o.sigma, o.u_c, o.u_s],
             );
         }
     }

@@ -38,6 +38,45 @@ fn ulps(a: f32, b: f32) -> u64 {
     (key(a) - key(b)).unsigned_abs()
 }
 
+/// Generated controllers and their hand-written baselines (same inputs).
+const HAND_PAIRS: [(&str, &str); 2] = [("Case1Sat", "HandCase1Sat"), ("HinfEx1", "HandHinfEx1")];
+
+/// The hand-written law must compute what the generated one does (to f32 rounding of a different
+/// operation order): otherwise the instruction comparison would be of different laws.
+fn agree(lines: &[String], generated: &str, hand: &str) -> Result<(), String> {
+    let values = |name: &str| -> Vec<Vec<f32>> {
+        let tag = format!("C {name} ");
+        lines
+            .iter()
+            .filter(|l| l.starts_with(&tag))
+            .map(|l| {
+                l.split(' ')
+                    .skip(4)
+                    .filter_map(|v| u32::from_str_radix(v, 16).ok().map(f32::from_bits))
+                    .collect()
+            })
+            .collect()
+    };
+    let (g, h) = (values(generated), values(hand));
+    if g.len() != h.len() || g.is_empty() {
+        return Err(format!(
+            "{generated} and {hand} ran different numbers of samples"
+        ));
+    }
+    let mut worst = 0f32;
+    for (a, b) in g.iter().zip(&h) {
+        for (x, y) in a.iter().zip(b) {
+            let d = (x - y).abs() / x.abs().max(y.abs()).max(1.0);
+            if !(d <= 1e-3) {
+                return Err(format!("{hand} differs from {generated}: {y} vs {x}"));
+            }
+            worst = worst.max(d);
+        }
+    }
+    println!("{hand} computes the law of {generated}: largest relative difference {worst:.1e}");
+    Ok(())
+}
+
 fn compare(qemu_out: &str, plugin_log: &str) -> Result<(), String> {
     let mut host = Collect::default();
     run(&mut host);
@@ -130,6 +169,24 @@ fn compare(qemu_out: &str, plugin_log: &str) -> Result<(), String> {
         let max = sub.iter().max().copied().unwrap_or(0);
         let mean = sub.iter().sum::<u64>() as f64 / sub.len() as f64;
         println!("{name:<16} {min:>8} {mean:>8.1} {max:>8}");
+    }
+    let mean_of = |name: &str| -> Option<f64> {
+        let g = names
+            .iter()
+            .position(|n| *n == name)
+            .and_then(|i| groups.get(i))?;
+        let sum: u64 = g.iter().map(|&n| n.saturating_sub(base)).sum();
+        Some(sum as f64 / g.len().max(1) as f64)
+    };
+    for (generated, hand) in HAND_PAIRS {
+        agree(&host.lines, generated, hand)?;
+        let (Some(g), Some(h)) = (mean_of(generated), mean_of(hand)) else {
+            return Err(format!("no counts for {generated} / {hand}"));
+        };
+        println!(
+            "{generated} generated / hand-written: {g:.1} / {h:.1} instructions = {:.3}",
+            g / h
+        );
     }
     Ok(())
 }
