@@ -67,7 +67,7 @@ fn agree(lines: &[String], generated: &str, hand: &str) -> Result<(), String> {
     for (a, b) in g.iter().zip(&h) {
         for (x, y) in a.iter().zip(b) {
             let d = (x - y).abs() / x.abs().max(y.abs()).max(1.0);
-            if !(d <= 1e-3) {
+            if d.is_nan() || d > 1e-3 {
                 return Err(format!("{hand} differs from {generated}: {y} vs {x}"));
             }
             worst = worst.max(d);
