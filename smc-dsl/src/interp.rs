@@ -5,8 +5,13 @@
 //! code needs a reference to be tested and benchmarked against. Both read the designed σ(x, t),
 //! u_c(x, t), the gain and the switching function from the same [`Compiled`]; the plant truth is
 //! the one `codegen::sim` emits (true parameters, declared disturbance, surges).
+//!
+//! Multi-input `integral` and `hinf` designs (m > 1) are stepped with [`Interpreter::step_vec`]
+//! (one entry per input); [`Interpreter::step`] is the single-input view of the same sample.
 
 pub mod robot;
+mod schedule;
+mod vector;
 
 use crate::codegen::sim::true_plant;
 use crate::design::filtering::Reaching;
@@ -58,6 +63,28 @@ pub struct Output {
     pub fault: bool,
 }
 
+/// One controller sample of an m-input controller, the fields of the generated `NameOutput`
+/// with `[T; m]` arrays (one entry per input, in the order of `inputs:`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MimoOutput {
+    /// u = u_c + u_s (0 on a fault).
+    pub u: Vec<f64>,
+    /// σ.
+    pub sigma: Vec<f64>,
+    /// Compensation control u_c.
+    pub u_c: Vec<f64>,
+    /// Switching control u_s.
+    pub u_s: Vec<f64>,
+    /// A measurement or the result was not finite.
+    pub fault: bool,
+}
+
+/// A sample with the chapter-2 LPF1 output u_v (single input only).
+struct Sample {
+    out: MimoOutput,
+    u_v: f64,
+}
+
 /// The law after σ and u_c: what differs between the schemes.
 #[derive(Debug, Clone)]
 enum Law {
@@ -72,12 +99,18 @@ enum Law {
         lpf1: (f64, f64),
         lpf2: Option<(f64, f64, f64)>,
     },
-    /// Chapter 3: u = u_c + u_s with the smoothed unit vector u_s (3.34) an expression of its own.
-    Hinf { u_s: Id },
-    /// Chapter 4: σ = He − He(0) − z (integral) or He (linear), u = κ − β·unit.
+    /// Chapter 3: u = u_c + u_s with the smoothed unit vector u_s (3.34) an expression of its own
+    /// (one per input), P̂(x_s) looked up from the certified table when scheduled.
+    Hinf {
+        u_s: Vec<Id>,
+        schedule: Option<Box<schedule::Lookup>>,
+    },
+    /// Chapter 4: σ = He − He(0) − z (integral) or He (linear), u = κ − β·unit; m > 1: the unit
+    /// vector ν/‖ν‖, ν = (HB)ᵀσ, of `codegen::integral_mimo`.
     Integral {
-        drift: Id,
-        hb: Id,
+        drift: Vec<Id>,
+        /// HB, row-major m×m.
+        hb: Vec<Id>,
         beta: Id,
         phi: Option<f64>,
         integral: bool,
@@ -93,8 +126,10 @@ struct Memory {
     sliding: bool,
     u_v: f64,
     k: f64,
-    s0: f64,
-    z: f64,
+    s0: Vec<f64>,
+    z: Vec<f64>,
+    /// Leaves bound per sample (the scheduled P̂ᵢⱼ, ∂P̂ᵢⱼ).
+    leaves: Vec<(Id, f64)>,
 }
 
 /// The plant truth in force from `at` on.
@@ -108,11 +143,11 @@ struct Phase {
 #[derive(Debug, Clone)]
 pub struct Interpreter {
     model: Model,
-    sigma: Id,
-    u_c: Id,
+    sigma: Vec<Id>,
+    u_c: Vec<Id>,
     law: Law,
     memory: Memory,
-    input: Option<Id>,
+    inputs: Vec<Id>,
     /// Base truth first, then the surges in time order.
     phases: Vec<Phase>,
 }
@@ -129,8 +164,8 @@ impl Interpreter {
                     InterpError::NonConstantGain(model.arena.display(d.gain).to_string())
                 })?;
                 (
-                    d.sigma,
-                    d.u_c,
+                    vec![d.sigma],
+                    vec![d.u_c],
                     Law::Classic {
                         gain,
                         switching: d.switching,
@@ -150,37 +185,53 @@ impl Interpreter {
                         (a, b, g.q)
                     }),
                 };
-                (d.sigma, d.u_c, law)
+                (vec![d.sigma], vec![d.u_c], law)
             }
-            Design::Integral(d) => match (&d.s_lin[..], &d.kappa[..], &d.drift[..], &d.hb[..]) {
-                ([s_lin], [kappa], [drift], [hb]) => (
-                    *s_lin,
-                    *kappa,
+            Design::Integral(d) => {
+                let mi = d.kappa.len();
+                if mi == 0 || d.s_lin.len() != mi || d.drift.len() != mi || d.hb.len() != mi * mi {
+                    return Err(InterpError::Unsupported(format!(
+                        "an `integral` design with {mi} inputs and {} surface rows",
+                        d.s_lin.len()
+                    )));
+                }
+                (
+                    d.s_lin.clone(),
+                    d.kappa.clone(),
                     Law::Integral {
-                        drift: *drift,
-                        hb: *hb,
+                        drift: d.drift.clone(),
+                        hb: d.hb.clone(),
                         beta: d.beta,
                         phi: d.phi,
                         integral: d.form == crate::design::integral::SurfaceForm::Integral,
                     },
-                ),
-                _ => {
-                    return Err(InterpError::Unsupported(format!(
-                    "the multi-input `integral` scheme ({} inputs; use the generated controller)",
-                    d.kappa.len()
-                )))
-                }
-            },
+                )
+            }
             Design::Hinf(d) => {
-                match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
-                    ([sigma], [u_c], [u_s]) => (*sigma, *u_c, Law::Hinf { u_s: *u_s }),
-                    _ => return Err(InterpError::Unsupported(
-                        "`hinf` with a vector x2 (several inputs; use the generated controller)"
-                            .into(),
-                    )),
+                let mi = d.sigma.len();
+                if mi == 0 || d.u_c.len() != mi || d.u_s.len() != mi {
+                    return Err(InterpError::Unsupported(
+                        "a `hinf` design without an input".into(),
+                    ));
                 }
+                let states: Vec<Id> = model.states.iter().map(|s| s.id).collect();
+                let schedule = match &d.scheduled {
+                    None => None,
+                    Some(sch) => Some(Box::new(schedule::Lookup::new(sch, &states).ok_or_else(
+                        || InterpError::Unsupported("a P̂ scheduled on a non-state".into()),
+                    )?)),
+                };
+                (
+                    d.sigma.clone(),
+                    d.u_c.clone(),
+                    Law::Hinf {
+                        u_s: d.u_s.clone(),
+                        schedule,
+                    },
+                )
             }
         };
+        let mi = u_c.len();
         let memory = Memory {
             xd: model
                 .reference
@@ -192,9 +243,11 @@ impl Interpreter {
                 Law::Filtering { k0, .. } => *k0,
                 Law::Classic { .. } | Law::Integral { .. } | Law::Hinf { .. } => 0.0,
             },
+            s0: vec![0.0; mi],
+            z: vec![0.0; mi],
             ..Memory::default()
         };
-        let input = model.inputs.first().map(|u| u.id);
+        let inputs = model.inputs.iter().map(|u| u.id).collect();
         let mut phases = Vec::new();
         if let Some(spec) = model.simulate.clone() {
             let base =
@@ -222,7 +275,7 @@ impl Interpreter {
             u_c,
             law,
             memory,
-            input,
+            inputs,
             phases,
         })
     }
@@ -242,19 +295,28 @@ impl Interpreter {
         self.model.sample_time
     }
 
+    /// Number of inputs m (the length of every [`MimoOutput`] field).
+    pub fn inputs(&self) -> usize {
+        self.u_c.len()
+    }
+
     /// Whether the description declared a plant truth (`simulate:`).
     pub fn has_plant(&self) -> bool {
         !self.phases.is_empty()
     }
 
-    fn eval(&self, e: Id, t: f64, x: &[f64], u: f64) -> Result<f64, InterpError> {
+    fn eval(&self, e: Id, t: f64, x: &[f64], u: &[f64]) -> Result<f64, InterpError> {
         let m = &self.model;
         let env = |id: Id| -> Option<f64> {
             if id == m.t {
                 return Some(t);
             }
-            if Some(id) == self.input {
-                return Some(u);
+            if let Some(i) = self.inputs.iter().position(|s| *s == id) {
+                // the controller's expressions never read u; `plant_vec` checks the length
+                return Some(u.get(i).copied().unwrap_or(0.0));
+            }
+            if let Some(v) = self.memory.leaves.iter().find(|l| l.0 == id) {
+                return Some(v.1);
             }
             if let Some(i) = m.states.iter().position(|s| s.id == id) {
                 return x.get(i).copied();
@@ -288,25 +350,83 @@ impl Interpreter {
         self.clone().step(t, x)
     }
 
+    /// [`control`](Self::control) for any number of inputs.
+    pub fn control_vec(&self, t: f64, x: &[f64]) -> Result<MimoOutput, InterpError> {
+        self.clone().step_vec(t, x)
+    }
+
     /// One controller sample at `t` for the measured state `x`, advancing the controller's memory
     /// (reference model, filters, phase) exactly as the generated `step` does, with its fault
-    /// rule: a non-finite `t`, `x` or result gives `u = 0` and `fault = true`.
+    /// rule: a non-finite `t`, `x` or result gives `u = 0` and `fault = true`. Single-input
+    /// controllers only (a multi-input one is an `Unsupported` error: use
+    /// [`step_vec`](Self::step_vec)).
     pub fn step(&mut self, t: f64, x: &[f64]) -> Result<Output, InterpError> {
+        if self.inputs() != 1 {
+            return Err(InterpError::Unsupported(format!(
+                "`step` on a controller with {} inputs (use `step_vec`)",
+                self.inputs()
+            )));
+        }
+        let s = self.sample(t, x)?;
+        let first = |v: &[f64]| v.first().copied().unwrap_or(0.0);
+        Ok(Output {
+            u: first(&s.out.u),
+            sigma: first(&s.out.sigma),
+            u_c: first(&s.out.u_c),
+            u_s: first(&s.out.u_s),
+            u_v: s.u_v,
+            fault: s.out.fault,
+        })
+    }
+
+    /// One controller sample of an m-input controller (m ≥ 1), advancing its memory as
+    /// [`step`](Self::step) does: the `[T; m]` fields of the generated output.
+    pub fn step_vec(&mut self, t: f64, x: &[f64]) -> Result<MimoOutput, InterpError> {
+        Ok(self.sample(t, x)?.out)
+    }
+
+    fn sample(&mut self, t: f64, x: &[f64]) -> Result<Sample, InterpError> {
         self.check_len(x)?;
-        let fault = Output {
-            fault: true,
-            ..Output::default()
+        let mi = self.inputs();
+        let fault = Sample {
+            out: MimoOutput {
+                u: vec![0.0; mi],
+                sigma: vec![0.0; mi],
+                u_c: vec![0.0; mi],
+                u_s: vec![0.0; mi],
+                fault: true,
+            },
+            u_v: 0.0,
         };
         if !t.is_finite() || !x.iter().all(|v| v.is_finite()) {
             return Ok(fault);
         }
-        let mut sigma = self.eval(self.sigma, t, x, 0.0)?;
-        let u_c = self.eval(self.u_c, t, x, 0.0)?;
-        let mut drift_now = 0.0;
-        let (u, u_s, u_v, u_sw) = match self.law.clone() {
+        // the scheduled P̂(x_s) is looked up before anything else, as `p_schedule` in `step`
+        self.memory.leaves = match &self.law {
+            Law::Hinf {
+                schedule: Some(s), ..
+            } => match s.leaves(x) {
+                Some(l) => l,
+                None => return Ok(fault),
+            },
+            _ => Vec::new(),
+        };
+        let mut sigma = self
+            .sigma
+            .iter()
+            .map(|&e| self.eval(e, t, x, &[]))
+            .collect::<Result<Vec<_>, _>>()?;
+        let u_c = self
+            .u_c
+            .iter()
+            .map(|&e| self.eval(e, t, x, &[]))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut drift_now = Vec::new();
+        let mut u_v = 0.0;
+        let mut u_sw = 0.0;
+        let u_s: Vec<f64> = match self.law.clone() {
             Law::Classic { gain, switching } => {
-                let u_s = -gain * switching.eval(sigma);
-                (u_c + u_s, u_s, 0.0, 0.0)
+                vec![-gain * switching.eval(sigma.first().copied().unwrap_or(f64::NAN))]
             }
             Law::Filtering {
                 rho,
@@ -315,18 +435,19 @@ impl Interpreter {
                 reaching,
                 ..
             } => {
-                let rho = self.eval(rho, t, x, 0.0)?;
+                let s = sigma.first().copied().unwrap_or(f64::NAN);
+                let rho = self.eval(rho, t, x, &[])?;
                 let mem = &mut self.memory;
                 let reached = match reaching {
                     Reaching::WorstCaseBound => {
                         if !mem.started {
                             mem.started = true;
-                            mem.t_r = t + sigma.abs() * tr_factor;
+                            mem.t_r = t + s.abs() * tr_factor;
                         }
                         t >= mem.t_r
                     }
                     Reaching::Detect { eps } => {
-                        let r = sigma.abs() <= eps;
+                        let r = s.abs() <= eps;
                         if r && !mem.sliding {
                             mem.t_r = t;
                         }
@@ -338,18 +459,19 @@ impl Interpreter {
                     mem.u_v = 0.0;
                     mem.k = k0;
                 }
-                let u_sw = -Switching::Sign.eval(sigma * rho);
-                let (k_s, u_v) = if mem.sliding {
-                    (mem.k, mem.u_v)
+                u_sw = -Switching::Sign.eval(s * rho);
+                let k_s = if mem.sliding {
+                    u_v = mem.u_v;
+                    mem.k
                 } else {
-                    (k0, 0.0)
+                    k0
                 };
-                (u_c + k_s * u_sw + u_v, k_s * u_sw, u_v, u_sw)
+                vec![k_s * u_sw]
             }
-            Law::Hinf { u_s } => {
-                let u_s = self.eval(u_s, t, x, 0.0)?;
-                (u_c + u_s, u_s, 0.0, 0.0)
-            }
+            Law::Hinf { u_s, .. } => u_s
+                .iter()
+                .map(|&e| self.eval(e, t, x, &[]))
+                .collect::<Result<Vec<_>, _>>()?,
             Law::Integral {
                 drift,
                 hb,
@@ -357,26 +479,37 @@ impl Interpreter {
                 phi,
                 integral,
             } => {
-                let hb = self.eval(hb, t, x, 0.0)?;
-                let beta = self.eval(beta, t, x, 0.0)?;
+                let hb = hb
+                    .iter()
+                    .map(|&e| self.eval(e, t, x, &[]))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let beta = self.eval(beta, t, x, &[])?;
                 if integral {
-                    drift_now = self.eval(drift, t, x, 0.0)?;
+                    drift_now = drift
+                        .iter()
+                        .map(|&e| self.eval(e, t, x, &[]))
+                        .collect::<Result<Vec<_>, _>>()?;
                     let mem = &mut self.memory;
                     if !mem.started {
                         mem.started = true;
-                        mem.s0 = sigma;
+                        mem.s0.clone_from(&sigma);
                     }
-                    sigma = sigma - mem.s0 - mem.z;
+                    for ((s, s0), z) in sigma.iter_mut().zip(&mem.s0).zip(&mem.z) {
+                        *s = *s - s0 - z;
+                    }
                 }
-                let unit = match phi {
-                    None => Switching::Sign.eval(hb * sigma),
-                    Some(p) => Switching::Sign.eval(hb) * (sigma / p).clamp(-1.0, 1.0),
+                let unit = match (&hb[..], &sigma[..]) {
+                    ([hb], [s]) => vec![match phi {
+                        None => Switching::Sign.eval(hb * s),
+                        Some(p) => Switching::Sign.eval(*hb) * (s / p).clamp(-1.0, 1.0),
+                    }],
+                    _ => vector::unit(&hb, &sigma, phi),
                 };
-                let u_s = -beta * unit;
-                (u_c + u_s, u_s, 0.0, 0.0)
+                unit.iter().map(|a| -beta * a).collect()
             }
         };
-        if !(u.is_finite() && sigma.is_finite() && u_c.is_finite()) {
+        let u: Vec<f64> = u_c.iter().zip(&u_s).map(|(c, s)| c + s + u_v).collect();
+        if !(u.iter().chain(&sigma).chain(&u_c).all(|v| v.is_finite()) && u.len() == mi) {
             return Ok(fault);
         }
         if let Law::Filtering { lpf1, lpf2, .. } = &self.law {
@@ -384,24 +517,34 @@ impl Interpreter {
             if mem.sliding {
                 mem.u_v = lpf1.0 * mem.u_v + lpf1.1 * u_sw;
                 if let Some((a, b, q)) = lpf2 {
-                    mem.k = a * mem.k + b * sigma.abs().powf(*q);
+                    let s = sigma.first().copied().unwrap_or(0.0);
+                    mem.k = a * mem.k + b * s.abs().powf(*q);
                 }
             }
         }
         if let Law::Integral { integral: true, .. } = &self.law {
-            let z = self.memory.z + self.model.sample_time * drift_now;
-            if z.is_finite() {
+            let ts = self.model.sample_time;
+            let z: Vec<f64> = self
+                .memory
+                .z
+                .iter()
+                .zip(&drift_now)
+                .map(|(z, d)| z + ts * d)
+                .collect();
+            if z.iter().all(|v| v.is_finite()) {
                 self.memory.z = z;
             }
         }
         self.advance_reference(t)?;
-        Ok(Output {
-            u,
-            sigma,
-            u_c,
-            u_s,
+        Ok(Sample {
+            out: MimoOutput {
+                u,
+                sigma,
+                u_c,
+                u_s,
+                fault: false,
+            },
             u_v,
-            fault: false,
         })
     }
 
@@ -476,14 +619,32 @@ impl Interpreter {
         else {
             return Ok(0.0);
         };
-        Ok(x.first().copied().unwrap_or(0.0) - self.eval(r, t, x, 0.0)?)
+        Ok(x.first().copied().unwrap_or(0.0) - self.eval(r, t, x, &[])?)
     }
 
     /// The true plant ẋ = f(t, x, u) with the disturbance (and surge) in force at `t`, written
     /// into `out`.
     pub fn plant(&self, t: f64, x: &[f64], u: f64, out: &mut [f64]) -> Result<(), InterpError> {
+        self.plant_vec(t, x, &[u], out)
+    }
+
+    /// [`plant`](Self::plant) with one entry of `u` per declared input.
+    pub fn plant_vec(
+        &self,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), InterpError> {
         self.check_len(x)?;
         self.check_len(out)?;
+        if u.len() != self.model.inputs.len() {
+            return Err(InterpError::Eval(format!(
+                "expected {} inputs, got {}",
+                self.model.inputs.len(),
+                u.len()
+            )));
+        }
         let phase = self
             .phases
             .iter()

@@ -8,6 +8,7 @@
 mod check;
 mod gen;
 mod sim;
+mod sim_mimo;
 mod sim_robot;
 mod svg;
 

@@ -133,7 +133,6 @@ pub(super) fn show(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "—".into(), |x| format!("{x:.6}{unit}"))
 }
 
-/// Run `smc sim`.
 /// The text lines every `smc sim` run ends with (SISO and robot): chattering, recovery after the
 /// first surge, share of time in the band. `u_note` qualifies "total variation of u per second".
 pub(super) fn write_chattering_and_recovery(
@@ -171,6 +170,7 @@ pub(super) fn write_chattering_and_recovery(
     );
 }
 
+/// Run `smc sim`.
 pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let src = match super::read(&args.file, err) {
         Ok(s) => s,
@@ -195,15 +195,6 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
     let Some(spec) = ip.model().simulate.clone() else {
         return fail(err, crate::interp::InterpError::NoSimulation.to_string());
     };
-    if ip.model().inputs.len() != 1 {
-        return fail(
-            err,
-            format!(
-                "`smc sim` simulates single-input models; this one has {} inputs",
-                ip.model().inputs.len()
-            ),
-        );
-    }
     let t_end = args.t_end.unwrap_or(spec.t_end);
     let ts = ip.sample_time();
     if !(t_end.is_finite() && t_end > 0.0) {
@@ -228,6 +219,17 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
     let first_surge = spec.surges.iter().map(|s| s.at).min_by(f64::total_cmp);
     if let Some(at) = first_surge {
         mcfg = mcfg.with_surge(at, band);
+    }
+    if ip.inputs() != 1 {
+        let run = super::sim_mimo::Run {
+            t_end,
+            ts,
+            substeps,
+            band,
+            first_surge,
+            mcfg,
+        };
+        return super::sim_mimo::sim(args, &ip, &run, out, err);
     }
     let n = ip.states();
     let trace = match dispatch!(n, &ip, &spec.x0, ts, t_end, substeps, mcfg; 1 2 3 4 5 6 7 8) {
