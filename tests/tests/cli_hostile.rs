@@ -230,3 +230,96 @@ fn robot_descriptions_cut_mutated_and_hostile_never_crash() {
         }
     }
 }
+
+/// The multi-input paths (`step_vec`, `plant_vec`, the scheduled-P lookup, the (n, m) dispatch):
+/// both multi-input fixtures cut, mutated and given hostile `simulate:` values.
+#[test]
+fn multi_input_descriptions_cut_mutated_and_hostile_never_crash() {
+    let d = scratch("mimo-hostile");
+    for (fixture, t_end, x0, bad_x0) in [
+        (
+            "integral_mimo",
+            "t_end: 20",
+            "x0: [0.5, -0.5, 0.3]",
+            ["x0: [0.5, -0.5]", "x0: [1e300, -1e300, 1e300]"],
+        ),
+        (
+            "hinf_ex2",
+            "t_end: 30",
+            "x0: [0.5, 0.5, 0.2, 0.2]",
+            ["x0: [0.5, 0.5, 0.2, 0.2, 0]", "x0: [1e300, 0.5, 0.2, 0.2]"],
+        ),
+    ] {
+        let path = format!(
+            "{}/tests/cli_fixtures/{fixture}.smc",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let base = std::fs::read_to_string(path)
+            .expect("fixture")
+            .replace(t_end, "t_end: 0.02");
+        let mut variants: Vec<String> = Vec::new();
+        let chars: Vec<char> = base.chars().collect();
+        for k in 1..16 {
+            let cut = chars.len() * k / 16;
+            variants.push(chars[..cut].iter().collect());
+            let mut swapped = chars.clone();
+            swapped[cut] = ['}', ',', '[', '-', '0', 'u'][k % 6];
+            variants.push(swapped.into_iter().collect());
+        }
+        for bad in bad_x0 {
+            variants.push(base.replace(x0, bad));
+        }
+        variants.push(base.replace("t_end: 0.02", "t_end: 1e6"));
+        variants.push(base.replace("substeps: 4", "substeps: 0"));
+        // a truth that divides by zero, and one input the plant no longer reads
+        variants.push(base.replace("0.2*cos(x2)", "1/(x2 - x2)"));
+        variants.push(base.replace("0.2*cos(x12)", "1/(x12 - x12)"));
+        variants.push(base.replace("inputs: [u1, u2]", "inputs: [u1, u2, u3]"));
+        for (i, src) in variants.iter().enumerate() {
+            let file = write(&d, &format!("{fixture}_v{i}.smc"), src);
+            for cmd in ["check", "gen", "sim"] {
+                let r = smc_within(&[cmd, &file], Duration::from_secs(120));
+                assert_ne!(
+                    r.code, 101,
+                    "`smc {cmd}` on {fixture} variant {i}: {}",
+                    r.err
+                );
+                if r.code != 0 {
+                    assert!(
+                        r.err.contains("error"),
+                        "`smc {cmd}` on {fixture} variant {i}: {}",
+                        r.err
+                    );
+                }
+            }
+        }
+        // the wrong-length x0 is a spanned compile error that names it; the 1e300 state is a
+        // blow-up (exit 1) that says so on stderr
+        let f = write(
+            &d,
+            &format!("{fixture}_short.smc"),
+            base.replace(x0, bad_x0[0]),
+        );
+        let r = smc(&["sim", &f]);
+        assert!(
+            r.code == 1 && r.err.contains("`x0` is a list of") && r.err.contains(" --> "),
+            "{fixture}: {}",
+            r.err
+        );
+        let f = write(
+            &d,
+            &format!("{fixture}_huge.smc"),
+            base.replace(x0, bad_x0[1]),
+        );
+        let r = smc(&["sim", &f]);
+        // integral: e1 = 1e300 faults every sample (u = 0) and the 20 samples stay finite;
+        // Example 2: x11 = 1e300 overflows the truth (x11² → ∞) and the run stops
+        assert!(
+            (r.code == 0 && r.out.contains("fault samples              20"))
+                || (r.code == 1 && r.err.contains("error: simulating")),
+            "{fixture}: {} {}",
+            r.out,
+            r.err
+        );
+    }
+}

@@ -1,7 +1,8 @@
 //! Every scheme through every command: `smc check`, `smc check --json`, `smc gen` and `smc sim`
 //! on one `.smc` fixture per scheme family (tests/cli_fixtures): classic (chain3), hinf (ch3
 //! Example 1), integral (ch4 case 1), gain_shaped (ch7 §7.5, explicit M, C, g) and robot_classic
-//! (three-link `planar_revolute`, sat). The chapter-2 and chapter-6 files are in cli_commands.rs.
+//! (three-link `planar_revolute`, sat), and the two multi-input families: the two-input ISMC
+//! (ch4, m = 2) and ch3 Example 2 (two inputs, scheduled P(x11)). The chapter-2 and chapter-6 files are in cli_commands.rs.
 
 #[path = "cli_common.rs"]
 mod common;
@@ -19,6 +20,14 @@ fn fixture(name: &str) -> String {
 const CASES: &[(&str, &str, &str, u64, &str)] = &[
     ("hinf_ex1", "HinfEx1", "hinf", 3, "thm3.2.rho0"),
     ("integral_ismc", "IsmcCase1", "integral", 4, "plant.matched"),
+    (
+        "integral_mimo",
+        "IsmcTwoInput",
+        "integral",
+        4,
+        "hb.invertible",
+    ),
+    ("hinf_ex2", "HinfEx2", "hinf", 3, "riccati.P_pos"),
     (
         "arm_gain_shaped",
         "ArmGainShaped",
@@ -291,4 +300,101 @@ fn the_build_script_api_takes_the_robot_form() {
     assert!(
         code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2usize]")
     );
+}
+
+/// The per-channel part of a multi-input `smc sim --json`: (input, max |σ_j| after reaching,
+/// chattering of u_j, max |u_j|).
+fn channels(v: &serde_json::Value) -> Vec<(String, f64, f64, f64)> {
+    v["channels"]
+        .as_array()
+        .expect("channels")
+        .iter()
+        .map(|c| {
+            (
+                c["input"].as_str().expect("input").to_string(),
+                c["max_abs_sigma_after_reach"].as_f64().unwrap_or(f64::NAN),
+                c["chattering_index"].as_f64().expect("chattering"),
+                c["max_abs_u"].as_f64().expect("max |u|"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn sim_two_input_ismc_reports_every_channel() {
+    let d = scratch("sim-mimo-ismc");
+    let svg = d.join("ismc.svg").display().to_string();
+    let f = fixture("integral_mimo");
+    let r = smc_within(
+        &["sim", &f, "--t-end", "5", "--json", "--svg", &svg],
+        Duration::from_secs(300),
+    );
+    assert_eq!(r.code, 0, "{}", r.err);
+    let v: serde_json::Value = serde_json::from_str(&r.out).expect("JSON");
+    assert_eq!(
+        (v["status"].as_str(), v["samples"].as_u64()),
+        (Some("completed"), Some(5000))
+    );
+    assert_eq!(v["inputs"], serde_json::json!(["u1", "u2"]));
+    let m = &v["metrics"];
+    // σ(0) = 0 (4.4): in the band from the first sample, and held inside the boundary layer
+    // φ = 0.02 (measured max_j |σ_j| 0.0085 over 20 s)
+    assert_eq!(m["reaching_time"].as_f64(), Some(0.0));
+    assert!(
+        m["max_abs_sigma_after_reach"].as_f64().expect("σ") < 0.02,
+        "{m}"
+    );
+    // no reference: no fake tracking error
+    assert!(m["rms_error_after_reach"].is_null());
+    let ch = channels(&v);
+    assert_eq!(ch.len(), 2);
+    for (u, s, tv, umax) in &ch {
+        assert!(
+            *s < 0.02 && *tv > 0.0 && *umax > 0.1 && umax.is_finite(),
+            "{u}: {ch:?}"
+        );
+    }
+    // the run-level chattering is the sum over the channels
+    let total = m["chattering_index"].as_f64().expect("tv");
+    assert!(
+        (total - ch[0].2 - ch[1].2).abs() < 1e-9 * total,
+        "{total} {ch:?}"
+    );
+    let plot = std::fs::read_to_string(&svg).expect("svg written");
+    for label in ["σ1(t)", "σ2(t)", "u1(t)", "u2(t)"] {
+        assert!(plot.contains(label), "{label}");
+    }
+    let t = smc_within(&["sim", &f, "--t-end", "1"], Duration::from_secs(300));
+    assert_eq!(t.code, 0, "{}", t.err);
+    assert!(
+        t.out.contains("(2 inputs: u1, u2)")
+            && t.out.contains("  u1   |σ1| ≤ band from")
+            && t.out.contains("  u2   |σ2| ≤ band from")
+            && t.out.contains("summed over inputs"),
+        "{}",
+        t.out
+    );
+}
+
+#[test]
+fn sim_hinf_example2_tracks_with_two_inputs() {
+    let r = smc_within(
+        &["sim", &fixture("hinf_ex2"), "--t-end", "30", "--json"],
+        Duration::from_secs(600),
+    );
+    assert_eq!(r.code, 0, "{}", r.err);
+    let v: serde_json::Value = serde_json::from_str(&r.out).expect("JSON");
+    assert_eq!(v["samples"], 30000);
+    let m = &v["metrics"];
+    // measured: ‖σ‖ 5.59 → 0.043 in 24 s (the smoothed unit vector (3.34)); max_j |σ_j| ≤ 0.05
+    // from 24.86 s on; e1 = x11 − 0.2 sin πt then stays below 0.02 (measured 0.0187)
+    let tr = m["reaching_time"].as_f64().expect("reached");
+    assert!(tr > 15.0 && tr < 28.0, "{m}");
+    let e = m["max_error_after_reach"].as_f64().expect("e1");
+    assert!(e > 0.0 && e < 0.03, "{m}");
+    let ch = channels(&v);
+    assert_eq!(ch.len(), 2);
+    for (u, s, tv, umax) in &ch {
+        assert!(*s <= 0.05 && *tv > 0.0 && umax.is_finite(), "{u}: {ch:?}");
+    }
 }

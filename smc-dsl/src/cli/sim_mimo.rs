@@ -25,6 +25,8 @@ struct Trace {
     status: Status,
     metrics: MetricsReport,
     channels: Vec<Channel>,
+    /// Samples where the controller output a fault (u = 0).
+    faults: u64,
 }
 
 /// The metrics of one input channel.
@@ -70,6 +72,7 @@ fn run_nm<const N: usize, const M: usize>(
     let ctl = RefCell::new(ip.clone());
     let last_sigma = RefCell::new([f64::NAN; M]);
     let last_error = Cell::new(f64::NAN);
+    let faults = Cell::new(0u64);
     // the tracking error is read before the step, against the reference at t_k
     let controller = |t: f64, _k: u64, y: &[f64; N]| -> [f64; M] {
         let mut c = ctl.borrow_mut();
@@ -84,7 +87,7 @@ fn run_nm<const N: usize, const M: usize>(
                     s[j] = o.sigma.get(j).copied().unwrap_or(f64::NAN);
                 }
             } else {
-                u = [0.0; M];
+                faults.set(faults.get() + 1);
             }
         } else {
             u = [f64::NAN; M];
@@ -100,6 +103,7 @@ fn run_nm<const N: usize, const M: usize>(
         status: Status::Completed,
         metrics: MetricsReport::default(),
         channels: Vec::new(),
+        faults: 0,
     };
     let mut metrics = Metrics::<M>::new(mcfg);
     let mut per = [Metrics::<1>::new(mcfg); M];
@@ -124,6 +128,7 @@ fn run_nm<const N: usize, const M: usize>(
         },
     );
     trace.status = outcome.status;
+    trace.faults = faults.get();
     trace.metrics = metrics.report();
     trace.channels = (0..M)
         .map(|j| Channel {
@@ -246,6 +251,7 @@ pub(super) fn sim(
                 "chattering_index_after_reach": opt(m.chattering_index_after_reach),
                 "recovery_time": opt(m.recovery_time),
                 "share_inside_band": m.share_inside_bound,
+                "fault_samples": trace.faults,
             },
             "channels": channels,
         });
@@ -289,6 +295,13 @@ pub(super) fn sim(
             );
         }
         write_chattering_and_recovery(out, &m, run.first_surge, ", summed over inputs");
+        if trace.faults > 0 {
+            let _ = writeln!(
+                out,
+                "  fault samples              {} (non-finite measurement or law: u = 0)",
+                trace.faults
+            );
+        }
         for (j, c) in trace.channels.iter().enumerate() {
             let cm = &c.metrics;
             let _ = writeln!(
@@ -307,6 +320,11 @@ pub(super) fn sim(
         }
     }
     if blew_up {
+        // the metrics above are of the samples before it; say why the exit code is 1
+        let _ = writeln!(
+            err,
+            "error: simulating {name}: {status}; check the `simulate:` truth (a disturbance that divides by zero, an x0 outside the domain) or shorten the sample time"
+        );
         1
     } else {
         0
