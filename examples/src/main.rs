@@ -109,6 +109,19 @@ fn main() {
             r.faults
         );
     }
+    let nl = smc_examples::ch4::nonlinear::run_all();
+    if let [i1, l1, i2, l2] = &nl[..] {
+        println!(
+            "ch4  nonlinear f(e) (inverted pendulum, not in the thesis) max‖e‖ [10,30]: ISMC {:.4} vs linear {:.4} (w ∈ L∞); ‖e(30)‖: ISMC {:.2e} vs linear {:.2e} (w ∈ L2); ∫‖e‖²: {:.2} vs {:.2}; faults={}",
+            i1.run.max_norm(10.0, 30.0),
+            l1.run.max_norm(10.0, 30.0),
+            i2.run.max_norm(30.0, 30.0),
+            l2.run.max_norm(30.0, 30.0),
+            i2.integrals(30.0).0,
+            l2.integrals(30.0).0,
+            nl.iter().map(|r| r.run.faults).sum::<u32>()
+        );
+    }
     eprint!("chapter 7: simulating 17 robot runs (§7.5 cases, T_s study, surges) … ");
     let _ = std::io::stderr().flush();
     let runs7 = smc_examples::ch7::run_all();

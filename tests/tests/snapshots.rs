@@ -93,3 +93,18 @@ fn ch4_two_input_generated_code() {
         }
     }
 }
+
+#[test]
+fn ch4_nonlinear_generated_code() {
+    // case 2 differs from case 1 only in the declared truth (`sim_plant`), not in the law
+    use smc_examples::ch4::nonlinear::{NlIsmcCase1, NlLinearCase1};
+    for (name, source) in [
+        ("NlIsmcCase1", NlIsmcCase1::SOURCE),
+        ("NlLinearCase1", NlLinearCase1::SOURCE),
+    ] {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}

@@ -11,6 +11,7 @@
 
 pub mod hand;
 pub mod mimo;
+pub mod nonlinear;
 pub mod section;
 
 /// One chapter-4 controller: plant, bounds and domain of §4.4.
