@@ -129,6 +129,8 @@ fn step_never_allocates_and_outputs_stay_finite() {
                 ch6::Case2bNew,
                 smc_examples::ch4::IsmcCase1,
                 smc_examples::ch4::LinearCase1,
+                smc_examples::ch4::nonlinear::NlIsmcCase1,
+                smc_examples::ch4::nonlinear::NlLinearCase1,
             );
             run!(
                 tallies[1].1,
@@ -137,6 +139,7 @@ fn step_never_allocates_and_outputs_stay_finite() {
                 single::Case1NewF32,
                 single::Case2bSatF32,
                 single::Case2bNewF32,
+                smc_examples::ch4::nonlinear::NlIsmcCase1F32,
             );
         }
     });
