@@ -35,7 +35,8 @@ fn nonlinear_design_numbers() {
     }
     let c = r.check("eq4.15").expect("eq4.15");
     assert!(
-        c.statement.contains("vertices of F(e)'s interval hull"),
+        c.statement
+            .contains("over the 4 vertices of F(e)'s interval hull"),
         "{}",
         c.statement
     );

@@ -902,10 +902,13 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             checks.push(Check::greater(
                 "eq4.15",
                 "(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0",
-                if fv.vertices.len() > 1 {
-                    "−max_v λ_max(R(P)) > 0 over the vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain"
+                &if fv.vertices.len() > 1 {
+                    format!(
+                        "−max_v λ_max(R(P)) > 0 over the {} vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain",
+                        fv.vertices.len()
+                    )
                 } else {
-                    "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain"
+                    "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string()
                 },
                 -lmax,
                 0.0,
