@@ -2,7 +2,8 @@
 //! on one `.smc` fixture per scheme family (tests/cli_fixtures): classic (chain3), hinf (ch3
 //! Example 1), integral (ch4 case 1), gain_shaped (ch7 §7.5, explicit M, C, g) and robot_classic
 //! (three-link `planar_revolute`, sat), and the two multi-input families: the two-input ISMC
-//! (ch4, m = 2) and ch3 Example 2 (two inputs, scheduled P(x11)). The chapter-2 and chapter-6 files are in cli_commands.rs.
+//! (ch4, m = 2) and ch3 Example 2 (two inputs, scheduled P(x11)), and the ch4 nonlinear-f
+//! example (inverted pendulum). The chapter-2 and chapter-6 files are in cli_commands.rs.
 
 #[path = "cli_common.rs"]
 mod common;
@@ -28,6 +29,13 @@ const CASES: &[(&str, &str, &str, u64, &str)] = &[
         "hb.invertible",
     ),
     ("hinf_ex2", "HinfEx2", "hinf", 3, "riccati.P_pos"),
+    (
+        "integral_nonlinear",
+        "NlIsmcCase1",
+        "integral",
+        4,
+        "remark4.4.f_zero",
+    ),
     (
         "arm_gain_shaped",
         "ArmGainShaped",
@@ -397,4 +405,22 @@ fn sim_hinf_example2_tracks_with_two_inputs() {
     for (u, s, tv, umax) in &ch {
         assert!(*s <= 0.05 && *tv > 0.0 && umax.is_finite(), "{u}: {ch:?}");
     }
+}
+
+/// `smc sim` on the nonlinear-f example (examples/src/ch4/nonlinear.rs case 1) reproduces the
+/// example's closed loop run with the generated controller: the same max |σ| (measured 0.006385).
+#[test]
+fn sim_nonlinear_integral_equals_the_generated_run() {
+    let v = sim_json("integral_nonlinear");
+    assert_eq!(v["status"], "completed");
+    let cli = v["metrics"]["max_abs_sigma_after_reach"]
+        .as_f64()
+        .expect("σ");
+    assert_eq!(v["metrics"]["reaching_time"].as_f64(), Some(0.0));
+    let runs = smc_examples::ch4::nonlinear::run_all();
+    let generated = runs[0].run.max_sigma(0.0, 29.9995);
+    assert!(
+        (cli - generated).abs() <= 1e-9 * generated,
+        "smc sim {cli} vs generated {generated}"
+    );
 }
