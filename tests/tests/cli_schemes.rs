@@ -424,3 +424,45 @@ fn sim_nonlinear_integral_equals_the_generated_run() {
         "smc sim {cli} vs generated {generated}"
     );
 }
+
+/// Example 2 with its reference written as the model (3.2) (ẍ11d = −π²x11d, x2d constant):
+/// the two-input interpreter integrates it and the run equals the explicit-reference one
+/// (measured: every metric to ≈ 1e-12 relative over 5 s).
+#[test]
+fn sim_two_input_reference_model_equals_explicit_reference() {
+    let d = scratch("sim-mimo-refmodel");
+    let src = std::fs::read_to_string(fixture("hinf_ex2")).expect("fixture");
+    let explicit = "reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) },";
+    assert!(src.contains(explicit));
+    let model = src.replace(
+        explicit,
+        "reference: model { dot(x11d) = x12d, dot(x12d) = -w2*x11d, dot(x21d) = 0, dot(x22d) = 0 }
+           with { w2 = 9.869604401089358, x11d(0) = 0, x12d(0) = 0.6283185307179586,
+                  x21d(0) = 0, x22d(0) = 0 },",
+    );
+    let f = common::write(&d, "ex2_model.smc", model);
+    let run = |file: &str| -> serde_json::Value {
+        let r = smc_within(
+            &["sim", file, "--t-end", "5", "--json"],
+            Duration::from_secs(300),
+        );
+        assert_eq!(r.code, 0, "{file}: {}", r.err);
+        serde_json::from_str(&r.out).expect("JSON")
+    };
+    let (m, e) = (run(&f), run(&fixture("hinf_ex2")));
+    let close = |a: &serde_json::Value, b: &serde_json::Value, what: &str| {
+        let (a, b) = (a.as_f64().expect(what), b.as_f64().expect(what));
+        assert!(
+            (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+            "{what}: {a} vs {b}"
+        );
+    };
+    for k in ["chattering_index", "share_inside_band"] {
+        close(&m["metrics"][k], &e["metrics"][k], k);
+    }
+    for j in 0..2 {
+        for k in ["chattering_index", "max_abs_u"] {
+            close(&m["channels"][j][k], &e["channels"][j][k], k);
+        }
+    }
+}
