@@ -400,6 +400,15 @@ fn sim_hinf_example2_tracks_with_two_inputs() {
     assert!(tr > 15.0 && tr < 28.0, "{m}");
     let e = m["max_error_after_reach"].as_f64().expect("e1");
     assert!(e > 0.0 && e < 0.03, "{m}");
+    // the same closed loop as the generated controller's run in the ch3 report
+    // (`ex2::simulate_proposed`, its own ZOH + RK4 loop): max |e11| over [t_r, 30) to 1e-9
+    let g = smc_examples::ch3::ex2::simulate_proposed(30.0);
+    let ge =
+        g.t.iter()
+            .zip(&g.e)
+            .filter(|(t, _)| **t >= tr - 1e-9)
+            .fold(0.0f64, |a, (_, e)| a.max(e[0].abs()));
+    assert!((e - ge).abs() <= 1e-9 * ge, "smc sim {e} vs generated {ge}");
     let ch = channels(&v);
     assert_eq!(ch.len(), 2);
     for (u, s, tv, umax) in &ch {
