@@ -323,3 +323,23 @@ fn multi_input_descriptions_cut_mutated_and_hostile_never_crash() {
         );
     }
 }
+
+/// A truth that blows up exits 1 and says so on stderr (single-input path as the multi-input one).
+#[test]
+fn a_blow_up_is_reported_on_stderr() {
+    let d = scratch("blow-up");
+    let src = std::fs::read_to_string(common::chain3())
+        .expect("fixture")
+        .replace("w: 2*sin(3*t)", "w: 1/(p - p)");
+    let f = write(&d, "blow.smc", src);
+    let r = smc(&["sim", &f, "--t-end", "0.01"]);
+    assert_eq!(r.code, 1, "{}", r.out);
+    assert!(
+        r.out.contains("the state became non-finite at t = 0")
+            && r.err
+                .contains("error: simulating Chain3: the state became non-finite"),
+        "{} {}",
+        r.out,
+        r.err
+    );
+}

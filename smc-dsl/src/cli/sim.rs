@@ -321,6 +321,11 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
         write_chattering_and_recovery(out, m, first_surge, "");
     }
     if blew_up {
+        // the metrics above are of the samples before it; say why the exit code is 1
+        let _ = writeln!(
+            err,
+            "error: simulating {name}: {status}; check the `simulate:` truth (a disturbance that divides by zero, an initial state outside the domain) or shorten the sample time"
+        );
         1
     } else {
         0

@@ -323,7 +323,7 @@ pub(super) fn sim(
         // the metrics above are of the samples before it; say why the exit code is 1
         let _ = writeln!(
             err,
-            "error: simulating {name}: {status}; check the `simulate:` truth (a disturbance that divides by zero, an x0 outside the domain) or shorten the sample time"
+            "error: simulating {name}: {status}; check the `simulate:` truth (a disturbance that divides by zero, an initial state outside the domain) or shorten the sample time"
         );
         1
     } else {

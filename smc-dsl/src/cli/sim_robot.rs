@@ -319,6 +319,11 @@ pub(super) fn sim(
         }
     }
     if blew_up {
+        // the metrics above are of the samples before it; say why the exit code is 1
+        let _ = writeln!(
+            err,
+            "error: simulating {name}: {status}; check the `simulate:` truth (a disturbance that divides by zero, an initial state outside the domain) or shorten the sample time"
+        );
         1
     } else {
         0
