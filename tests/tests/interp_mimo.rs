@@ -188,3 +188,41 @@ fn interpreter_matches_generated_hinf_example2() {
     // [24, 30] s (measured; `smc sim` sees max_j |σ_j| ≤ 0.05 from 24.86 s on)
     assert!(first > 5.0 && late < 0.07, "{first} {late}");
 }
+
+/// The P̂(x11) lookup off the closed-loop path: x11 swept over [−3, 3] (the table covers
+/// [−2, 2], so both clamped ends with ∂P̂ = 0, every cell and the nodes themselves), the other
+/// states and t varied; the interpreter's u, σ, u_c, u_s equal the generated ones.
+#[test]
+fn hinf_example2_schedule_lookup_over_and_beyond_the_table() {
+    let c = smc_dsl::compile_str(HinfEx2::SOURCE, Default::default()).expect("compiles");
+    let ip = Interpreter::new(&c).expect("an interpreter");
+    let gen = HinfEx2::new();
+    let mut worst = 0.0f64;
+    for k in 0..=1200 {
+        let x11 = -3.0 + 0.005 * f64::from(k);
+        let s = f64::from(k);
+        let x = [
+            x11,
+            (0.37 * s).sin() * 2.0,
+            (0.11 * s).cos() * 3.0,
+            (0.23 * s).sin() * 4.0,
+        ];
+        let t = 0.013 * s;
+        let g = gen.clone().step(t, &x);
+        let i = ip.control_vec(t, &x).expect("evaluates");
+        assert_eq!(g.fault, i.fault, "{x:?}");
+        assert!(!g.fault, "{x:?}");
+        for j in 0..2 {
+            for (a, b) in [
+                (g.u[j], i.u[j]),
+                (g.sigma[j], i.sigma[j]),
+                (g.u_c[j], i.u_c[j]),
+                (g.u_s[j], i.u_s[j]),
+            ] {
+                worst = worst.max(rel(a, b));
+            }
+        }
+    }
+    eprintln!("HinfEx2 lookup sweep: max rel. difference {worst:.3e}");
+    assert!(worst < 1e-9, "{worst}");
+}
