@@ -43,6 +43,7 @@ pub fn controller(m: &Model, d: &ClassicDesign, s: Scalar) -> Result<TokenStream
         s,
         report: &d.report,
         scheme_doc: "classic sliding-mode control",
+        u_c_doc: "Compensation (equivalent) control u_c = −θ/ρ.",
         fields: TokenStream::new(),
         init: TokenStream::new(),
         outputs: vec![("sigma".into(), d.sigma), ("u_c".into(), d.u_c)],

@@ -74,6 +74,7 @@ pub fn controller(m: &Model, d: &FilteringDesign, s: Scalar) -> Result<TokenStre
         s,
         report: &d.report,
         scheme_doc,
+        u_c_doc: "Compensation (equivalent) control u_c = −θ/ρ.",
         fields: quote! {
             #started_field
             t_r: #ty,

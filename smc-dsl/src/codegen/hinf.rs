@@ -168,6 +168,7 @@ pub fn controller(m: &Model, d: &HinfDesign, s: Scalar) -> Result<TokenStream, S
         s,
         report: &d.report,
         scheme_doc: "nonlinear H∞ sliding surface for a cascaded system, thesis chapter 3",
+        u_c_doc: "Compensation control u_c of (3.16).",
         fields: TokenStream::new(),
         init: TokenStream::new(),
         outputs,

@@ -100,6 +100,10 @@ pub fn controller(m: &Model, d: &IntegralDesign, s: Scalar) -> Result<TokenStrea
         s,
         report: &d.report,
         scheme_doc: doc,
+        u_c_doc: match d.form {
+            SurfaceForm::Integral => "Nominal control κ = −(1/r)BᵀPe of (4.10).",
+            SurfaceForm::Linear => "Nominal control κ = −(HB)⁻¹Hf of the linear surface.",
+        },
         fields,
         init,
         outputs,
