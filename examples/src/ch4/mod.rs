@@ -209,3 +209,6 @@ pub fn run_all() -> Vec<Ch4Run> {
         run_ch4!(LinearCase2),
     ]
 }
+
+// after `run_ch4!`, which it uses
+pub mod general;

@@ -24,6 +24,7 @@
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::classic::eval_over_domain;
 use super::integral_bounds;
+use super::integral_delta_b;
 use super::integral_hb;
 use super::integral_lmi::{design_lmi, LmiInput};
 use super::integral_plant::{plant_parts, PlantParts};
@@ -60,6 +61,8 @@ pub struct IntegralDesign {
     pub hb: Vec<Id>,
     /// β(e, t) of (4.5).
     pub beta: Id,
+    /// β_b(e) ≥ ‖ΔB‖ (Assumption 4.1), the one inside β.
+    pub beta_b: Id,
     /// Boundary layer φ of the saturation (None: the unit vector itself).
     pub phi: Option<f64>,
     /// P (integral form).
@@ -93,7 +96,17 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let alpha = o.positive("alpha", diags);
     let phi = o.optional_positive("boundary_layer", diags);
     let matched = roles(&o, "matched", m, diags);
-    let input_unc = role(&o, "input_uncertainty", m, diags);
+    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`integral_delta_b`)
+    let input_unc = match o.get("input_uncertainty").map(|v| &v.value) {
+        Some(OptionValue::Names(_)) => {
+            roles(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (i, sp, true)))
+        }
+        _ => role(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (vec![i], sp, false))),
+    };
+    let full_db = input_unc
+        .as_ref()
+        .and_then(|r| r.as_ref())
+        .is_some_and(|r| r.2);
     let h_opt = list(&o, "H", diags);
     let want = match o.get("bound_conditions") {
         None => Some(None),
@@ -191,6 +204,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     }
     let PlantParts {
         zero,
+        plant,
         f,
         b,
         db_idx,
@@ -237,9 +251,25 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         }
     };
     // bounds β_b, β_m, β_u
-    let beta_b = match db_idx {
-        Some(i) => bound_of(m, i, diags)?,
-        None => zero,
+    let mut delta_b_law = None;
+    let beta_b = match db_idx.as_slice() {
+        [] => zero,
+        [i] if !full_db => bound_of(m, *i, diags)?,
+        idx => {
+            let bounds: Vec<Id> = idx
+                .iter()
+                .map(|&i| bound_of(m, i, diags))
+                .collect::<Option<_>>()?;
+            let sp = o.span_of("input_uncertainty");
+            match integral_delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
+                Ok(db) => {
+                    checks.push(db.check);
+                    delta_b_law = Some(show_list(m, &db.entries));
+                    db.beta_b
+                }
+                Err(msg) => return err(diags, sp, msg),
+            }
+        }
     };
     // ‖η_m‖ ≤ √Σ β_{m,k}²
     let beta_m = match eta_idx.as_slice() {
@@ -428,19 +458,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             });
         }
     }
-    let show = |m: &Model, v: &[Id]| -> String {
-        if v.len() == 1 {
-            m.arena.display(v[0]).to_string()
-        } else {
-            format!(
-                "[{}]",
-                v.iter()
-                    .map(|&x| m.arena.display(x).to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        }
-    };
+    let show = show_list;
     let sigma_law = match form {
         SurfaceForm::Integral => format!("H e - H e(0) - integral of {}", show(m, &drift)),
         SurfaceForm::Linear => show(m, &s_lin),
@@ -451,13 +469,17 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         (Some(p), _) => format!("(HB)^T sigma/|(HB)^T sigma| * min(1, |sigma|/{p})"),
         (None, _) => "(HB)^T sigma/|(HB)^T sigma|".to_string(),
     };
-    let laws = vec![
+    let mut laws = vec![
         ("sigma".to_string(), sigma_law),
         ("kappa".to_string(), show(m, &kappa)),
         ("HB".to_string(), show(m, &hb_vec)),
         ("beta".to_string(), m.arena.display(beta).to_string()),
         ("u".to_string(), format!("kappa - beta*{sw}")),
     ];
+    if let Some(db) = delta_b_law {
+        laws.push(("Delta_B".to_string(), db));
+        laws.push(("beta_b".to_string(), m.arena.display(beta_b).to_string()));
+    }
     let report = DesignReport {
         name: m.name.clone(),
         chapter: 4,
@@ -476,12 +498,28 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         kappa,
         hb: hb_vec,
         beta,
+        beta_b,
         phi,
         p: p_out,
         report,
         solver_seconds,
     })
 }
+/// One expression, or a list `[a, b, …]`, as the report prints laws.
+fn show_list(m: &Model, v: &[Id]) -> String {
+    if v.len() == 1 {
+        m.arena.display(v[0]).to_string()
+    } else {
+        format!(
+            "[{}]",
+            v.iter()
+                .map(|&x| m.arena.display(x).to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
 #[cfg(test)]
 #[path = "integral_tests.rs"]
 mod tests;

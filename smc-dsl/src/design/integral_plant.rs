@@ -16,8 +16,10 @@ pub(super) struct PlantParts {
     pub f: Vec<Id>,
     /// B(e) as rows: `b[i][k]` = ∂ė_i/∂u_k.
     pub b: Vec<Vec<Id>>,
-    /// The index of ΔB's uncertainty.
-    pub db_idx: Option<usize>,
+    /// The plant with its parameters at their nominal values.
+    pub plant: Vec<Id>,
+    /// The indices of ΔB's uncertainty terms (one δ of ΔB = δI, or the terms of a full ΔB).
+    pub db_idx: Vec<usize>,
     /// The indices of η_m's components.
     pub eta_idx: Vec<usize>,
     /// The indices of w's components.
@@ -31,7 +33,7 @@ pub(super) struct PlantParts {
 /// f, B, E and the roles' checks; `None` when a symbolic operation fails.
 pub(super) fn plant_parts(
     m: &mut Model,
-    input_unc: Option<(usize, SpanRange)>,
+    input_unc: Option<(Vec<usize>, SpanRange, bool)>,
     matched: Option<(Vec<usize>, SpanRange)>,
     diags: &mut crate::diag::Diagnostics,
 ) -> Option<PlantParts> {
@@ -92,9 +94,14 @@ pub(super) fn plant_parts(
         ps,
     ));
     // roles of the uncertainties
-    let (mut db_idx, mut eta_idx): (Option<usize>, Vec<usize>) = (None, Vec::new());
-    if let Some((i, span)) = input_unc {
-        db_idx = Some(i);
+    let (mut db_idx, mut eta_idx): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+    if let Some((idx, _, true)) = &input_unc {
+        // a full ΔB: checked by `integral_delta_b`
+        db_idx.clone_from(idx);
+    }
+    if let Some((idx, span, false)) = input_unc {
+        let i = idx[0];
+        db_idx = vec![i];
         let d = unc[i];
         let mut ok = (true, CheckKind::Exact);
         for (k, &e) in plant.iter().enumerate() {
@@ -153,7 +160,7 @@ pub(super) fn plant_parts(
         ));
     }
     let w_idx: Vec<usize> = (0..unc.len())
-        .filter(|i| Some(*i) != db_idx && !eta_idx.contains(i))
+        .filter(|i| !db_idx.contains(i) && !eta_idx.contains(i))
         .collect();
     // E columns
     let mut e_cols: Vec<Vec<Id>> = Vec::new();
@@ -182,6 +189,7 @@ pub(super) fn plant_parts(
     ));
     Some(PlantParts {
         zero,
+        plant,
         f,
         b,
         db_idx,

@@ -7,6 +7,7 @@ pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
 pub mod integral_bounds;
+mod integral_delta_b;
 pub mod integral_hb;
 mod integral_lmi;
 mod integral_nn;

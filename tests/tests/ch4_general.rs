@@ -1,0 +1,91 @@
+//! The general form (4.1) beyond §4.4's printed example: a full input uncertainty ΔB(e, δ) with a
+//! per-sample β_b(e). Design numbers, the closed loop against the §4.4 controller and the
+//! linear-surface baseline, and snapshots of the generated code (f32/f64).
+
+use smc_dsl::{CodegenOptions, Scalar};
+use smc_examples::ch4::general::{self, IsmcStateDb, LinearStateDb};
+use smc_examples::ch4::{self, IsmcCase1};
+
+fn generated(source: &str, scalar: Scalar) -> String {
+    let opts = CodegenOptions {
+        scalar: Some(scalar),
+    };
+    let compiled = match smc_dsl::compile_str(source, opts) {
+        Ok(c) => c,
+        Err(e) => panic!("an example description failed to compile: {e}"),
+    };
+    match smc_dsl::format_code(&compiled.code) {
+        Ok(s) => s,
+        Err(e) => panic!("generated code does not parse as a file: {e}"),
+    }
+}
+
+#[test]
+fn state_dependent_delta_b_design_numbers() {
+    let r = &IsmcStateDb::REPORT;
+    assert!(r.hard_checks_pass());
+    for id in [
+        "plant.delta_b",
+        "assumption4.1.beta_b",
+        "p.positive_definite",
+        "eq4.15",
+    ] {
+        assert!(r.check(id).is_some_and(|c| c.pass), "{id}");
+    }
+    // max β_b over the domain = 0.2 (e2 = 0), the thesis' constant β_b
+    let bb = r.check("assumption4.1.beta_b").unwrap();
+    println!("max β_b = {} ({:?})", bb.rhs, bb.kind);
+    assert!((bb.rhs - 0.2).abs() < 1e-12);
+    // P does not depend on ΔB: the same as §4.4's
+    for n in ["P11", "P12", "P22"] {
+        let (a, b) = (r.derived(n).unwrap(), IsmcCase1::REPORT.derived(n).unwrap());
+        println!("{n}: {a} (constant-β_b §4.4: {b})");
+        assert!((a - b).abs() < 1e-12, "{n}");
+    }
+    assert!(LinearStateDb::REPORT.hard_checks_pass());
+}
+
+#[test]
+fn state_dependent_delta_b_closed_loop() {
+    let runs = general::run_all();
+    let base = ch4::run_all();
+    let i1 = base.iter().find(|r| r.name == "IsmcCase1").unwrap();
+    let (isd, lsd) = (&runs[0], &runs[1]);
+    let effort = |r: &ch4::Ch4Run| {
+        r.t.iter()
+            .zip(&r.u)
+            .filter(|(t, _)| **t >= 1.0)
+            .map(|(_, u)| u.abs())
+            .sum::<f64>()
+            * 1e-3
+    };
+    for r in [isd, lsd, i1] {
+        println!(
+            "{:<14} faults {} max‖e‖[10,20] {:.5} first ‖e‖<0.1 {:?} max|σ|[1,20] {:.4} ∫|u|[1,20] {:.4}",
+            r.name,
+            r.faults,
+            r.max_norm(10.0, 20.0),
+            r.first_below(0.1),
+            r.max_sigma(1.0, 20.0),
+            effort(r)
+        );
+        assert_eq!(r.faults, 0, "{}", r.name);
+    }
+    // σ(0) = 0 and the boundary layer holds from t = 0 (integral surface)
+    assert!(isd.max_sigma(0.0, 20.0) < 0.02);
+    // the same truth as §4.4 case 1: the error bound is that of the constant-β_b design
+    let (b, b1) = (isd.max_norm(10.0, 20.0), i1.max_norm(10.0, 20.0));
+    assert!((b - b1).abs() < 0.05 * b1, "{b} vs {b1}");
+    // and the linear surface is worse, as in Fig. 4.2
+    assert!(lsd.max_norm(10.0, 20.0) > 1.2 * b);
+}
+
+#[test]
+fn general_form_generated_code() {
+    for &(name, source) in general::SOURCES {
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}
