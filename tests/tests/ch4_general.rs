@@ -1,9 +1,11 @@
 //! The general form (4.1) beyond §4.4's printed example: a full input uncertainty ΔB(e, δ) with a
-//! per-sample β_b(e). Design numbers, the closed loop against the §4.4 controller and the
+//! per-sample β_b(e), and a time-varying drift f(e, t). Design numbers, the closed loop against the §4.4 controller and the
 //! linear-surface baseline, and snapshots of the generated code (f32/f64).
 
 use smc_dsl::{CodegenOptions, Scalar};
-use smc_examples::ch4::general::{self, IsmcStateDb, LinearStateDb};
+use smc_examples::ch4::general::{
+    self, IsmcStateDb, IsmcTimeVarying, LinearStateDb, LinearTimeVarying,
+};
 use smc_examples::ch4::{self, IsmcCase1};
 
 fn generated(source: &str, scalar: Scalar) -> String {
@@ -78,6 +80,58 @@ fn state_dependent_delta_b_closed_loop() {
     assert!((b - b1).abs() < 0.05 * b1, "{b} vs {b1}");
     // and the linear surface is worse, as in Fig. 4.2
     assert!(lsd.max_norm(10.0, 20.0) > 1.2 * b);
+}
+
+#[test]
+fn time_varying_drift_design_numbers() {
+    let r = &IsmcTimeVarying::REPORT;
+    assert!(r.hard_checks_pass());
+    let f0 = r.check("remark4.4.f_zero").unwrap();
+    let lmi = r.check("eq4.15").unwrap();
+    println!("{}: {:?} {}", f0.statement, f0.kind, f0.pass);
+    println!("{}: margin {} ({:?})", lmi.statement, lmi.lhs, lmi.kind);
+    assert!(f0.pass && f0.statement.contains("t ∈ [0, ∞)"));
+    assert!(lmi.pass && lmi.statement.contains("F(e, t)"));
+    for n in ["P11", "P12", "P22"] {
+        println!(
+            "{n}: {} (time-invariant §4.4: {})",
+            r.derived(n).unwrap(),
+            IsmcCase1::REPORT.derived(n).unwrap()
+        );
+    }
+    assert!(LinearTimeVarying::REPORT.hard_checks_pass());
+}
+
+#[test]
+fn time_varying_drift_closed_loop() {
+    let runs = general::run_all();
+    let (itv, ltv) = (&runs[2], &runs[3]);
+    for r in [itv, ltv] {
+        println!(
+            "{:<18} faults {} max‖e‖[10,20] {:.5} first ‖e‖<0.1 {:?} max|σ|[0,20] {:.4} max|σ|[2,20] {:.4}",
+            r.name,
+            r.faults,
+            r.max_norm(10.0, 20.0),
+            r.first_below(0.1),
+            r.max_sigma(0.0, 20.0),
+            r.max_sigma(2.0, 20.0)
+        );
+        assert_eq!(r.faults, 0, "{}", r.name);
+    }
+    // σ(0) = 0 and the boundary layer holds from t = 0: f(e, t) is integrated per sample
+    assert!(
+        itv.max_sigma(0.0, 20.0) < 0.02,
+        "{}",
+        itv.max_sigma(0.0, 20.0)
+    );
+    // bounded under w ∈ L∞, and better than the linear surface
+    let b = itv.max_norm(10.0, 20.0);
+    assert!(b < 0.1, "{b}");
+    assert!(
+        ltv.max_norm(10.0, 20.0) > 1.2 * b,
+        "{}",
+        ltv.max_norm(10.0, 20.0)
+    );
 }
 
 #[test]

@@ -6,9 +6,11 @@
 //! w in η_u = E(e)w (§4.3). The toolkit extracts f(e) = ė|_{u=0, uncertainties=0}, B(e) = ∂ė/∂u and
 //! E(e) = ∂ė/∂w symbolically and checks each structural claim.
 //!
-//! f may be nonlinear with f(0) = 0 (Remark 4.4's F(e)e; (4.15) is then certified at the vertices
-//! of the Jacobian's interval hull, see [`super::integral_nonlinear`]); B must be constant for the
-//! integral surface (the linear baseline accepts B(e)).
+//! f may be nonlinear with f(0, t) = 0 and may depend on t (Remark 4.4's F(e, t)e; (4.15) is then
+//! certified at the vertices of the Jacobian's interval hull over the domain × the time range, see
+//! [`super::integral_nonlinear`]); B must be constant for the integral surface (the linear
+//! baseline accepts B(e)). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
+//! (see [`super::integral_delta_b`]).
 //!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
 //! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked

@@ -266,10 +266,10 @@ pub(super) fn design_lmi(
     checks.push(Check::greater(
         "eq4.15",
         "(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0",
-        if fv.vertices.len() > 1 {
-            "−max_v λ_max(R(P)) > 0 over the vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain"
-        } else {
-            "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain"
+        &match (&fv.time, fv.vertices.len() > 1) {
+            (Some(tt), _) => format!("−max_v λ_max(R(P)) > 0 over the vertices of F(e, t)'s interval hull on the domain × {tt}, W̄ ⪰ N(e)N(e)ᵀ on the domain"),
+            (None, true) => "−max_v λ_max(R(P)) > 0 over the vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),
+            (None, false) => "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),
         },
         -lmax,
         0.0,

@@ -315,9 +315,13 @@ fn nonlinear_f_is_certified_at_the_jacobian_vertices() {
 
 #[test]
 fn unsupported_nonlinear_forms_are_errors() {
+    // f(e, t) with f(0, t) = 0 is certified over t ∈ [0, ∞) (see `integral_time_tests`); a
+    // time-varying offset is not
     let t_dep = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*sin(t)*x1");
-    let e = err_of(&src(&t_dep, UNC, SCHEME));
-    assert!(e.contains("depends on t"), "{e}");
+    compile_str(&src(&t_dep, UNC, SCHEME), CodegenOptions::default()).expect("f(e, t)");
+    let t_off = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*sin(t)");
+    let e = err_of(&src(&t_off, UNC, SCHEME));
+    assert!(e.contains("f(0, t) ≠ 0"), "{e}");
     let offset = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*cos(x1)");
     let e = err_of(&src(&offset, UNC, SCHEME));
     assert!(e.contains("f(0) ≠ 0"), "{e}");
