@@ -1,10 +1,10 @@
 //! The general form (4.1) beyond §4.4's printed example: a full input uncertainty ΔB(e, δ) with a
-//! per-sample β_b(e), and a time-varying drift f(e, t). Design numbers, the closed loop against the §4.4 controller and the
+//! per-sample β_b(e), a time-varying drift f(e, t) and a state-dependent b(e). Design numbers, the closed loop against the §4.4 controller and the
 //! linear-surface baseline, and snapshots of the generated code (f32/f64).
 
 use smc_dsl::{CodegenOptions, Scalar};
 use smc_examples::ch4::general::{
-    self, IsmcStateDb, IsmcTimeVarying, LinearStateDb, LinearTimeVarying,
+    self, IsmcStateB, IsmcStateDb, IsmcTimeVarying, LinearStateB, LinearStateDb, LinearTimeVarying,
 };
 use smc_examples::ch4::{self, IsmcCase1};
 
@@ -131,6 +131,60 @@ fn time_varying_drift_closed_loop() {
         ltv.max_norm(10.0, 20.0) > 1.2 * b,
         "{}",
         ltv.max_norm(10.0, 20.0)
+    );
+}
+
+#[test]
+fn state_dependent_b_design_numbers() {
+    let r = &IsmcStateB::REPORT;
+    assert!(r.hard_checks_pass());
+    let lmi = r.check("eq4.15").unwrap();
+    assert!(lmi.pass && lmi.statement.contains("Loewner"));
+    let d = |n: &str| r.derived(n).unwrap_or_else(|| panic!("{n}"));
+    println!(
+        "θ = {}, δ̄ = {}, margin {} ({:?})",
+        d("b_loewner_theta"),
+        d("b_variation_bound"),
+        lmi.lhs,
+        lmi.kind
+    );
+    for n in ["P11", "P12", "P22"] {
+        println!(
+            "{n}: {} (constant b, ρ = 1.2: {})",
+            d(n),
+            IsmcCase1::REPORT.derived(n).unwrap()
+        );
+    }
+    assert!(LinearStateB::REPORT.hard_checks_pass());
+}
+
+#[test]
+fn state_dependent_b_closed_loop() {
+    let runs = general::run_all();
+    let (isb, lsb) = (&runs[4], &runs[5]);
+    for r in [isb, lsb] {
+        println!(
+            "{:<14} faults {} max‖e‖[10,20] {:.5} first ‖e‖<0.1 {:?} max|σ|[0,20] {:.4} max|σ|[2,20] {:.4}",
+            r.name,
+            r.faults,
+            r.max_norm(10.0, 20.0),
+            r.first_below(0.1),
+            r.max_sigma(0.0, 20.0),
+            r.max_sigma(2.0, 20.0)
+        );
+        assert_eq!(r.faults, 0, "{}", r.name);
+    }
+    assert!(
+        isb.max_sigma(0.0, 20.0) < 0.02,
+        "{}",
+        isb.max_sigma(0.0, 20.0)
+    );
+    let b = isb.max_norm(10.0, 20.0);
+    assert!(b < 0.1, "{b}");
+    assert!(
+        lsb.max_norm(10.0, 20.0) > 1.2 * b,
+        "{}",
+        lsb.max_norm(10.0, 20.0)
     );
 }
 

@@ -8,9 +8,9 @@
 //!
 //! f may be nonlinear with f(0, t) = 0 and may depend on t (Remark 4.4's F(e, t)e; (4.15) is then
 //! certified at the vertices of the Jacobian's interval hull over the domain × the time range, see
-//! [`super::integral_nonlinear`]); B must be constant for the integral surface (the linear
-//! baseline accepts B(e)). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
-//! (see [`super::integral_delta_b`]).
+//! [`super::integral_nonlinear`]); B may depend on the states (the LMI then uses a Loewner lower
+//! bound of B(e)B(e)ᵀ, see `integral_b_state`). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
+//! (see `integral_delta_b`).
 //!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
 //! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked
@@ -314,6 +314,17 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             Err(msg) => return err(diags, ps, msg),
         },
     };
+    if full_db && bb_hi.0 >= 1.0 {
+        return err(
+            diags,
+            o.span_of("input_uncertainty"),
+            format!(
+                "Assumption 4.1 needs ‖ΔB‖ ≤ β_b < 1, but β_b = {} (the Frobenius norm of ΔB's entrywise bounds) reaches {} over the domain: lower the declared bounds of the terms or shrink the domain",
+                m.arena.display(beta_b),
+                bb_hi.0
+            ),
+        );
+    }
     checks.push(Check::greater(
         "assumption4.1.beta_b",
         "Assumption 4.1: ‖ΔB‖ ≤ β_b < 1",
@@ -372,6 +383,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                     e_cols: &e_cols,
                     h: &h,
                     hb_vec: &hb_vec,
+                    hb_inv: hb_mimo.as_ref().map(|p| p.inv.as_slice()),
                     xs: &xs,
                     zero,
                     r,

@@ -121,7 +121,8 @@ fn delta_b_norm_at_least_one_is_an_error() {
     let plant = "dot(x2) = -x1 - x2 + (1 + d1)*u1 + d2*u2, \
                  dot(x3) = -x2 - 2*x3 + (1 + d1)*u2";
     let e = err_of(&src2(plant, "|d1| <= 0.6, |d2| <= 0.6", "d1, d2"));
-    assert!(e.contains("assumption4.1.beta_b"), "{e}");
+    assert!(e.contains("Assumption 4.1 needs ‖ΔB‖ ≤ β_b < 1"), "{e}");
+    assert!(e.contains("reaches 1.039"), "{e}");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! bound conditions (a)–(c) after (4.8).
 
 use super::checks::{Check, CheckKind, Derived, Severity};
+use super::integral_b_state;
 use super::integral_bounds;
 use super::integral_nn::nn_bound;
 use super::integral_nonlinear;
@@ -29,6 +30,8 @@ pub(super) struct LmiInput<'a> {
     pub h: &'a [f64],
     /// HB, row-major m×m.
     pub hb_vec: &'a [Id],
+    /// (HB)⁻¹, row-major m×m, when m > 1 (symbolic; used with a state-dependent B(e)).
+    pub hb_inv: Option<&'a [Id]>,
     /// The states.
     pub xs: &'a [Id],
     /// The symbol 0.
@@ -68,6 +71,7 @@ pub(super) fn design_lmi(
         e_cols,
         h,
         hb_vec,
+        hb_inv,
         xs,
         zero,
         r,
@@ -90,30 +94,24 @@ pub(super) fn design_lmi(
         Err(msg) => return err(diags, ps, msg),
     };
     let fm = fv.centre.clone();
-    let mut bm = DMatrix::zeros(n, mi);
-    for i in 0..n {
-        for k in 0..mi {
-            match m.arena.as_const(b[i][k]) {
-                Some(c) => bm[(i, k)] = c,
-                None => {
-                    return err(
-                        diags,
-                        ps,
-                        format!(
-                            "B(e) depends on the states (∂ė{}/∂{} = {}); the integral design solves (4.15) with a constant B (Remark 4.4): a state-dependent B(e) needs (4.15) with B(e)B(e)ᵀ over the domain, which is not implemented — make B constant (move the state dependence into f or into `input_uncertainty`), or use `surface: linear`, which supports B(e)",
-                            i + 1,
-                            m.inputs[k].name,
-                            m.arena.display(b[i][k])
-                        ),
-                    )
-                }
-            }
+    // B constant, or B(e) with the Loewner lower bound of `integral_b_state`
+    let b_hull = match integral_b_state::b_hull(m, b) {
+        Ok(hull) => hull,
+        Err(msg) => return err(diags, ps, msg),
+    };
+    let b_state = b.iter().flatten().any(|&e| m.arena.as_const(e).is_none());
+    if b_state {
+        if let Some((_, sp)) = want {
+            return err(diags, sp, "`bound_conditions` with a state-dependent B(e) are not implemented (β_a needs ‖eᵀP(I − B(HB)⁻¹H)‖ with B(e)): drop `bound_conditions` or make B constant");
         }
     }
+    let bm = b_hull.b0.clone();
     checks.extend(fv.checks.iter().cloned());
     // N = (I − B(HB)⁻¹H)E with the constant M = I − B(HB)⁻¹H
     let mut mm = DMatrix::identity(n, n);
-    if mi == 1 {
+    if b_state {
+        // M(e) is symbolic below; the constant M is unused (bound conditions are rejected)
+    } else if mi == 1 {
         let hbc = m.arena.as_const(hb_vec[0]).unwrap_or(f64::NAN);
         for i in 0..n {
             for j in 0..n {
@@ -133,18 +131,43 @@ pub(super) fn design_lmi(
     }
     let a = &mut m.arena;
     let mut nmat: Vec<Vec<Id>> = vec![Vec::new(); n];
-    for (i, row) in nmat.iter_mut().enumerate() {
-        for col in e_cols {
-            let mut s = zero;
-            for (k, &c) in col.iter().enumerate() {
-                let coef = mm[(i, k)];
-                if coef != 0.0 {
-                    let cn = a.num(coef);
-                    let t = a.mul(cn, c);
-                    s = a.add(s, t);
-                }
+    if b_state {
+        // M(e) = I − B(e)(HB(e))⁻¹H symbolically
+        let inv: Vec<Id> = match hb_inv {
+            Some(v) => v.to_vec(),
+            None => {
+                let one = a.num(1.0);
+                vec![a.div(one, hb_vec[0])]
             }
-            row.push(s);
+        };
+        let msym = integral_b_state::m_symbolic(a, b, &inv, h);
+        for (i, row) in nmat.iter_mut().enumerate() {
+            for col in e_cols {
+                let mut s = zero;
+                for (k, &c) in col.iter().enumerate() {
+                    if a.as_const(msym[i][k]) != Some(0.0) {
+                        let t = a.mul(msym[i][k], c);
+                        s = a.add(s, t);
+                    }
+                }
+                let s = a.simplify(s).map(|x| x.0).unwrap_or(s);
+                row.push(s);
+            }
+        }
+    } else {
+        for (i, row) in nmat.iter_mut().enumerate() {
+            for col in e_cols {
+                let mut s = zero;
+                for (k, &c) in col.iter().enumerate() {
+                    let coef = mm[(i, k)];
+                    if coef != 0.0 {
+                        let cn = a.num(coef);
+                        let t = a.mul(cn, c);
+                        s = a.add(s, t);
+                    }
+                }
+                row.push(s);
+            }
         }
     }
     let mut wsym = vec![vec![zero; n]; n];
@@ -181,16 +204,60 @@ pub(super) fn design_lmi(
     let opts = RiccatiLmiOptions::default();
     let (rs, rhos) = (r / q, rho / q.sqrt());
     let t0 = std::time::Instant::now();
-    let scaled: Vec<RiccatiPoint> = fv
-        .vertices
-        .iter()
-        .map(|g| RiccatiPoint {
-            g: g.clone(),
-            b: bm.clone(),
-            r: rs,
-            w: wbar.clone(),
-        })
-        .collect();
+    let points = |bb: &DMatrix<f64>, ww: &DMatrix<f64>| -> Vec<RiccatiPoint> {
+        fv.vertices
+            .iter()
+            .map(|g| RiccatiPoint {
+                g: g.clone(),
+                b: bb.clone(),
+                r: rs,
+                w: ww.clone(),
+            })
+            .collect()
+    };
+    // B(e): the θ of the Loewner lower bound with the largest certified margin
+    let (b_eff, w_eff) = if b_state {
+        let mut best: Option<(f64, f64)> = None;
+        for &th in &integral_b_state::THETAS {
+            let (bp, wp) = integral_b_state::loewner_b_w(&b_hull, &wbar, r, rho, th);
+            if let Ok(sol) = riccati_inequality_lmi_points(&points(&bp, &wp), rhos, &opts) {
+                let margin = -sol
+                    .riccati_max_eig
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if sol.certified && best.is_none_or(|b| margin > b.1) {
+                    best = Some((th, margin));
+                }
+            }
+        }
+        let Some((th, _)) = best else {
+            *solver_seconds += t0.elapsed().as_secs_f64();
+            return err(
+                diags,
+                rho_span,
+                format!(
+                    "B(e) depends on the states and (4.15) with its Loewner lower bound B(e)B(e)ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I (B0 = the midpoint of B's interval hull, δ̄ = {:.4} ≥ ‖B(e) − B0‖ over the domain) is not certified for any θ in 0.05, 0.10, …, 0.95 with r = {r}, ρ = {rho}: raise `rho`, lower `r`, or shrink the domain so that B(e) varies less",
+                    b_hull.delta
+                ),
+            );
+        };
+        derived.push(Derived {
+            name: "b_variation_bound".into(),
+            value: b_hull.delta,
+            reference: "δ̄ ≥ ‖B(e) − B0‖ over the domain (Frobenius norm of the interval radii)"
+                .into(),
+        });
+        derived.push(Derived {
+            name: "b_loewner_theta".into(),
+            value: th,
+            reference: "θ of BBᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I (scanned, largest margin)".into(),
+        });
+        integral_b_state::loewner_b_w(&b_hull, &wbar, r, rho, th)
+    } else {
+        (bm.clone(), wbar.clone())
+    };
+    let scaled = points(&b_eff, &w_eff);
     let sol = riccati_inequality_lmi_points(&scaled, rhos, &opts);
     *solver_seconds += t0.elapsed().as_secs_f64();
     let sol = match sol {
@@ -241,9 +308,9 @@ pub(super) fn design_lmi(
     ));
     let pt = RiccatiPoint {
         g: fm.clone(),
-        b: bm.clone(),
+        b: b_eff.clone(),
         r,
-        w: wbar.clone(),
+        w: w_eff.clone(),
     };
     // γ3 = q·eᵀe adds (q − 1)·I to the residual with γ3 = eᵀe; the worst vertex of F
     let lmax = fv
@@ -267,6 +334,7 @@ pub(super) fn design_lmi(
         "eq4.15",
         "(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0",
         &match (&fv.time, fv.vertices.len() > 1) {
+            _ if b_state => format!("−max_v λ_max(R(P)) > 0 over the vertices of F's interval hull{}, BBᵀ replaced by its Loewner lower bound (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I ⪯ B(e)B(e)ᵀ and W̄ ⪰ N(e)N(e)ᵀ on the domain", fv.time.as_ref().map_or(String::new(), |tt| format!(" on the domain × {tt}"))),
             (Some(tt), _) => format!("−max_v λ_max(R(P)) > 0 over the vertices of F(e, t)'s interval hull on the domain × {tt}, W̄ ⪰ N(e)N(e)ᵀ on the domain"),
             (None, true) => "−max_v λ_max(R(P)) > 0 over the vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),
             (None, false) => "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),
@@ -291,7 +359,7 @@ pub(super) fn design_lmi(
     // the thesis' reading NNᵀ = I, for comparison with its printed P (single input: the
     // §4.4 example)
     let t0 = std::time::Instant::now();
-    let th = (mi == 1 && fv.vertices.len() == 1)
+    let th = (mi == 1 && fv.vertices.len() == 1 && !b_state)
         .then(|| riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts));
     *solver_seconds += t0.elapsed().as_secs_f64();
     if let Some(Ok(th)) = th {
@@ -328,6 +396,24 @@ pub(super) fn design_lmi(
     for kk in 0..mi {
         let mut k = zero;
         for i in 0..n {
+            if b_state {
+                // κ_k = −(1/r)Σ_i B_ik(e)·(Pe)_i with the true B(e), per sample
+                if a.as_const(b[i][kk]) == Some(0.0) {
+                    continue;
+                }
+                let mut pe = zero;
+                for j in 0..n {
+                    let c = -p[(i, j)] / r;
+                    if c != 0.0 {
+                        let cn = a.num(c);
+                        let t = a.mul(cn, xs[j]);
+                        pe = a.add(pe, t);
+                    }
+                }
+                let t = a.mul(b[i][kk], pe);
+                k = a.add(k, t);
+                continue;
+            }
             for j in 0..n {
                 let c = -bm[(i, kk)] * p[(i, j)] / r;
                 if c != 0.0 {

@@ -17,9 +17,7 @@
 //! e = 0 simplifies to 0: `Exact`) or by the interval enclosure of f(0, t) over the time range
 //! being {0} (`Interval`); otherwise it is an error with a time at which f(0, t) ≠ 0.
 //!
-//! What the theorem allows and this does not implement — in `integral.rs` — is a state-dependent
-//! B(e) in the integral surface (the LMI would need a Loewner lower bound of B(e)B(e)ᵀ; the
-//! linear-surface baseline supports B(e)).
+//! A state-dependent B(e) is handled in `integral_b_state` (a Loewner lower bound of B(e)B(e)ᵀ).
 
 use super::checks::{Check, CheckKind, Severity};
 use crate::diag::SpanRange;

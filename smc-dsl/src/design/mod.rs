@@ -6,6 +6,7 @@ pub mod filtering;
 pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
+mod integral_b_state;
 pub mod integral_bounds;
 mod integral_delta_b;
 pub mod integral_hb;

@@ -1,4 +1,4 @@
-// B(e) = [0, 2 + cos x1]ᵀ depends on the state: the integral design's LMI needs a constant B.
+// B(e) = [0, 2 + cos x1]ᵀ varies too much over the domain: (4.15) with its Loewner lower bound is not certified.
 smc_macros::controller! {
     name: Ctl,
     sample_time: 0.001,
