@@ -129,6 +129,10 @@ fn step_never_allocates_and_outputs_stay_finite() {
                 ch6::Case2bNew,
                 smc_examples::ch4::IsmcCase1,
                 smc_examples::ch4::LinearCase1,
+                smc_examples::ch4::general::IsmcStateDb,
+                smc_examples::ch4::general::IsmcTimeVarying,
+                smc_examples::ch4::general::IsmcStateB,
+                smc_examples::ch4::general::LinearStateB,
             );
             run!(
                 tallies[1].1,
