@@ -107,3 +107,48 @@ fn b_of_e_not_certified_says_what_to_change() {
     assert!(e.contains("Loewner lower bound"), "{e}");
     assert!(e.contains("raise `rho`"), "{e}");
 }
+
+#[test]
+fn two_inputs_with_b_of_e_use_the_symbolic_hb_inverse() {
+    // B(e) = [[0, 0], [g, 0], [0, 1]], g = 1 + 0.1 sin e1; H = [[0, 1, 0], [0, 0, 1]]:
+    // M = I − B(HB)⁻¹H = diag(1, 0, 0) for every g, N = [0.5, 0, 0]ᵀ
+    let s = "name: C, sample_time: 0.001, states: [x1, x2, x3], inputs: [u1, u2], \
+             plant: { dot(x1) = x2 + 0.5*w1, dot(x2) = -x1 + x3 + (1 + 0.1*sin(x1))*u1, \
+                      dot(x3) = -x2 - x3 + u2 }, \
+             uncertainty: { |w1| <= 0.1 }, \
+             domain: { x1 in [-2, 2], x2 in [-2, 2], x3 in [-2, 2] }, \
+             scheme: integral { H: [[0, 1, 0], [0, 0, 1]], r: 0.1, rho: 2, alpha: 0.5 },";
+    let c = compiled(s).expect("compiles");
+    let Design::Integral(d) = &c.design else {
+        panic!("not integral")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    // f and N are constant here; the certificate still rests on B(e)'s interval hull
+    let lmi = d.report.checks.iter().find(|c| c.id == "eq4.15").unwrap();
+    assert_eq!(lmi.kind, crate::design::CheckKind::Interval);
+    let p = d.p.clone().expect("P");
+    let mut worst = f64::NEG_INFINITY;
+    for i in 0..=40 {
+        let g = 1.0 + 0.1 * (-2.0 + 0.1 * f64::from(i)).sin();
+        let pt = RiccatiPoint {
+            g: dmatrix![0.0, 1.0, 0.0; -1.0, 0.0, 1.0; 0.0, -1.0, -1.0],
+            b: dmatrix![0.0, 0.0; g, 0.0; 0.0, 1.0],
+            r: 0.1,
+            w: dmatrix![0.25, 0.0, 0.0; 0.0, 0.0, 0.0; 0.0, 0.0, 0.0],
+        };
+        let l = riccati_residual(&p, &pt, 2.0)
+            .symmetric_eigen()
+            .eigenvalues
+            .max();
+        worst = worst.max(l);
+    }
+    assert!(worst < 0.0, "(4.15) violated with the true B(e): {worst}");
+    let smax = d
+        .report
+        .derived
+        .iter()
+        .find(|x| x.name == "sigma_max_N_bound")
+        .unwrap()
+        .value;
+    assert!((0.5..0.5 + 1e-6).contains(&smax), "σ_max(N) bound {smax}");
+}

@@ -325,7 +325,8 @@ pub(super) fn design_lmi(
             res.symmetric_eigen().eigenvalues.max()
         })
         .fold(f64::NEG_INFINITY, f64::max);
-    let w_kind = if fv.vertices.len() > 1 {
+    // B(e): the Loewner bound rests on the interval hull of B(e)
+    let w_kind = if fv.vertices.len() > 1 || b_state {
         CheckKind::Interval
     } else {
         w_kind
