@@ -6,7 +6,7 @@
 //! (4.15), ½(PF + FᵀP) − P(BBᵀ/r − W/(4ρ²))P + γ3·I, is affine in F for a fixed P, so its
 //! largest eigenvalue (a convex function) is largest at a vertex of that interval matrix: a P
 //! that certifies (4.15) at every vertex certifies it for every e in the domain. This is what the
-//! toolkit does (at most 2⁸ vertices); κ = −(1/r)BᵀPe and the integrand H(f + Bκ) keep the
+//! toolkit does (at most 2⁸ vertices; the hull is [`super::jacobian_hull`], shared with chapter 3); κ = −(1/r)BᵀPe and the integrand H(f + Bκ) keep the
 //! nonlinear f.
 //!
 //! What the theorem allows and this does not implement is rejected with an error: f depending
@@ -15,7 +15,7 @@
 //! B(e)B(e)ᵀ; the linear-surface baseline supports B(e)).
 
 use super::checks::{Check, CheckKind, Severity};
-use super::classic::eval_over_domain;
+use super::jacobian_hull::{self, HullError, MAX_VARYING};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -32,12 +32,8 @@ pub struct FVertices {
     pub checks: Vec<Check>,
 }
 
-/// The largest number of state-dependent Jacobian entries (2^MAX vertices).
-const MAX_VARYING: usize = 8;
-
 /// f(0) = 0 and the Jacobian hull's vertices, or what would fix the plant.
 pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices, String> {
-    let n = f.len();
     let xs: Vec<Id> = m.states.iter().map(|s| s.id).collect();
     if let Some(i) = f.iter().position(|&e| m.arena.depends_on(e, m.t)) {
         return Err(format!(
@@ -59,22 +55,16 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
             "f(0) ≠ 0 (max |f_i(0)| = {f0:e}): (4.15) needs f = F(e)e (Remark 4.4), so e = 0 must be an equilibrium of the nominal plant — write the plant in the errors about an equilibrium"
         ));
     }
-    let mut centre = DMatrix::zeros(n, n);
-    let mut varying: Vec<(usize, usize, f64, f64)> = Vec::new();
-    for i in 0..n {
-        for (j, &x) in xs.iter().enumerate() {
-            let d = m.arena.diff(f[i], x).map_err(|e| e.to_string())?;
-            match m.arena.as_const(d) {
-                Some(c) => centre[(i, j)] = c,
-                None => {
-                    let iv = eval_over_domain(m, d)?;
-                    centre[(i, j)] = iv.mid();
-                    varying.push((i, j, iv.lo, iv.hi));
-                }
-            }
+    let h = match jacobian_hull::hull(m, f, &xs) {
+        Ok(h) => h,
+        Err(HullError::Eval(e)) => return Err(e),
+        Err(HullError::TooMany(k)) => {
+            return Err(format!(
+                "∂f/∂e has {k} state-dependent entries; the vertex enclosure of F(e) handles at most {MAX_VARYING} (2^{MAX_VARYING} LMI points) — simplify f or shrink the model"
+            ))
         }
-    }
-    if !varying.is_empty() {
+    };
+    if !h.varying.is_empty() {
         for s in &m.states {
             let iv = m.domain.iter().find(|(d, _)| *d == s.id).map(|d| d.1);
             if !iv.is_some_and(|iv| iv.lo <= 0.0 && iv.hi >= 0.0) {
@@ -84,20 +74,6 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
                 ));
             }
         }
-    }
-    if varying.len() > MAX_VARYING {
-        return Err(format!(
-            "∂f/∂e has {} state-dependent entries; the vertex enclosure of F(e) handles at most {MAX_VARYING} (2^{MAX_VARYING} LMI points) — simplify f or shrink the model",
-            varying.len()
-        ));
-    }
-    let mut vertices = Vec::with_capacity(1 << varying.len());
-    for mask in 0u32..(1u32 << varying.len()) {
-        let mut g = centre.clone();
-        for (k, &(i, j, lo, hi)) in varying.iter().enumerate() {
-            g[(i, j)] = if mask & (1 << k) == 0 { lo } else { hi };
-        }
-        vertices.push(g);
     }
     let checks = vec![Check::at_least(
         "remark4.4.f_zero",
@@ -110,8 +86,8 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
         span,
     )];
     Ok(FVertices {
-        centre,
-        vertices,
+        centre: h.centre,
+        vertices: h.vertices,
         checks,
     })
 }

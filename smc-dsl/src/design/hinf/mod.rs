@@ -1,7 +1,9 @@
 //! Nonlinear H∞ sliding surface for cascaded systems (thesis chapter 3, (3.8)–(3.17), (3.34)).
 //!
 //! From the cascaded form (3.1) (extracted by [`cascade`]) the design solves the Riccati
-//! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1), with the
+//! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1; for an f1
+//! nonlinear in x1, g1 = Ḡe1 with (3.25) solved at every vertex of the interval hull of
+//! ∂f1/∂x1, [`nonlinear`]), with the
 //! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]) —
 //! or, with `schedule: x_s` (Example 2: r1(x_s), C1(x_s)), for a P̂(x_s) tabulated on a grid and
 //! certified between the nodes ([`schedule`]; P̂ and ∂P̂/∂x_s enter the laws as symbols that the
@@ -22,6 +24,7 @@
 
 pub mod bound;
 pub mod cascade;
+pub mod nonlinear;
 pub mod riccati;
 pub mod schedule;
 
@@ -211,13 +214,27 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         );
         return None;
     };
-    let Some(g1) = c.g1.clone() else {
-        diags.error(m.plant_span, "f1 (the x1 equations without x2 and η1) must be linear in x1 with constant coefficients: the static-P design takes g1 = G1·e1 (Remark 3.1)");
-        return None;
-    };
-    let (n, mm) = (c.x1.len(), c.x2.len());
     let mut checks = Vec::new();
     let mut derived = Vec::new();
+    // a nonlinear f1: (3.25) at every vertex of the hull of ∂f1/∂x1 ([`nonlinear`])
+    let hull = match (&c.g1, &schedule) {
+        (Some(_), _) => None,
+        (None, Some((_, name, sp))) => {
+            diags.error(*sp, format!("`schedule: {name}` with a nonlinear f1 (∂f1/∂x1 not constant) is not implemented: the scheduled P(x_s) is certified for a constant G1 only — drop `schedule` (a static P certified at every vertex of the Jacobian's hull, which needs a constant r1 and C1·C1ᵀ bounded over the domain) or make the x1 equations linear in x1"));
+            return None;
+        }
+        (None, None) => {
+            let h = nonlinear::g1_hull(m, diags, &c)?;
+            nonlinear::reference_in_domain(m, &reference, &c, &h, &mut checks);
+            Some(h)
+        }
+    };
+    let g1 = match (&c.g1, &hull) {
+        (Some(g), _) => g.clone(),
+        (None, Some(h)) => h.centre.clone(),
+        (None, None) => return None,
+    };
+    let (n, mm) = (c.x1.len(), c.x2.len());
     let span = scheme_span;
     let a = &mut m.arena;
     let zero = a.num(0.0);
@@ -239,6 +256,25 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     // for the expansion-time report only, never in REPORT (snapshots stay deterministic)
     let solver_start = std::time::Instant::now();
     let pm = match (r1, schedule) {
+        (R1::Const(r1v), None) if hull.is_some() => {
+            let (p, w_bar) = nonlinear::vertex_p(
+                m,
+                diags,
+                &riccati::Data {
+                    w: &w,
+                    g1: &g1,
+                    b1: &b1,
+                    rho1,
+                    span,
+                    rho1_span: o.span_of("rho1"),
+                },
+                hull.as_ref()?,
+                r1v,
+                &mut checks,
+                &mut derived,
+            )?;
+            PMat::Static { p, w_bar, r1: r1v }
+        }
         (R1::Const(r1v), None) => {
             let (p, w_bar) = riccati::static_p(
                 m,
@@ -462,15 +498,26 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             }
         }
     }
+    // v = f1(x1d, t) − ẋ1d: written f1(0, t) + G1x1d − ẋ1d when f1 is linear in x1 (Remark 3.1)
     let x1_zero: Vec<(Id, Id)> = c.x1.iter().map(|&i| (m.states[i].id, zero)).collect();
+    let x1_ref: Vec<(Id, Id)> =
+        c.x1.iter()
+            .zip(&x1d)
+            .map(|(&i, &d)| (m.states[i].id, d))
+            .collect();
     let mut v = Vec::with_capacity(n);
     for r in 0..n {
-        let mut s = a.substitute(c.f1[r], &x1_zero).ok()?;
-        for q in 0..n {
-            let k = a.num(g1[(r, q)]);
-            let term = a.mul(k, x1d[q]);
-            s = a.add(s, term);
-        }
+        let mut s = if hull.is_some() {
+            a.substitute(c.f1[r], &x1_ref).ok()?
+        } else {
+            let mut s = a.substitute(c.f1[r], &x1_zero).ok()?;
+            for q in 0..n {
+                let k = a.num(g1[(r, q)]);
+                let term = a.mul(k, x1d[q]);
+                s = a.add(s, term);
+            }
+            s
+        };
         s = a.sub(s, dx1d[r]);
         v.push(simp(a, s));
     }
@@ -515,7 +562,11 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     checks.push(Check::at_least(
         "ass3.4.zeta",
         "Assumption 3.4",
-        "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)",
+        if hull.is_some() {
+            "f1(x1d, t) − ẋ1d lies in the range of B1 (residual (I − B1B1⁺)(f1(x1d, t) − ẋ1d) = 0; g1 = f1(x1) − f1(x1d) = Ḡe1)"
+        } else {
+            "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)"
+        },
         if residual_ok { 0.0 } else { -1.0 },
         0.0,
         kind,
@@ -801,3 +852,6 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         report,
     })
 }
+
+#[cfg(test)]
+mod nonlinear_tests;

@@ -49,17 +49,13 @@ pub struct Schedule {
     pub kappa: f64,
 }
 
-/// Static P: sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain, then (3.25) with Ṗ = 0 and w̄I.
-pub fn static_p(
+/// A sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain (branch and bound), recorded as `w_bar`.
+pub fn w_bar(
     m: &mut Model,
     diags: &mut Diagnostics,
     d: &Data,
-    r1: f64,
-    checks: &mut Vec<Check>,
     derived: &mut Vec<Derived>,
-) -> Option<(DMatrix<f64>, f64)> {
-    let (g1, b1, rho1, span) = (d.g1.clone(), d.b1.clone(), d.rho1, d.span);
-    let n = g1.nrows();
+) -> Option<f64> {
     let mut vars: Vec<Id> = Vec::new();
     for row in d.w {
         for &e in row {
@@ -93,6 +89,21 @@ pub fn static_p(
     };
     let w_bar = eb.upper;
     derived.push(Derived { name: "w_bar".into(), value: w_bar, reference: format!("sound bound λmax(C1C1ᵀ) ≤ w̄ over the domain (branch and bound, {} cells; largest value found {:.9})", eb.cells, eb.sampled) });
+    Some(w_bar)
+}
+
+/// Static P: sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain, then (3.25) with Ṗ = 0 and w̄I.
+pub fn static_p(
+    m: &mut Model,
+    diags: &mut Diagnostics,
+    d: &Data,
+    r1: f64,
+    checks: &mut Vec<Check>,
+    derived: &mut Vec<Derived>,
+) -> Option<(DMatrix<f64>, f64)> {
+    let (g1, b1, rho1, span) = (d.g1.clone(), d.b1.clone(), d.rho1, d.span);
+    let n = g1.nrows();
+    let w_bar = w_bar(m, diags, d, derived)?;
     // --- P from (3.25) with W = w̄(1 + 1e-6)·I: the stabilising solution of the equation, so
     // R(P; w̄I) = −(1e-6·w̄)P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w̄I) on the domain.
     let w_design = scalar_bound(n, w_bar * (1.0 + 1e-6));

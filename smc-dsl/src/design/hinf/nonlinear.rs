@@ -1,0 +1,303 @@
+//! A nonlinear f1(x1, t) in the `hinf` design (Assumption 3.4 beyond Remark 3.1's g1 = G1e1).
+//!
+//! With x1 and x1d in the declared convex domain box, Assumption 3.4's decomposition is
+//!
+//! ```text
+//! f1(x1, t) − ẋ1d = [f1(x1d + e1, t) − f1(x1d, t)] + [f1(x1d, t) − ẋ1d] = Ḡ(x1, x1d, t)·e1 + B1ζ,
+//! ```
+//!
+//! with Ḡ = ∫₀¹ ∂f1/∂x1(x1d + s·e1, t) ds (mean-value theorem in integral form; the segment stays
+//! in the box) and ζ = B1⁺(f1(x1d, t) − ẋ1d), whose residual (I − B1B1⁺)(f1(x1d, t) − ẋ1d) must be
+//! zero (checked where ζ is formed). Every entry of Ḡ lies in the interval enclosure of that
+//! entry of ∂f1/∂x1 over the domain ([`crate::design::jacobian_hull`]), and the residual of
+//! (3.25) is affine in G for a fixed P, so one P solving the LMI form of (3.25) at every vertex of
+//! that interval matrix makes V1 = ½e1ᵀPe1 satisfy (3.25) along the closed loop while x1 stays
+//! in the domain. σ1, D_tσ1, D_x1dσ1·ẋ1d and S = D_x1σ1 are formed symbolically as in the linear
+//! case (S = B1ᵀP/r1; ζ carries the nonlinearity through f1(x1d, t)), and u_c keeps f1 itself.
+
+use super::cascade::Cascade;
+use super::domain_of;
+use super::riccati::{w_bar, Data};
+use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::jacobian_hull::{self, Hull, HullError, MAX_VARYING};
+use crate::diag::Diagnostics;
+use crate::ir::{Model, Reference};
+use crate::sym::Id;
+use nalgebra::DMatrix;
+use solvers::interval::Interval;
+use solvers::lmi::riccati::{
+    min_feasible_rho_points, riccati_inequality_lmi_points, riccati_residual, RhoSearch,
+    RiccatiLmiOptions, RiccatiPoint,
+};
+use solvers::riccati::thesis::scalar_bound;
+
+/// Horizon of the reference check when neither `domain` has a `t` box nor `simulate` a `t_end`.
+const DEFAULT_HORIZON: f64 = 1000.0;
+
+/// Sub-intervals of the horizon for the interval enclosure of an explicit x1d(t).
+const PIECES: usize = 4096;
+
+/// The interval hull of ∂f1/∂x1 over the domain, or a spanned error saying what to change.
+pub fn g1_hull(m: &mut Model, diags: &mut Diagnostics, c: &Cascade) -> Option<Hull> {
+    let x1: Vec<Id> = c.x1.iter().map(|&i| m.states[i].id).collect();
+    match jacobian_hull::hull(m, &c.f1, &x1) {
+        Ok(h) => Some(h),
+        Err(HullError::TooMany(k)) => {
+            diags.error(m.plant_span, format!("∂f1/∂x1 has {k} state-dependent entries; the `hinf` design certifies (3.25) at every vertex of their interval hull and handles at most {MAX_VARYING} (2^{MAX_VARYING} LMI points): make more of the x1 equations linear in x1, or move a nonlinear term into an uncertainty of C1·η1 with its bound"));
+            None
+        }
+        Err(HullError::Eval(e)) => {
+            diags.error(
+                m.plant_span,
+                format!("enclosing ∂f1/∂x1 (f1 = the x1 equations without x2 and η1) over the domain for Assumption 3.4: {e}"),
+            );
+            None
+        }
+    }
+}
+
+/// The time range the reference check covers: the `t` box of `domain`, else `[0, t_end]`.
+fn horizon(m: &Model) -> (Interval, &'static str) {
+    if let Some(iv) = domain_of(m, m.t).filter(|iv| iv.is_finite()) {
+        return (iv, "the domain's t box");
+    }
+    match &m.simulate {
+        Some(s) if s.t_end.is_finite() && s.t_end > 0.0 => {
+            (Interval::new(0.0, s.t_end), "the simulated time range")
+        }
+        _ => (
+            Interval::new(0.0, DEFAULT_HORIZON),
+            "t ∈ [0, 1000] (no t box, no simulate)",
+        ),
+    }
+}
+
+/// x1d stays inside the domain of every x1 state the Jacobian depends on (the segment from x1d
+/// to x1 must lie in the box): interval arithmetic over the horizon for an explicit x1d(t),
+/// RK4 samples of the reference model (3.2) otherwise ("Sampled").
+pub fn reference_in_domain(
+    m: &mut Model,
+    reference: &Reference,
+    c: &Cascade,
+    hull: &Hull,
+    checks: &mut Vec<Check>,
+) {
+    let x1: Vec<usize> = c.x1.clone();
+    let used: Vec<usize> = (0..x1.len())
+        .filter(|&q| {
+            let s = m.states[x1[q]].id;
+            hull.varying.iter().any(|v| m.arena.depends_on(v.expr, s))
+        })
+        .collect();
+    let (h, what) = horizon(m);
+    // (lowest, highest) reached per used state
+    let mut reach: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); used.len()];
+    let kind = match &reference.model {
+        None => {
+            let t = m.t;
+            for k in 0..PIECES {
+                let lo = h.lo + h.width() * k as f64 / PIECES as f64;
+                let hi = if k + 1 == PIECES {
+                    h.hi
+                } else {
+                    h.lo + h.width() * (k + 1) as f64 / PIECES as f64
+                };
+                let iv = Interval::new(lo, hi);
+                for (slot, &q) in used.iter().enumerate() {
+                    let e = reference.signals[x1[q]];
+                    let v = m
+                        .arena
+                        .eval_interval(e, &|s| (s == t).then_some(iv))
+                        .unwrap_or(Interval::new(f64::NEG_INFINITY, f64::INFINITY));
+                    reach[slot].0 = reach[slot].0.min(v.lo);
+                    reach[slot].1 = reach[slot].1.max(v.hi);
+                }
+            }
+            CheckKind::Interval
+        }
+        Some(rm) => {
+            let syms: Vec<Id> = reference.syms.iter().map(|s| s.id).collect();
+            let mut x = rm.init.clone();
+            let dt = m.sample_time.max(h.width() / 1e6);
+            let steps = (h.width() / dt).ceil() as usize;
+            let f = |m: &Model, t: f64, x: &[f64]| -> Vec<f64> {
+                let env = |s: Id| {
+                    if s == m.t {
+                        return Some(t);
+                    }
+                    syms.iter().position(|&y| y == s).map(|i| x[i])
+                };
+                rm.rhs
+                    .iter()
+                    .map(|&e| m.arena.eval(e, &env).unwrap_or(f64::NAN))
+                    .collect()
+            };
+            for k in 0..=steps {
+                let t = h.lo + k as f64 * dt;
+                for (slot, &q) in used.iter().enumerate() {
+                    let v = x[x1[q]];
+                    let v = if v.is_finite() { v } else { f64::INFINITY };
+                    reach[slot].0 = reach[slot].0.min(v);
+                    reach[slot].1 = reach[slot].1.max(v);
+                }
+                let k1 = f(m, t, &x);
+                let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
+                    a.iter().zip(b).map(|(p, q)| p + s * q).collect()
+                };
+                let k2 = f(m, t + dt / 2.0, &add(&x, &k1, dt / 2.0));
+                let k3 = f(m, t + dt / 2.0, &add(&x, &k2, dt / 2.0));
+                let k4 = f(m, t + dt, &add(&x, &k3, dt));
+                for i in 0..x.len() {
+                    x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+            CheckKind::Sampled
+        }
+    };
+    let mut margin = f64::INFINITY;
+    let mut names = Vec::new();
+    for (slot, &q) in used.iter().enumerate() {
+        let st = &m.states[x1[q]];
+        names.push(st.name.clone());
+        let dom = domain_of(m, st.id).unwrap_or(Interval::new(f64::NAN, f64::NAN));
+        let mg = (reach[slot].0 - dom.lo).min(dom.hi - reach[slot].1);
+        margin = margin.min(if mg.is_nan() { f64::NEG_INFINITY } else { mg });
+    }
+    if used.is_empty() {
+        return;
+    }
+    checks.push(Check::at_least(
+        "ass3.4.reference_in_domain",
+        "Assumption 3.4 (g1 = Ḡe1)",
+        &format!(
+            "x1d of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0{})",
+            names.join(", "),
+            h.lo,
+            h.hi,
+            if kind == CheckKind::Sampled { ", RK4 at the sample time" } else { ", interval arithmetic on 4096 pieces" }
+        ),
+        margin,
+        0.0,
+        kind,
+        Severity::Hard,
+        reference.span,
+    ));
+}
+
+/// P ≻ 0 solving the LMI form of (3.25) with W = w̄I at every vertex of the hull of ∂f1/∂x1,
+/// certified by λmax of the residual at every vertex.
+pub fn vertex_p(
+    m: &mut Model,
+    diags: &mut Diagnostics,
+    d: &Data,
+    hull: &Hull,
+    r1: f64,
+    checks: &mut Vec<Check>,
+    derived: &mut Vec<Derived>,
+) -> Option<(DMatrix<f64>, f64)> {
+    let w_bar = w_bar(m, diags, d, derived)?;
+    let n = d.b1.nrows();
+    let points: Vec<RiccatiPoint> = hull
+        .vertices
+        .iter()
+        .map(|g| RiccatiPoint {
+            g: g.clone(),
+            b: d.b1.clone(),
+            r: r1,
+            w: scalar_bound(n, w_bar),
+        })
+        .collect();
+    let opts = RiccatiLmiOptions::default();
+    let sol = riccati_inequality_lmi_points(&points, d.rho1, &opts);
+    let p = match sol {
+        Ok(s) if s.certified => s.p?,
+        other => {
+            let status = match &other {
+                Ok(s) => format!(
+                    "{:?}, λmax(R(P)) per vertex {:?}",
+                    s.lmi.status, s.riccati_max_eig
+                ),
+                Err(e) => e.to_string(),
+            };
+            let search = RhoSearch {
+                lo: 1e-3,
+                hi: 1e4,
+                rel_tol: 1e-3,
+                max_steps: 40,
+            };
+            let hint = match min_feasible_rho_points(&points, &search, &opts) {
+                Ok(r) => match r.rho {
+                    Some(rho) => format!("the smallest ρ1 the LMI bisection certifies at every vertex for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, lower `r1`, or narrow the domain (a smaller Jacobian hull)"),
+                    None => format!("no ρ1 ≤ 1e4 is feasible at every vertex for r1 = {r1}: lower `r1` or narrow the domain"),
+                },
+                Err(e) => format!("the ρ1 bisection failed: {e}"),
+            };
+            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at the {} vertices of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: {status}; {hint}", hull.vertices.len(), d.rho1));
+            return None;
+        }
+    };
+    let ev = p.clone().symmetric_eigenvalues();
+    checks.push(Check::greater(
+        "riccati.P_pos",
+        "Remark 3.1",
+        "λmin(P) > 0",
+        ev.min(),
+        0.0,
+        CheckKind::Exact,
+        Severity::Hard,
+        d.span,
+    ));
+    let lam = points
+        .iter()
+        .map(|pt| {
+            riccati_residual(&p, pt, d.rho1)
+                .symmetric_eigenvalues()
+                .max()
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    checks.push(Check::greater(
+        "riccati.3.25",
+        "(3.25) with Ṗ = 0, g1 = Ḡe1",
+        &format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len()),
+        -lam,
+        0.0,
+        CheckKind::Interval,
+        Severity::Hard,
+        d.span,
+    ));
+    derived.push(Derived {
+        name: "jacobian_vertices".into(),
+        value: points.len() as f64,
+        reference: format!(
+            "vertices of the interval hull of ∂f1/∂x1 over the domain ({} state-dependent entries)",
+            hull.varying.len()
+        ),
+    });
+    for v in &hull.varying {
+        derived.push(Derived {
+            name: format!("dF1[{}][{}]_lo", v.row + 1, v.col + 1),
+            value: v.lo,
+            reference: format!("∂f1/∂x1 entry {} over the domain", m.arena.display(v.expr)),
+        });
+        derived.push(Derived {
+            name: format!("dF1[{}][{}]_hi", v.row + 1, v.col + 1),
+            value: v.hi,
+            reference: "upper end of the same enclosure".into(),
+        });
+    }
+    derived.push(Derived {
+        name: "riccati_max_eig".into(),
+        value: lam,
+        reference: "max over the vertices of λmax of the (3.25) residual".into(),
+    });
+    for i in 0..n {
+        for j in 0..n {
+            derived.push(Derived {
+                name: format!("P[{}][{}]", i + 1, j + 1),
+                value: p[(i, j)],
+                reference: "(3.25) LMI at every Jacobian vertex (smallest-gain P)".into(),
+            });
+        }
+    }
+    Some((p, w_bar))
+}

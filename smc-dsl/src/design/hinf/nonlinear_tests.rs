@@ -1,0 +1,150 @@
+//! Unit tests of the nonlinear-f1 `hinf` design: the Jacobian hull, the vertex LMI and its
+//! certificate, the reference-in-domain check, ζ with f1(x1d, t), and the errors.
+
+use crate::design::Design;
+use crate::{compile_str, CodegenOptions};
+use nalgebra::dmatrix;
+use solvers::lmi::riccati::{riccati_residual, RiccatiPoint};
+
+fn src(plant1: &str, reference: &str, domain: &str) -> String {
+    format!(
+        "name: C, sample_time: 0.001, states: [x11, x12, x2], input: u, \
+         plant: {{ {plant1}, dot(x2) = x11*sin(x2) + (1 + db2)*(u + eta2) }}, \
+         reference: {{ {reference} }}, \
+         uncertainty: {{ |eta11| <= 1, |eta12| <= 1, |db2| <= 0.2, |eta2| <= 1 }}, \
+         scheme: hinf {{ r1: 0.1, rho1: 1.8, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1 }}, \
+         domain: {{ {domain} }},"
+    )
+}
+
+const CUBIC: &str = "dot(x11) = x12 - x11^3 + eta11, dot(x12) = -2*x11 - 4*x12 + x2 + eta12";
+const CUBIC_REF: &str = "x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) + (0.2*sin(pi*t))^3";
+
+fn err_of(s: &str) -> String {
+    match compile_str(s, CodegenOptions::default()) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e
+            .into_iter()
+            .map(|e| e.to_string())
+            .collect::<Vec<_>>()
+            .join("\n"),
+    }
+}
+
+fn derived(d: &crate::design::hinf::HinfDesign, name: &str) -> f64 {
+    d.report
+        .derived
+        .iter()
+        .find(|x| x.name == name)
+        .map_or(f64::NAN, |x| x.value)
+}
+
+#[test]
+fn cubic_f1_is_certified_at_every_point_of_the_hull() {
+    let s = src(
+        CUBIC,
+        CUBIC_REF,
+        "x11 in [-1, 1], x12 in [-2, 2], t in [0, 30]",
+    );
+    let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
+    let Design::Hinf(d) = &c.design else {
+        panic!("not hinf")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    assert_eq!(derived(d, "jacobian_vertices"), 2.0);
+    assert!((derived(d, "dF1[1][1]_lo") + 3.0).abs() < 1e-9);
+    // the vertex certificate holds at G(x11) = [[1 − 3x11², …]] for every x11 in the domain,
+    // not only at the two vertices (affine in G, so this is the claim the design makes)
+    for k in 0..=40 {
+        let x11 = -1.0 + 2.0 * f64::from(k) / 40.0;
+        let g = dmatrix![-3.0 * x11 * x11, 1.0; -2.0, -4.0];
+        let pt = RiccatiPoint {
+            g,
+            b: dmatrix![0.0; 1.0],
+            r: 0.1,
+            w: dmatrix![1.0, 0.0; 0.0, 1.0],
+        };
+        let lam = riccati_residual(&d.p, &pt, 1.8)
+            .symmetric_eigenvalues()
+            .max();
+        assert!(lam < 0.0, "(3.25) fails at x11 = {x11}: λmax = {lam}");
+    }
+    // a P designed for the linear part alone (G11 = 0) is not what we got: the hull mattered
+    let chk = |id: &str| {
+        d.report
+            .checks
+            .iter()
+            .find(|c| c.id == id)
+            .unwrap_or_else(|| panic!("no check {id}"))
+            .clone()
+    };
+    assert!(chk("ass3.4.reference_in_domain").pass);
+    assert!(chk("riccati.3.25").statement.contains("2 vertices"));
+    // ζ uses f1(x1d, t): the residual (I − B1B1⁺)(f1(x1d) − ẋ1d) is exactly zero
+    assert!(chk("ass3.4.zeta").pass);
+}
+
+#[test]
+fn reference_outside_the_domain_fails_the_check() {
+    // x11d = 0.2 sin(πt) leaves x11 ∈ [0, 1]: the segment x1d → x1 is not in the box
+    let msg = err_of(&src(CUBIC, CUBIC_REF, "x11 in [0, 1], x12 in [-2, 2]"));
+    assert!(
+        msg.contains("ass3.4.reference_in_domain") && msg.contains("lhs = -0.2000"),
+        "{msg}"
+    );
+    assert!(msg.contains("widen `domain`"), "{msg}");
+}
+
+#[test]
+fn reference_not_compatible_with_the_cubic_term_is_an_error() {
+    // x12d without the x11d³ term: f1(x1d) − ẋ1d ∉ range(B1)
+    let s = src(
+        CUBIC,
+        "x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t)",
+        "x11 in [-1, 1], x12 in [-2, 2]",
+    );
+    let msg = match compile_str(&s, CodegenOptions::default()) {
+        Ok(c) => c
+            .design
+            .report()
+            .hard_failures()
+            .map(|c| c.id.clone())
+            .collect::<Vec<_>>()
+            .join(","),
+        Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
+    };
+    assert!(msg.contains("3.4") || msg.contains("zeta"), "{msg}");
+}
+
+#[test]
+fn too_many_state_dependent_entries_is_a_spanned_error() {
+    // x11·x12·x13 in every x1 row: all nine entries of ∂f1/∂x1 depend on the state (2⁹ > 2⁸)
+    let s = "name: C, sample_time: 0.001, states: [x11, x12, x13, x2], input: u, plant: { \
+             dot(x11) = x12 + x11*x12*x13 + eta11, dot(x12) = x13 + x11*x12*x13, \
+             dot(x13) = -x11 - x12 - x13 + x11*x12*x13 + x2, dot(x2) = u }, \
+             reference: { x11 = 0, x12 = 0, x13 = 0 }, uncertainty: { |eta11| <= 1 }, \
+             scheme: hinf { r1: 0.1, rho1: 1.8, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1 }, \
+             domain: { x11 in [-1, 1], x12 in [-1, 1], x13 in [-1, 1] },";
+    let msg = err_of(s);
+    assert!(
+        msg.contains("9 state-dependent entries") && msg.contains("at most 8"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn nonlinear_f1_with_a_schedule_is_refused() {
+    let s = src(CUBIC, CUBIC_REF, "x11 in [-1, 1], x12 in [-2, 2]")
+        .replace("r1: 0.1,", "r1: 0.1, schedule: x11,");
+    let msg = err_of(&s);
+    assert!(
+        msg.contains("not implemented") && msg.contains("schedule"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn jacobian_without_a_domain_says_what_to_declare() {
+    let msg = err_of(&src(CUBIC, CUBIC_REF, "x12 in [-2, 2]"));
+    assert!(msg.contains("domain"), "{msg}");
+}
