@@ -83,6 +83,17 @@ fn main() {
         ours2.faults,
         vsc2.escape.map_or("never".into(), |t| format!("{t:.3} s"))
     );
+    let cubic = smc_examples::ch3::nonlinear::run_cubic();
+    println!(
+        "ch3  HinfCubic (f1 ∋ −x11³, not in the thesis; (3.25) at {} Jacobian vertices) ∫‖e1‖²={:<8.3} max‖e1‖ after 25 s={:<8.4} L2 margin (3.6)={:<8.3} (3.38)={:<8.3} L2 gain={:<6.4} (ρ1 = 1.8) faults={}",
+        smc_examples::ch3::run::derived(&smc_examples::ch3::nonlinear::HinfCubic::REPORT, "jacobian_vertices"),
+        cubic.int_e.last().copied().unwrap_or(f64::NAN),
+        cubic.max_e_after(25.0),
+        cubic.l2_margin_rho1(),
+        cubic.l2_margin_rho0(1.0, 0.1),
+        cubic.l2_gain_ratio(),
+        cubic.faults
+    );
     eprint!("chapter 4: simulating 5 controllers … ");
     let _ = std::io::stderr().flush();
     let runs4 = smc_examples::ch4::run_all();

@@ -4,10 +4,12 @@
 //! input-gain uncertainty Δb2 = 0.2 cos x12; r1 = 0.1, ρ0 = 3.5, δ = 0.5, ε = 1, ν = 0.1, for
 //! ρ1 = 1.8 and ρ1 = 3 (Figs. 3.1–3.2), and ρ1 = 1.8 with the reference as a model (3.2)
 //! ([`HinfEx1Model`]); §3.5 Example 2 (Figs. 3.3–3.4): [`HinfEx2`], with r1(x11)
-//! and P(x11) scheduled, against the suboptimal VSC in [`ex2`].
+//! and P(x11) scheduled, against the suboptimal VSC in [`ex2`]; beyond the thesis, an f1 nonlinear
+//! in x1 ([`nonlinear`]).
 
 pub mod ex2;
 pub mod hand;
+pub mod nonlinear;
 pub mod run;
 pub mod section;
 pub mod section_ex2;
@@ -131,4 +133,5 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("HinfEx1Rho3", HinfEx1Rho3::SOURCE),
     ("HinfEx2", HinfEx2::SOURCE),
     ("HinfEx1Model", HinfEx1Model::SOURCE),
+    ("HinfCubic", nonlinear::HinfCubic::SOURCE),
 ];

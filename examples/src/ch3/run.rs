@@ -55,6 +55,13 @@ impl Ch3Run {
             })
             .fold(f64::NEG_INFINITY, f64::max)
     }
+    /// The L2-gain ratio of the whole run, √((∫‖e1‖² − β1)/∫‖η1‖²), to compare with ρ1 ((3.6)).
+    pub fn l2_gain_ratio(&self) -> f64 {
+        match (self.int_e.last(), self.int_eta.last()) {
+            (Some(e), Some(n)) if *n > 0.0 => ((e - self.beta1).max(0.0) / n).sqrt(),
+            _ => f64::NAN,
+        }
+    }
     /// max ‖e1‖ over [from, end].
     pub fn max_e_after(&self, from: f64) -> f64 {
         self.t

@@ -1,0 +1,39 @@
+//! Chapter 3 beyond the thesis' examples (not in the thesis): the cascaded form (3.1) with an
+//! f1 that is nonlinear in x1, so Remark 3.1's constant G1 does not exist and Assumption 3.4 is
+//! used with g1 = f1(x1) − f1(x1d) = Ḡe1 (the design certifies (3.25) at every vertex of the
+//! interval hull of ∂f1/∂x1 over the domain).
+//!
+//! [`HinfCubic`] is Example 1's cascade with the C1 of Example 1 replaced by the identity and a
+//! cubic damping term −x11³ in the first null-space row. The reference must satisfy
+//! Assumption 3.4, f1(x1d) − ẋ1d ∈ range(B1) with B1 = [0, 1]ᵀ: the x11 row gives
+//! x12d = ẋ11d + x11d³, so x11d = 0.2 sin(πt) comes with x12d = 0.2π cos(πt) + (0.2 sin πt)³.
+
+crate::ch3_ex1!(@emit
+    /// A cubic null-space term (not in the thesis): ẋ11 = x12 − x11³ + η11, ∂f1/∂x11 = −3x11²
+    /// ∈ [−3, 0] over x11 ∈ [−1, 1], so (3.25) is solved at the 2 vertices of the Jacobian hull.
+    HinfCubic {
+        name: HinfCubic,
+        scalar: f64,
+        sample_time: 1e-3,
+        states: [x11, x12, x2],
+        input: u,
+        plant: {
+            dot(x11) = x12 - x11^3 + eta11,
+            dot(x12) = -2*x11 - 4*x12 + x2 + eta12,
+            dot(x2) = x11*sin(x2) + (1 + db2)*(u + eta2),
+        },
+        reference: { x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) + (0.2*sin(pi*t))^3 },
+        uncertainty: { |eta11| <= 1, |eta12| <= 1, |db2| <= 0.2, |eta2| <= 1 },
+        scheme: hinf { r1: 0.1, rho1: 1.8, rho0: 3.5, delta: 0.5, eps: 1, nu: 0.1 },
+        domain: { x11 in [-1, 1], x12 in [-2, 2] },
+        simulate: {
+            x0: [0.5, 0.5, 0.2], t_end: 30, substeps: 2,
+            eta11: exp(-0.1*t), eta12: -exp(-0.5*t), eta2: sin(pi*t), db2: 0.2*cos(x12),
+        },
+    }
+);
+
+/// Simulate [`HinfCubic`] (the Example-1 closed loop: ZOH at T_s, RK4 truth, L2 integrals).
+pub fn run_cubic() -> super::run::Ch3Run {
+    crate::run_ch3_ex1!(HinfCubic, rho1: 1.8, rho0: 3.5)
+}
