@@ -213,8 +213,9 @@ pub fn vertex_p(
         Ok(s) if s.certified => s.p?,
         other => {
             let status = match &other {
+                Ok(s) if s.riccati_max_eig.is_empty() => format!("LMI status {:?}", s.lmi.status),
                 Ok(s) => format!(
-                    "{:?}, λmax(R(P)) per vertex {:?}",
+                    "LMI status {:?}, λmax(R(P)) per vertex {:?}",
                     s.lmi.status, s.riccati_max_eig
                 ),
                 Err(e) => e.to_string(),
