@@ -94,6 +94,16 @@ fn main() {
         cubic.l2_gain_ratio(),
         cubic.faults
     );
+    let phi = smc_examples::ch3::nonlinear::run_phi();
+    println!(
+        "ch3  HinfPhi (φ(x2) = x2 + x2³/3, Γ = 1 + x2², not in the thesis) ∫‖e1‖²={:<8.3} max‖e1‖ after 25 s={:<8.4} L2 margin (3.6)={:<8.3} (3.38)={:<8.3} L2 gain={:<6.4} (ρ1 = 1.8) faults={}",
+        phi.int_e.last().copied().unwrap_or(f64::NAN),
+        phi.max_e_after(25.0),
+        phi.l2_margin_rho1(),
+        phi.l2_margin_rho0(1.0, 0.1),
+        phi.l2_gain_ratio(),
+        phi.faults
+    );
     eprint!("chapter 4: simulating 5 controllers … ");
     let _ = std::io::stderr().flush();
     let runs4 = smc_examples::ch4::run_all();

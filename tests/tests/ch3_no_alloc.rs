@@ -1,7 +1,7 @@
 //! `step()` of the chapter-3 controllers never touches the heap, stays finite for finite input
 //! (including σ = 0 after ε e^{−νt} has underflowed) and flags non-finite measurements.
 
-use smc_examples::ch3::nonlinear::HinfCubic;
+use smc_examples::ch3::nonlinear::{HinfCubic, HinfPhi};
 use smc_examples::ch3::{HinfEx1Model, HinfEx1Rho18, HinfEx1Rho3};
 
 #[path = "support/counting_alloc.rs"]
@@ -33,7 +33,11 @@ impl Rng {
 /// One controller over ordinary, huge, σ = 0 (also at t = 10⁴, where ε e^{−νt} underflows to 0)
 /// and non-finite inputs: no allocation, finite outputs for finite input, fault flag otherwise.
 macro_rules! check {
-    ($ctl:ty) => {{
+    ($ctl:ty) => {
+        check!($ctl, |v: f64| v)
+    };
+    // `$phi_inv`: φ⁻¹ of the controller's φ(x2), to put the state on σ = σ1 + φ(x2) = 0
+    ($ctl:ty, $phi_inv:expr) => {{
         let mut rng = Rng(0x2545_F491_4F6C_DD1D);
         let mut inputs: Vec<(f64, [f64; 3], bool)> = Vec::new();
         for k in 0..5000 {
@@ -41,11 +45,12 @@ macro_rules! check {
             inputs.push((t, [0.5 * rng.unit(), 0.5 * rng.unit(), rng.unit()], true));
             inputs.push((rng.finite().abs(), [rng.finite(), rng.finite(), rng.finite()], true));
         }
-        // σ = 0: σ is x2 plus terms in (x1, t), so x2 = −σ(x1, 0, t) puts the state on the surface
+        // σ = 0: σ is φ(x2) plus terms in (x1, t) with φ(0) = 0, so x2 = φ⁻¹(−σ(x1, 0, t)) puts
+        // the state on the surface
         let mut probe = <$ctl>::new();
         for &t in &[0.0, 1.0, 1.0e4] {
             let s = probe.step(t, &[0.1, -0.2, 0.0]).sigma;
-            inputs.push((t, [0.1, -0.2, -s], true));
+            inputs.push((t, [0.1, -0.2, ($phi_inv)(-s)], true));
         }
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             inputs.push((bad, [0.0, 0.0, 0.0], false));
@@ -84,11 +89,26 @@ macro_rules! check {
     }};
 }
 
+/// φ⁻¹ for HinfPhi's φ(x) = x + x³/3 (strictly increasing): Newton from x = v, to rounding.
+fn phi_inv(v: f64) -> f64 {
+    let mut x = v.cbrt().abs().min(v.abs()).copysign(v);
+    for _ in 0..100 {
+        let f = x + x * x * x / 3.0 - v;
+        let step = f / (1.0 + x * x);
+        x -= step;
+        if step.abs() <= 1e-17 * x.abs().max(1.0) {
+            break;
+        }
+    }
+    x
+}
+
 #[test]
 fn hinf_step_never_allocates_and_is_defined_at_sigma_zero() {
     check!(HinfEx1Rho18);
     check!(HinfEx1Rho3);
     check!(HinfCubic);
+    check!(HinfPhi, phi_inv);
 }
 
 /// The two-input Example-2 controllers (scheduled P̂(x11) table): no allocation over ordinary,

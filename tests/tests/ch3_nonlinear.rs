@@ -1,9 +1,10 @@
 //! Chapter 3 with an f1 nonlinear in x1 (not in the thesis): the generated [`HinfCubic`]
 //! controller (ẋ11 = x12 − x11³ + η11) is certified at the two vertices of the hull of
 //! ∂f1/∂x1, and along the simulated closed loop the L2-gain inequalities (3.6) and (3.38) hold
-//! while x1 stays inside the domain the certificate covers (checked on the samples).
+//! while x1 stays inside the domain the certificate covers (checked on the samples); the same
+//! for [`HinfPhi`] (φ(x2) = x2 + x2³/3, Γ = 1 + x2²).
 
-use smc_examples::ch3::nonlinear::{run_cubic, HinfCubic};
+use smc_examples::ch3::nonlinear::{run_cubic, run_phi, HinfCubic, HinfPhi};
 use smc_examples::ch3::run::p_of;
 
 #[test]
@@ -69,4 +70,50 @@ fn cubic_closed_loop_satisfies_the_l2_gain_inequality_inside_the_domain() {
     );
     // the tracking error is driven to a neighbourhood of 0 as η1 decays
     assert!(run.max_e_after(25.0) < 0.2, "{}", run.max_e_after(25.0));
+}
+
+#[test]
+fn phi_design_checks_gamma_and_invertibility() {
+    let r = &HinfPhi::REPORT;
+    assert!(r.hard_checks_pass());
+    let chk = |id: &str| {
+        r.checks
+            .iter()
+            .find(|c| c.id == id)
+            .unwrap_or_else(|| panic!("no check {id}"))
+    };
+    // φ'(x2) = 1 + x2² ≥ 1 and Γ = φ'·B2 = 1 + x2²: both minima are 1 over x2 ∈ [−5, 5]
+    let inv = chk("phi.invertible");
+    assert!(inv.pass && (inv.lhs - 1.0).abs() < 1e-9, "{}", inv.lhs);
+    let g = chk("ass3.3.gamma");
+    assert!(g.pass && (g.lhs - 1.0).abs() < 1e-9, "{}", g.lhs);
+    // σ carries φ(x2): on the reference at t = 0 with x2 = 1, σ − σ(x2 = 0) = φ(1) = 4/3
+    let x1 = HinfPhi::reference(0.0);
+    let mut c = HinfPhi::new();
+    let s1 = c.step(0.0, &[x1[0], x1[1], 1.0]).sigma;
+    let mut c = HinfPhi::new();
+    let s0 = c.step(0.0, &[x1[0], x1[1], 0.0]).sigma;
+    assert!((s1 - s0 - 4.0 / 3.0).abs() < 1e-12, "{}", s1 - s0);
+}
+
+#[test]
+fn phi_closed_loop_satisfies_the_l2_gain_inequality() {
+    let run = run_phi();
+    assert!(run.completed && run.faults == 0);
+    let (m1, m0) = (run.l2_margin_rho1(), run.l2_margin_rho0(1.0, 0.1));
+    let ratio = run.l2_gain_ratio();
+    println!(
+        "∫‖e1‖² = {:.4}, (3.6) margin = {m1:.4}, (3.38) margin = {m0:.4}, L2-gain ratio = {ratio:.4}, max‖e1‖ after 25 s = {:.4}",
+        run.int_e.last().unwrap(),
+        run.max_e_after(25.0)
+    );
+    assert!(m1 <= 0.0 && m0 <= 0.0 && ratio < 1.8);
+    // x1 inside the domain [−π, π]² along the run (sampled)
+    for (t, e) in run.t.iter().zip(&run.e) {
+        let d = HinfPhi::reference(*t);
+        assert!(
+            (e[0] + d[0]).abs() <= std::f64::consts::PI
+                && (e[1] + d[1]).abs() <= std::f64::consts::PI
+        );
+    }
 }

@@ -105,6 +105,8 @@ fn remedy(id: &str) -> &'static str {
         "plant.affine" => "the plant must be affine in the inputs (ė = f + B(e)u + …)",
         "hb.invertible" => "choose H so that H·B is invertible over the whole domain (or shrink the domain where HB(e) vanishes)",
         "ass3.4.zeta" => "make the reference compatible with the x1 equations: ẋ1d − f1(x1d, t) (= ẋ1d − f1(0) − G1·x1d for an f1 linear in x1) must lie in the range of B1 (for a reference model, its x1 rows without x2 must equal the plant's, e.g. `dot(x11d) = x12d` for `dot(x11) = x12 + …`)",
+        "phi.invertible" => "choose a φ that is strictly monotone over the domain of x2 (φ'(x2) ≠ 0 there, e.g. `phi: x2 + x2^3/3`), or narrow the domain of x2 to where it is",
+        "ass3.3.gamma" => "Γ = (D_x2φ)B2 must be invertible over the whole domain (Assumption 3.3): make B2 and φ' nonzero there, or narrow `domain` to where they are",
         "ass3.4.reference_in_domain" => "widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
         _ => "change the design constants the condition depends on",
     }

@@ -48,6 +48,8 @@ pub struct Cascade {
     pub delta_b2: Vec<Vec<Id>>,
     /// Whether every identity was verified symbolically (else at sample points).
     pub symbolic: bool,
+    /// A declared φ(x2) ≠ x2 (`phi:`, one input) and its derivative D_x2φ; None: φ(x2) = x2.
+    pub phi: Option<(Id, Id)>,
 }
 
 fn simp(a: &mut Arena, e: Id) -> Id {
@@ -83,8 +85,14 @@ pub(crate) fn is_zero(a: &mut Arena, e: Id) -> Option<bool> {
     Some(false)
 }
 
-/// Extract the cascaded form, with errors at the plant's span.
-pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
+/// Extract the cascaded form, with errors at the plant's span. `phi` is a declared φ(x2) of a
+/// single input with its span (B1 is then ∂ẋ1/∂x2 / φ'(x2), which must be constant, and the x1
+/// rows are verified to equal f1 + B1φ(x2) + C1η1).
+pub fn extract(
+    m: &mut Model,
+    diags: &mut Diagnostics,
+    phi: Option<(Id, SpanRange)>,
+) -> Option<Cascade> {
     let at: SpanRange = m.plant_span;
     let nx = m.states.len();
     let inputs: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
@@ -126,6 +134,11 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         return None;
     }
     let (n, mm) = (x1.len(), x2.len());
+    let phi = match phi {
+        None => None,
+        Some((e, sp)) => Some(super::phi::check_form(m, diags, &x2, e, sp)?),
+    };
+    let a = &mut m.arena;
     let unc: Vec<Id> = m.uncertainties.iter().map(|u| u.sym.id).collect();
     let zero = a.num(0.0);
     // η1: uncertainties of the x1 rows; they must not act on x2
@@ -138,16 +151,24 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
             return None;
         }
     }
-    // B1 = ∂ẋ1/∂x2, constant
+    // B1 = ∂ẋ1/∂x2, constant (with a declared φ: ∂ẋ1/∂x2 = B1·φ'(x2))
     let mut b1 = DMatrix::zeros(n, mm);
     for (r, &i) in x1.iter().enumerate() {
         for (c, &j) in x2.iter().enumerate() {
             let d = a.diff(rows[i], m.states[j].id).ok()?;
+            let d = match phi {
+                Some((_, dphi)) => super::phi::b1_entry(a, d, dphi, m.states[j].id),
+                None => d,
+            };
             let d = simp(a, d);
             match a.as_const(d) {
                 Some(v) => b1[(r, c)] = v,
+                None if phi.is_some() => {
+                    diags.error(at, format!("∂dot({})/∂{} / φ'({}) = {} is not constant: with `phi:` the x1 equations must be f1(x1, t) + B1·φ(x2) + C1·η1 with a constant B1 — declare the φ the plant uses", m.states[i].name, m.states[j].name, m.states[j].name, a.display(d)));
+                    return None;
+                }
                 None => {
-                    diags.error(at, format!("∂dot({})/∂{} = {} is not constant: the `hinf` scheme takes φ(x2) = x2 with a constant B1 (the x1 equations must be affine in x2)", m.states[i].name, m.states[j].name, a.display(d)));
+                    diags.error(at, format!("∂dot({})/∂{} = {} is not constant: the `hinf` scheme takes φ(x2) = x2 with a constant B1 (the x1 equations must be affine in x2), or declare φ with `phi:` (one input) when they are f1 + B1·φ(x2)", m.states[i].name, m.states[j].name, a.display(d)));
                     return None;
                 }
             }
@@ -182,6 +203,17 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         let fp = a.substitute(rows[i], &eta_zero).ok()?;
         let fp = simp(a, fp);
         let f = a.substitute(fp, &x2_zero).ok()?;
+        // with a declared φ: f1 = ẋ1|x2=0 − B1·φ(0)
+        let f = match phi {
+            Some((ph, _)) => {
+                let r = f1.len();
+                let p0 = a.substitute(ph, &x2_zero).ok()?;
+                let k = a.num(b1[(r, 0)]);
+                let t = a.mul(k, p0);
+                a.sub(f, t)
+            }
+            None => f,
+        };
         let f = simp(a, f);
         c1.push(row);
         f1_phi.push(fp);
@@ -192,7 +224,7 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         let mut rebuilt = f1[r];
         for (c, &j) in x2.iter().enumerate() {
             let k = a.num(b1[(r, c)]);
-            let t = a.mul(k, m.states[j].id);
+            let t = a.mul(k, phi.map_or(m.states[j].id, |p| p.0));
             rebuilt = a.add(rebuilt, t);
         }
         for (q, &k) in eta1.iter().enumerate() {
@@ -206,7 +238,7 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
                 diags.error(
                     at,
                     format!(
-                        "dot({}) is not of the form f1(x1, t) + B1·x2 + C1(x1, t)·η1 (3.1)",
+                        "dot({}) is not of the form f1(x1, t) + B1·φ(x2) + C1(x1, t)·η1 (3.1) (φ(x2) = x2 unless declared with `phi:`)",
                         m.states[i].name
                     ),
                 );
@@ -392,5 +424,6 @@ pub fn extract(m: &mut Model, diags: &mut Diagnostics) -> Option<Cascade> {
         b2,
         delta_b2,
         symbolic,
+        phi,
     })
 }

@@ -11,7 +11,7 @@
 //! holds both), and derives symbolically
 //!
 //! - σ1 = (1/r1)B1ᵀPe1 + ζ (3.9)/(3.26) with ζ from Assumption 3.4,
-//! - σ = σ1 + φ(x2), φ(x2) = x2 (3.8),
+//! - σ = σ1 + φ(x2) (3.8), φ(x2) = x2 unless declared with `phi:` (one input, [`phi`]),
 //! - u_c = −Γ⁻¹[D_tσ1 + D_x1dσ1·ẋ1d + S(f1 + B1φ) + (D_x2φ)f2 + SC1C1ᵀSᵀσ/(4ρm²)] (3.16) — the
 //!   thesis prints "D_x2 f2"; its proof (3.19) and Example 1 (3.41) use (D_x2φ)f2, which is what is
 //!   generated. For an explicit x1d(t), D_tσ1 is the total t-derivative (ẋ1d folded in); for a
@@ -25,6 +25,7 @@
 pub mod bound;
 pub mod cascade;
 pub mod nonlinear;
+pub mod phi;
 pub mod riccati;
 pub mod schedule;
 
@@ -203,10 +204,26 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             None
         }
     };
+    // φ(x2) of (3.8): x2 unless declared ([`phi`])
+    let phi_opt = match o.get("phi").map(|p| (&p.value, p.span)) {
+        None => Some(None),
+        Some((OptionValue::Expr(e), sp)) => Some(Some((*e, sp))),
+        Some((OptionValue::Name(n), sp)) => match m.states.iter().find(|s| &s.name == n) {
+            Some(st) => Some(Some((st.id, sp))),
+            None => {
+                diags.error(sp, format!("`phi: {n}`: `{n}` is not a state; φ is a function of the range-space state x2, e.g. `phi: x2 + x2^3/3`"));
+                None
+            }
+        },
+        Some((_, sp)) => {
+            diags.error(sp, "`phi` of scheme `hinf` must be an expression in the range-space state, e.g. `phi: x2 + x2^3/3` (φ(x2) of (3.8)); a constant φ makes Γ = (D_x2φ)B2 singular");
+            None
+        }
+    };
     o.finish(diags);
-    let (r1, rho1, rho0, delta, eps, nu, schedule) =
-        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?);
-    let c = cascade::extract(m, diags)?;
+    let (r1, rho1, rho0, delta, eps, nu, schedule, phi_opt) =
+        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?, phi_opt?);
+    let c = cascade::extract(m, diags, phi_opt)?;
     let Some(reference) = m.reference.clone() else {
         diags.error(
             m.span,
@@ -454,8 +471,13 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     });
 
     // --- Γ = (D_x2 φ) B2 = B2, full rank over the domain (Assumption 3.3)
+    let mut gamma = c.b2.clone();
+    if let (Some((_, dphi)), Some((_, sp))) = (c.phi, phi_opt) {
+        phi::invertible(m, diags, c.x2[0], dphi, sp, &mut checks)?;
+        let g = m.arena.mul(dphi, gamma[0][0]);
+        gamma[0][0] = simp(&mut m.arena, g);
+    }
     let a = &mut m.arena;
-    let gamma = c.b2.clone();
     let det = if mm == 1 {
         gamma[0][0]
     } else {
@@ -614,7 +636,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     }
     let sigma: Vec<Id> = (0..mm)
         .map(|k| {
-            let s = a.add(sigma1[k], m.states[c.x2[k]].id);
+            let s = a.add(sigma1[k], c.phi.map_or(m.states[c.x2[k]].id, |p| p.0));
             simp(a, s)
         })
         .collect();
@@ -667,7 +689,12 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             let term = a.mul(s_mat[k][q], c.f1_phi[q]);
             s = a.add(s, term);
         }
-        s = a.add(s, c.f2[k]);
+        // (D_x2φ)f2 (the proof's form of (3.16)); f2 itself for φ(x2) = x2
+        let f2k = match c.phi {
+            Some((_, dphi)) => a.mul(dphi, c.f2[k]),
+            None => c.f2[k],
+        };
+        s = a.add(s, f2k);
         // (SC1C1ᵀSᵀσ)_k / (4ρm²)
         for k2 in 0..mm {
             let mut dot = zero;

@@ -148,3 +148,64 @@ fn jacobian_without_a_domain_says_what_to_declare() {
     let msg = err_of(&src(CUBIC, CUBIC_REF, "x12 in [-2, 2]"));
     assert!(msg.contains("domain"), "{msg}");
 }
+
+const PHI_PLANT: &str = "dot(x11) = x12 + eta11, dot(x12) = -2*x11 - 4*x12 + x2 + x2^3/3 + eta12";
+const EX1_REF: &str = "x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t)";
+const PHI_DOMAIN: &str = "x11 in [-pi, pi], x12 in [-pi, pi], x2 in [-5, 5]";
+
+fn with_phi(plant1: &str, phi: &str, domain: &str) -> String {
+    src(plant1, EX1_REF, domain).replace("nu: 0.1 }", &format!("nu: 0.1, phi: {phi} }}"))
+}
+
+#[test]
+fn phi_gives_b1_gamma_and_the_laws() {
+    let c = compile_str(
+        &with_phi(PHI_PLANT, "x2 + x2^3/3", PHI_DOMAIN),
+        CodegenOptions::default(),
+    )
+    .expect("compiles");
+    let Design::Hinf(d) = &c.design else {
+        panic!("not hinf")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    assert_eq!(d.cascade.b1, dmatrix![0.0; 1.0]);
+    let law = |n: &str| {
+        d.report
+            .laws
+            .iter()
+            .find(|l| l.0 == n)
+            .map(|l| l.1.clone())
+            .unwrap_or_default()
+    };
+    // σ carries φ(x2); u_c divides by Γ = 1 + x2² and has (D_x2φ)f2 = (1 + x2²)x11 sin x2
+    assert!(law("sigma").contains("x2^3"), "{}", law("sigma"));
+    assert!(law("u_c").contains("/(x2^2 + 1)"), "{}", law("u_c"));
+    assert!(
+        law("u_c").contains("x11*sin(x2)*(x2^2 + 1)"),
+        "{}",
+        law("u_c")
+    );
+}
+
+#[test]
+fn phi_errors_name_the_construct() {
+    let m = err_of(&with_phi(PHI_PLANT, "x2 + x11", PHI_DOMAIN));
+    assert!(m.contains("range-space state `x2` only"), "{m}");
+    let m = err_of(&with_phi(PHI_PLANT, "x2 + x2^3", PHI_DOMAIN));
+    assert!(m.contains("is not constant") && m.contains("phi"), "{m}");
+    let m = err_of(&with_phi(
+        "dot(x11) = x12 + eta11, dot(x12) = -2*x11 - 4*x12 + x2^2 - x2 + eta12",
+        "x2^2 - x2",
+        PHI_DOMAIN,
+    ));
+    assert!(
+        m.contains("phi.invertible") && m.contains("ass3.3.gamma"),
+        "{m}"
+    );
+    let m = err_of(&with_phi(
+        PHI_PLANT,
+        "x2 + x2^3/3",
+        "x11 in [-pi, pi], x12 in [-pi, pi]",
+    ));
+    assert!(m.contains("declare `domain: { x2 in [lo, hi] }`"), "{m}");
+}
