@@ -118,7 +118,8 @@ pub fn reference_in_domain(
         Some(rm) => {
             let syms: Vec<Id> = reference.syms.iter().map(|s| s.id).collect();
             let mut x = rm.init.clone();
-            let dt = m.sample_time.max(h.width() / 1e6);
+            // at most 20 000 RK4 steps: the design runs inside the proc macro
+            let dt = m.sample_time.max(h.width() / 20_000.0);
             let steps = (h.width() / dt).ceil() as usize;
             let f = |m: &Model, t: f64, x: &[f64]| -> Vec<f64> {
                 let env = |s: Id| {
@@ -174,7 +175,7 @@ pub fn reference_in_domain(
             names.join(", "),
             h.lo,
             h.hi,
-            if kind == CheckKind::Sampled { ", RK4 at the sample time" } else { ", interval arithmetic on 4096 pieces" }
+            if kind == CheckKind::Sampled { ", RK4 samples (step max(T_s, range/20000))" } else { ", interval arithmetic on 4096 pieces" }
         ),
         margin,
         0.0,

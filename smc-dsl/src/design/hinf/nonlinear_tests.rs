@@ -209,3 +209,26 @@ fn phi_errors_name_the_construct() {
     ));
     assert!(m.contains("declare `domain: { x2 in [lo, hi] }`"), "{m}");
 }
+
+#[test]
+fn reference_model_is_checked_on_samples() {
+    // ẋ11d = x12d − x11d³ is what Assumption 3.4 asks of the x11 row; the check is RK4-sampled
+    let s = src(CUBIC, CUBIC_REF, "x11 in [-1, 1], x12 in [-2, 2]").replace(
+        &format!("reference: {{ {CUBIC_REF} }}"),
+        "reference: model { dot(x11d) = x12d - x11d^3, dot(x12d) = -x11d, dot(x2d) = 0 } \
+         with { x11d(0) = 0, x12d(0) = 0.5, x2d(0) = 0 }",
+    );
+    let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
+    let chk = c
+        .design
+        .report()
+        .checks
+        .iter()
+        .find(|c| c.id == "ass3.4.reference_in_domain")
+        .expect("check")
+        .clone();
+    assert!(chk.pass, "{chk:?}");
+    assert_eq!(chk.kind, crate::design::CheckKind::Sampled);
+    // |x11d| stays below 1 (the oscillator is damped by x11d³), so the margin is in (0, 1)
+    assert!(chk.lhs > 0.0 && chk.lhs < 1.0, "{}", chk.lhs);
+}
