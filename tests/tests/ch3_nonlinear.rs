@@ -103,12 +103,15 @@ fn phi_closed_loop_satisfies_the_l2_gain_inequality() {
     let (m1, m0) = (run.l2_margin_rho1(), run.l2_margin_rho0(1.0, 0.1));
     let ratio = run.l2_gain_ratio();
     println!(
-        "∫‖e1‖² = {:.4}, (3.6) margin = {m1:.4}, (3.38) margin = {m0:.4}, L2-gain ratio = {ratio:.4}, max‖e1‖ after 25 s = {:.4}",
+        "∫‖e1‖² = {:.4}, (3.6) margin = {m1:.4}, (3.38) margin = {m0:.4}, L2-gain ratio = {ratio:.4}, max‖e1‖ after 25 s = {:.4}, max|x2| = {:.4}",
         run.int_e.last().unwrap(),
-        run.max_e_after(25.0)
+        run.max_e_after(25.0),
+        run.max_abs_x2
     );
     assert!(m1 <= 0.0 && m0 <= 0.0 && ratio < 1.8);
-    // x1 inside the domain [−π, π]² along the run (sampled)
+    // x2 inside [−5, 5], where φ' ≥ 1 and Γ = 1 + x2² were certified, and x1 inside
+    // [−π, π]² along the run (sampled)
+    assert!(run.max_abs_x2 <= 5.0, "max|x2| = {}", run.max_abs_x2);
     for (t, e) in run.t.iter().zip(&run.e) {
         let d = HinfPhi::reference(*t);
         assert!(

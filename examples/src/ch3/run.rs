@@ -33,6 +33,8 @@ pub struct Ch3Run {
     pub completed: bool,
     /// Samples with a fault output.
     pub faults: u64,
+    /// max |x2| over the samples (Γ and φ are certified over the domain of x2 only).
+    pub max_abs_x2: f64,
 }
 
 impl Ch3Run {
@@ -138,6 +140,7 @@ macro_rules! run_ch3_ex1 {
                 r.beta = r.beta1 + 0.5 * o.sigma * o.sigma;
             }
             r.t.push(t);
+            r.max_abs_x2 = r.max_abs_x2.max(x[2].abs());
             r.e.push(e_of(t, &x));
             r.sigma.push(o.sigma);
             r.u.push(o.u);
