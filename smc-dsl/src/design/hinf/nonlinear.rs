@@ -95,6 +95,12 @@ pub fn reference_in_domain(
     let kind = match &reference.model {
         None => {
             let t = m.t;
+            // parameters of an explicit reference at their nominal values (as the controller uses)
+            let params: Vec<(Id, Interval)> = m
+                .params
+                .iter()
+                .map(|p| (p.sym.id, Interval::new(p.nominal, p.nominal)))
+                .collect();
             for k in 0..PIECES {
                 let lo = h.lo + h.width() * k as f64 / PIECES as f64;
                 let hi = if k + 1 == PIECES {
@@ -107,7 +113,13 @@ pub fn reference_in_domain(
                     let e = reference.signals[x1[q]];
                     let v = m
                         .arena
-                        .eval_interval(e, &|s| (s == t).then_some(iv))
+                        .eval_interval(e, &|s| {
+                            if s == t {
+                                Some(iv)
+                            } else {
+                                params.iter().find(|p| p.0 == s).map(|p| p.1)
+                            }
+                        })
                         .unwrap_or(Interval::new(f64::NEG_INFINITY, f64::INFINITY));
                     reach[slot].0 = reach[slot].0.min(v.lo);
                     reach[slot].1 = reach[slot].1.max(v.hi);
