@@ -104,6 +104,16 @@ fn main() {
         phi.l2_gain_ratio(),
         phi.faults
     );
+    let b1 = smc_examples::ch3::nonlinear::run_b1();
+    println!(
+        "ch3  HinfB1 (B1(x11) = [0, 1 + 0.2 sin x11]ᵀ, Loewner-bounded, not in the thesis) ∫‖e1‖²={:<8.3} max‖e1‖ after 25 s={:<8.4} L2 margin (3.6)={:<8.3} (3.38)={:<8.3} L2 gain={:<6.4} (ρ1 = 1.8) faults={}",
+        b1.int_e.last().copied().unwrap_or(f64::NAN),
+        b1.max_e_after(25.0),
+        b1.l2_margin_rho1(),
+        b1.l2_margin_rho0(1.0, 0.1),
+        b1.l2_gain_ratio(),
+        b1.faults
+    );
     eprint!("chapter 4: simulating 5 controllers … ");
     let _ = std::io::stderr().flush();
     let runs4 = smc_examples::ch4::run_all();

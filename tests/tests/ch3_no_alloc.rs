@@ -1,7 +1,7 @@
 //! `step()` of the chapter-3 controllers never touches the heap, stays finite for finite input
 //! (including σ = 0 after ε e^{−νt} has underflowed) and flags non-finite measurements.
 
-use smc_examples::ch3::nonlinear::{HinfCubic, HinfPhi};
+use smc_examples::ch3::nonlinear::{HinfB1, HinfCubic, HinfPhi};
 use smc_examples::ch3::{HinfEx1Model, HinfEx1Rho18, HinfEx1Rho3};
 
 #[path = "support/counting_alloc.rs"]
@@ -109,6 +109,7 @@ fn hinf_step_never_allocates_and_is_defined_at_sigma_zero() {
     check!(HinfEx1Rho3);
     check!(HinfCubic);
     check!(HinfPhi, phi_inv);
+    check!(HinfB1);
 }
 
 /// The two-input Example-2 controllers (scheduled P̂(x11) table): no allocation over ordinary,

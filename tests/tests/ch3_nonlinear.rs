@@ -2,9 +2,9 @@
 //! controller (ẋ11 = x12 − x11³ + η11) is certified at the two vertices of the hull of
 //! ∂f1/∂x1, and along the simulated closed loop the L2-gain inequalities (3.6) and (3.38) hold
 //! while x1 stays inside the domain the certificate covers (checked on the samples); the same
-//! for [`HinfPhi`] (φ(x2) = x2 + x2³/3, Γ = 1 + x2²).
+//! for [`HinfPhi`] (φ(x2) = x2 + x2³/3, Γ = 1 + x2²) and [`HinfB1`] (B1(x11) = [0, 1 + 0.2 sin x11]ᵀ).
 
-use smc_examples::ch3::nonlinear::{run_cubic, run_phi, HinfCubic, HinfPhi};
+use smc_examples::ch3::nonlinear::{run_b1, run_cubic, run_phi, HinfB1, HinfCubic, HinfPhi};
 use smc_examples::ch3::run::p_of;
 
 #[test]
@@ -114,6 +114,40 @@ fn phi_closed_loop_satisfies_the_l2_gain_inequality() {
     assert!(run.max_abs_x2 <= 5.0, "max|x2| = {}", run.max_abs_x2);
     for (t, e) in run.t.iter().zip(&run.e) {
         let d = HinfPhi::reference(*t);
+        assert!(
+            (e[0] + d[0]).abs() <= std::f64::consts::PI
+                && (e[1] + d[1]).abs() <= std::f64::consts::PI
+        );
+    }
+}
+
+#[test]
+fn b1_design_uses_the_loewner_bound_and_the_closed_loop_keeps_the_l2_gain() {
+    let r = &HinfB1::REPORT;
+    assert!(r.hard_checks_pass());
+    for id in ["ass3.4.b1_rank", "riccati.b1_lower", "riccati.3.25"] {
+        assert!(
+            r.checks.iter().any(|c| c.id == id && c.pass),
+            "check {id} missing or failed"
+        );
+    }
+    let beta = r.derived("b1_beta").unwrap();
+    assert!((beta - 0.2).abs() < 1e-9, "β = {beta}");
+    let run = run_b1();
+    assert!(run.completed && run.faults == 0);
+    let (m1, m0, ratio) = (
+        run.l2_margin_rho1(),
+        run.l2_margin_rho0(1.0, 0.1),
+        run.l2_gain_ratio(),
+    );
+    println!(
+        "∫‖e1‖² = {:.4}, (3.6) margin = {m1:.4}, (3.38) margin = {m0:.4}, L2-gain ratio = {ratio:.4}, max‖e1‖ after 25 s = {:.4}",
+        run.int_e.last().unwrap(),
+        run.max_e_after(25.0)
+    );
+    assert!(m1 <= 0.0 && m0 <= 0.0 && ratio < 1.8);
+    for (t, e) in run.t.iter().zip(&run.e) {
+        let d = HinfB1::reference(*t);
         assert!(
             (e[0] + d[0]).abs() <= std::f64::consts::PI
                 && (e[1] + d[1]).abs() <= std::f64::consts::PI

@@ -54,8 +54,8 @@ fn ch2_generated_code() {
 fn ch3_generated_code() {
     assert_eq!(
         smc_examples::ch3::SOURCES.len(),
-        6,
-        "every §3.5 controller and the nonlinear f1 / φ(x2) examples are snapshotted"
+        7,
+        "every §3.5 controller and the nonlinear f1 / φ(x2) / B1(x1) examples are snapshotted"
     );
     for &(name, source) in smc_examples::ch3::SOURCES {
         for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {

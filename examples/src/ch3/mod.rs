@@ -5,7 +5,7 @@
 //! ρ1 = 1.8 and ρ1 = 3 (Figs. 3.1–3.2), and ρ1 = 1.8 with the reference as a model (3.2)
 //! ([`HinfEx1Model`]); §3.5 Example 2 (Figs. 3.3–3.4): [`HinfEx2`], with r1(x11)
 //! and P(x11) scheduled, against the suboptimal VSC in [`ex2`]; beyond the thesis, an f1 nonlinear
-//! in x1 and a nonlinear φ(x2) ([`nonlinear`]).
+//! in x1, a nonlinear φ(x2) and a state-dependent B1(x1) ([`nonlinear`]).
 
 pub mod ex2;
 pub mod hand;
@@ -135,4 +135,5 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("HinfEx1Model", HinfEx1Model::SOURCE),
     ("HinfCubic", nonlinear::HinfCubic::SOURCE),
     ("HinfPhi", nonlinear::HinfPhi::SOURCE),
+    ("HinfB1", nonlinear::HinfB1::SOURCE),
 ];

@@ -50,6 +50,9 @@ pub struct Cascade {
     pub symbolic: bool,
     /// A declared φ(x2) ≠ x2 (`phi:`, one input) and its derivative D_x2φ; None: φ(x2) = x2.
     pub phi: Option<(Id, Id)>,
+    /// A state-dependent B1(x1) (one input): its column as expressions in x1; `b1` then holds
+    /// zeros and the design uses its Loewner lower bound ([`super::b1_state`]).
+    pub b1_state: Option<Vec<Id>>,
 }
 
 fn simp(a: &mut Arena, e: Id) -> Id {
@@ -153,6 +156,9 @@ pub fn extract(
     }
     // B1 = ∂ẋ1/∂x2, constant (with a declared φ: ∂ẋ1/∂x2 = B1·φ'(x2))
     let mut b1 = DMatrix::zeros(n, mm);
+    let x1_ids: Vec<Id> = x1.iter().map(|&i| m.states[i].id).collect();
+    let mut b1_col: Vec<Id> = Vec::with_capacity(n);
+    let mut b1_varies = false;
     for (r, &i) in x1.iter().enumerate() {
         for (c, &j) in x2.iter().enumerate() {
             let d = a.diff(rows[i], m.states[j].id).ok()?;
@@ -161,14 +167,24 @@ pub fn extract(
                 None => d,
             };
             let d = simp(a, d);
+            if mm == 1 {
+                b1_col.push(d);
+            }
             match a.as_const(d) {
                 Some(v) => b1[(r, c)] = v,
+                // B1(x1) for one input: x1 only (not x2, t or an uncertainty)
+                None if phi.is_none()
+                    && mm == 1
+                    && a.free_syms(d).iter().all(|s| x1_ids.contains(s)) =>
+                {
+                    b1_varies = true;
+                }
                 None if phi.is_some() => {
                     diags.error(at, format!("∂dot({})/∂{} / φ'({}) = {} is not constant: with `phi:` the x1 equations must be f1(x1, t) + B1·φ(x2) + C1·η1 with a constant B1 — declare the φ the plant uses", m.states[i].name, m.states[j].name, m.states[j].name, a.display(d)));
                     return None;
                 }
                 None => {
-                    diags.error(at, format!("∂dot({})/∂{} = {} is not constant: the `hinf` scheme takes φ(x2) = x2 with a constant B1 (the x1 equations must be affine in x2), or declare φ with `phi:` (one input) when they are f1 + B1·φ(x2)", m.states[i].name, m.states[j].name, a.display(d)));
+                    diags.error(at, format!("∂dot({})/∂{} = {} is not constant and not a function of x1 alone: the `hinf` scheme takes φ(x2) = x2 with B1 constant or (one input) B1(x1) (the x1 equations must be affine in x2), or declare φ with `phi:` (one input) when they are f1 + B1·φ(x2)", m.states[i].name, m.states[j].name, a.display(d)));
                     return None;
                 }
             }
@@ -223,7 +239,11 @@ pub fn extract(
     for (r, &i) in x1.iter().enumerate() {
         let mut rebuilt = f1[r];
         for (c, &j) in x2.iter().enumerate() {
-            let k = a.num(b1[(r, c)]);
+            let k = if b1_varies {
+                b1_col[r]
+            } else {
+                a.num(b1[(r, c)])
+            };
             let t = a.mul(k, phi.map_or(m.states[j].id, |p| p.0));
             rebuilt = a.add(rebuilt, t);
         }
@@ -425,5 +445,6 @@ pub fn extract(
         delta_b2,
         symbolic,
         phi,
+        b1_state: b1_varies.then_some(b1_col),
     })
 }

@@ -22,6 +22,7 @@
 // Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
 #![allow(clippy::needless_range_loop)]
 
+pub mod b1_state;
 pub mod bound;
 pub mod cascade;
 pub mod nonlinear;
@@ -30,6 +31,7 @@ pub mod riccati;
 pub mod schedule;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::jacobian_hull;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -234,7 +236,17 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let mut checks = Vec::new();
     let mut derived = Vec::new();
     // a nonlinear f1: (3.25) at every vertex of the hull of ∂f1/∂x1 ([`nonlinear`])
+    if let (Some(_), Some((_, name, sp))) = (&c.b1_state, &schedule) {
+        diags.error(*sp, format!("`schedule: {name}` with a state-dependent B1(x1) is not implemented: drop `schedule` (a static P with B1B1ᵀ bounded from below over the domain) or make B1 constant"));
+        return None;
+    }
     let hull = match (&c.g1, &schedule) {
+        // a constant G1 with B1(x1): one vertex, solved by the same LMI
+        (Some(g), _) if c.b1_state.is_some() => Some(jacobian_hull::Hull {
+            centre: g.clone(),
+            varying: Vec::new(),
+            vertices: vec![g.clone()],
+        }),
         (Some(_), _) => None,
         (None, Some((_, name, sp))) => {
             diags.error(*sp, format!("`schedule: {name}` with a nonlinear f1 (∂f1/∂x1 not constant) is not implemented: the scheduled P(x_s) is certified for a constant G1 only — drop `schedule` (a static P certified at every vertex of the Jacobian's hull, which needs a constant r1 and C1·C1ᵀ bounded over the domain) or make the x1 equations linear in x1"));
@@ -268,6 +280,17 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             w[i][j] = simp(a, s);
         }
     }
+    let loewner = match c.b1_state {
+        Some(_) => Some(b1_state::bound(
+            m,
+            diags,
+            &c,
+            m.plant_span,
+            &mut checks,
+            &mut derived,
+        )?),
+        None => None,
+    };
     let b1 = c.b1.clone();
     // wall time of the numerical part (λmax bound + CARE, or the grid solve + certification):
     // for the expansion-time report only, never in REPORT (snapshots stay deterministic)
@@ -287,6 +310,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
                 },
                 hull.as_ref()?,
                 r1v,
+                loewner.as_ref(),
                 &mut checks,
                 &mut derived,
             )?;
@@ -543,33 +567,52 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         s = a.sub(s, dx1d[r]);
         v.push(simp(a, s));
     }
-    let btb = b1.transpose() * &b1;
-    let Some(btb_inv) = btb.try_inverse() else {
-        diags.error(
-            m.plant_span,
-            "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)",
-        );
-        return None;
+    // B1 as expressions: numbers, or B1(x1) (one input, [`b1_state`])
+    let b1e: Vec<Vec<Id>> = match &c.b1_state {
+        Some(col) => col.iter().map(|&e| vec![e]).collect(),
+        None => (0..n)
+            .map(|r| (0..mm).map(|k| a.num(b1[(r, k)])).collect())
+            .collect(),
     };
-    let pinv = btb_inv * b1.transpose();
     let mut zeta = Vec::with_capacity(mm);
-    for k in 0..mm {
-        let mut s = zero;
+    if c.b1_state.is_some() {
+        // ζ = B1(x1)ᵀv / (B1(x1)ᵀB1(x1)), defined by the check `ass3.4.b1_rank`
+        let (mut num, mut den) = (zero, zero);
         for r in 0..n {
-            let kk = a.num(pinv[(k, r)]);
-            let term = a.mul(kk, v[r]);
-            s = a.add(s, term);
+            let t = a.mul(b1e[r][0], v[r]);
+            num = a.add(num, t);
+            let sq = a.powi(b1e[r][0], 2);
+            den = a.add(den, sq);
         }
-        zeta.push(simp(a, s));
+        let z = a.div(num, den);
+        zeta.push(simp(a, z));
+    } else {
+        let btb = b1.transpose() * &b1;
+        let Some(btb_inv) = btb.try_inverse() else {
+            diags.error(
+                m.plant_span,
+                "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)",
+            );
+            return None;
+        };
+        let pinv = btb_inv * b1.transpose();
+        for k in 0..mm {
+            let mut s = zero;
+            for r in 0..n {
+                let kk = a.num(pinv[(k, r)]);
+                let term = a.mul(kk, v[r]);
+                s = a.add(s, term);
+            }
+            zeta.push(simp(a, s));
+        }
     }
     let mut residual_ok = true;
     let mut residual_symbolic = true;
     for r in 0..n {
         let mut s = v[r];
         for k in 0..mm {
-            let kk = a.num(-b1[(r, k)]);
-            let term = a.mul(kk, zeta[k]);
-            s = a.add(s, term);
+            let term = a.mul(b1e[r][k], zeta[k]);
+            s = a.sub(s, term);
         }
         match cascade::is_zero(a, s) {
             Some(sym) => residual_symbolic &= sym,
@@ -602,6 +645,21 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             .collect();
     // K = B1ᵀP/r1: numbers for a static P, expressions in the P̂ symbols and r1(x_s) otherwise
     let kmat: Vec<Vec<Id>> = match &pm {
+        PMat::Static { p, r1, .. } if c.b1_state.is_some() => (0..mm)
+            .map(|k| {
+                (0..n)
+                    .map(|q| {
+                        let mut s = zero;
+                        for r in 0..n {
+                            let pr = a.num(p[(r, q)] / *r1);
+                            let t = a.mul(b1e[r][k], pr);
+                            s = a.add(s, t);
+                        }
+                        simp(a, s)
+                    })
+                    .collect()
+            })
+            .collect(),
         PMat::Static { p, r1, .. } => {
             let bp = b1.transpose() * p / *r1;
             (0..mm)

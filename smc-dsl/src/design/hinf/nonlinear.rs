@@ -15,6 +15,7 @@
 //! in the domain. σ1, D_tσ1, D_x1dσ1·ẋ1d and S = D_x1σ1 are formed symbolically as in the linear
 //! case (S = B1ᵀP/r1; ζ carries the nonlinearity through f1(x1d, t)), and u_c keeps f1 itself.
 
+use super::b1_state::{Loewner, THETAS};
 use super::cascade::Cascade;
 use super::domain_of;
 use super::riccati::{w_bar, Data};
@@ -205,23 +206,53 @@ pub fn vertex_p(
     d: &Data,
     hull: &Hull,
     r1: f64,
+    loewner: Option<&Loewner>,
     checks: &mut Vec<Check>,
     derived: &mut Vec<Derived>,
 ) -> Option<(DMatrix<f64>, f64)> {
     let w_bar = w_bar(m, diags, d, derived)?;
     let n = d.b1.nrows();
-    let points: Vec<RiccatiPoint> = hull
-        .vertices
-        .iter()
-        .map(|g| RiccatiPoint {
-            g: g.clone(),
-            b: d.b1.clone(),
-            r: r1,
-            w: scalar_bound(n, w_bar),
-        })
-        .collect();
+    // a state-dependent B1(x1): B = √(1 − θ)B0, W = w̄I + 4ρ1²(1/θ − 1)D/r1 ([`super::b1_state`])
+    let thetas: Vec<Option<f64>> = match loewner {
+        Some(_) => THETAS.iter().map(|&t| Some(t)).collect(),
+        None => vec![None],
+    };
+    let points_for = |theta: Option<f64>| -> Vec<RiccatiPoint> {
+        let (b, w) = match (theta, loewner) {
+            (Some(th), Some(l)) => (
+                &l.b0 * (1.0 - th).sqrt(),
+                scalar_bound(n, w_bar) + l.d() * (4.0 * d.rho1 * d.rho1 * (1.0 / th - 1.0) / r1),
+            ),
+            _ => (d.b1.clone(), scalar_bound(n, w_bar)),
+        };
+        hull.vertices
+            .iter()
+            .map(|g| RiccatiPoint {
+                g: g.clone(),
+                b: b.clone(),
+                r: r1,
+                w: w.clone(),
+            })
+            .collect()
+    };
     let opts = RiccatiLmiOptions::default();
-    let sol = riccati_inequality_lmi_points(&points, d.rho1, &opts);
+    let mut chosen = None;
+    let mut last = None;
+    for &th in &thetas {
+        let points = points_for(th);
+        match riccati_inequality_lmi_points(&points, d.rho1, &opts) {
+            Ok(s) if s.certified => {
+                chosen = Some((th, points, s));
+                break;
+            }
+            other => last = Some((points, other)),
+        }
+    }
+    let (theta, points, sol) = match (chosen, last) {
+        (Some(c), _) => (c.0, c.1, Ok(c.2)),
+        (None, Some((pts, other))) => (None, pts, other),
+        (None, None) => return None,
+    };
     let p = match sol {
         Ok(s) if s.certified => s.p?,
         other => {
@@ -239,12 +270,16 @@ pub fn vertex_p(
                 rel_tol: 1e-3,
                 max_steps: 40,
             };
-            let hint = match min_feasible_rho_points(&points, &search, &opts) {
+            let hint = if let Some(l) = loewner {
+                format!("with B1(x1) the bound B1B1ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D (‖B1 − B0‖ ≤ {:.6}) was tried for θ ∈ {THETAS:?}: raise `rho1`, lower `r1`, or narrow the domain of the states B1 depends on (a smaller β)", l.beta)
+            } else {
+                match min_feasible_rho_points(&points, &search, &opts) {
                 Ok(r) => match r.rho {
                     Some(rho) => format!("the smallest ρ1 the LMI bisection certifies at every vertex for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, lower `r1`, or narrow the domain (a smaller Jacobian hull)"),
                     None => format!("no ρ1 ≤ 1e4 is feasible at every vertex for r1 = {r1}: lower `r1` or narrow the domain"),
                 },
                 Err(e) => format!("the ρ1 bisection failed: {e}"),
+            }
             };
             diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at the {} vertices of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: {status}; {hint}", hull.vertices.len(), d.rho1));
             return None;
@@ -272,13 +307,34 @@ pub fn vertex_p(
     checks.push(Check::greater(
         "riccati.3.25",
         "(3.25) with Ṗ = 0, g1 = Ḡe1",
-        &format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len()),
+        &if loewner.is_some() {
+            format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W/(4ρ1²))P + I) > 0 with W = w̄I + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower), and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len())
+        } else {
+            format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len())
+        },
         -lam,
         0.0,
         CheckKind::Interval,
         Severity::Hard,
         d.span,
     ));
+    if let (Some(th), Some(l)) = (theta, loewner) {
+        checks.push(Check::greater(
+            "riccati.b1_lower",
+            "(3.25), B1(x1)",
+            &format!("the residual above uses B1B1ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D with θ = {th}, D = diag(d_r·Σd) ⪰ ΔBΔBᵀ, d = {:?} ≥ |B1(x1) − B0| per row over the domain (interval), folded into W: 1 − θ > 0", l.dev),
+            1.0 - th,
+            0.0,
+            CheckKind::Interval,
+            Severity::Hard,
+            d.span,
+        ));
+        derived.push(Derived {
+            name: "b1_theta".into(),
+            value: th,
+            reference: "θ of the Loewner bound of B1(x1)B1(x1)ᵀ (first certified of 0.5, 0.3, 0.7, 0.15, 0.85)".into(),
+        });
+    }
     derived.push(Derived {
         name: "jacobian_vertices".into(),
         value: points.len() as f64,

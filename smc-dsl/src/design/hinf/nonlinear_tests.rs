@@ -232,3 +232,43 @@ fn reference_model_is_checked_on_samples() {
     // |x11d| stays below 1 (the oscillator is damped by x11d³), so the margin is in (0, 1)
     assert!(chk.lhs > 0.0 && chk.lhs < 1.0, "{}", chk.lhs);
 }
+
+const B1_PLANT: &str =
+    "dot(x11) = x12 + eta11, dot(x12) = -2*x11 - 4*x12 + (1 + 0.2*sin(x11))*x2 + eta12";
+
+#[test]
+fn state_dependent_b1_is_certified_for_every_b1_in_the_domain() {
+    let c = compile_str(
+        &src(B1_PLANT, EX1_REF, "x11 in [-pi, pi], x12 in [-pi, pi]"),
+        CodegenOptions::default(),
+    )
+    .expect("compiles");
+    let Design::Hinf(d) = &c.design else {
+        panic!("not hinf")
+    };
+    assert!(d.report.hard_failures().next().is_none());
+    // (3.25) with the true B1(x11) = [0, 1 + 0.2 sin x11]ᵀ and C1C1ᵀ = I, on a grid of x11
+    for k in 0..=64 {
+        let x11 = -std::f64::consts::PI + std::f64::consts::TAU * f64::from(k) / 64.0;
+        let pt = RiccatiPoint {
+            g: dmatrix![0.0, 1.0; -2.0, -4.0],
+            b: dmatrix![0.0; 1.0 + 0.2 * x11.sin()],
+            r: 0.1,
+            w: dmatrix![1.0, 0.0; 0.0, 1.0],
+        };
+        let lam = riccati_residual(&d.p, &pt, 1.8)
+            .symmetric_eigenvalues()
+            .max();
+        assert!(lam < 0.0, "(3.25) fails at x11 = {x11}: λmax = {lam}");
+    }
+    // σ1 = B1(x11)ᵀP e1/r1 + ζ(x11, t): the law carries sin(x11)
+    let sigma = &d.report.laws.iter().find(|l| l.0 == "sigma").expect("σ").1;
+    assert!(sigma.contains("sin(x11)"), "{sigma}");
+}
+
+#[test]
+fn b1_vanishing_in_the_domain_fails_the_rank_check() {
+    let plant = "dot(x11) = x12 + eta11, dot(x12) = -2*x11 - 4*x12 + sin(x11)*x2 + eta12";
+    let m = err_of(&src(plant, EX1_REF, "x11 in [-pi, pi], x12 in [-pi, pi]"));
+    assert!(m.contains("ass3.4.b1_rank") || m.contains("(3.25)"), "{m}");
+}
