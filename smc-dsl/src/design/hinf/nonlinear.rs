@@ -200,6 +200,7 @@ pub fn reference_in_domain(
 
 /// P ≻ 0 solving the LMI form of (3.25) with W = w̄I at every vertex of the hull of ∂f1/∂x1,
 /// certified by λmax of the residual at every vertex.
+#[allow(clippy::too_many_arguments)] // as `riccati::scheduled_p`: model, sinks, the problem pieces
 pub fn vertex_p(
     m: &mut Model,
     diags: &mut Diagnostics,
