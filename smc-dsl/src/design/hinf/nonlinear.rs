@@ -198,6 +198,15 @@ pub fn reference_in_domain(
     ));
 }
 
+/// "the 2 vertices", or "the single vertex" (f1 linear in x1 with a state-dependent B1).
+fn vertices(k: usize) -> String {
+    if k == 1 {
+        "the single vertex".into()
+    } else {
+        format!("the {k} vertices")
+    }
+}
+
 /// P ≻ 0 solving the LMI form of (3.25) with W = w̄I at every vertex of the hull of ∂f1/∂x1,
 /// certified by λmax of the residual at every vertex.
 #[allow(clippy::too_many_arguments)] // as `riccati::scheduled_p`: model, sinks, the problem pieces
@@ -282,7 +291,7 @@ pub fn vertex_p(
                 Err(e) => format!("the ρ1 bisection failed: {e}"),
             }
             };
-            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at the {} vertices of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: {status}; {hint}", hull.vertices.len(), d.rho1));
+            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at {} of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: {status}; {hint}", vertices(hull.vertices.len()), d.rho1));
             return None;
         }
     };
@@ -309,9 +318,9 @@ pub fn vertex_p(
         "riccati.3.25",
         "(3.25) with Ṗ = 0, g1 = Ḡe1",
         &if loewner.is_some() {
-            format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W/(4ρ1²))P + I) > 0 with W = w̄I + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower), and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len())
+            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W/(4ρ1²))P + I) > 0 with W = w̄I + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower), and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
         } else {
-            format!("−max over the {} vertices G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", points.len())
+            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
         },
         -lam,
         0.0,
