@@ -33,6 +33,8 @@ pub struct Ch3Run {
     pub completed: bool,
     /// Samples with a fault output.
     pub faults: u64,
+    /// max |x2| over the samples (Γ and φ are certified over the domain of x2 only).
+    pub max_abs_x2: f64,
 }
 
 impl Ch3Run {
@@ -54,6 +56,13 @@ impl Ch3Run {
                 e - (self.beta + self.rho0 * self.rho0 * n + eps / nu * (1.0 - (-nu * t).exp()))
             })
             .fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// The L2-gain ratio of the whole run, √((∫‖e1‖² − β1)/∫‖η1‖²), to compare with ρ1 ((3.6)).
+    pub fn l2_gain_ratio(&self) -> f64 {
+        match (self.int_e.last(), self.int_eta.last()) {
+            (Some(e), Some(n)) if *n > 0.0 => ((e - self.beta1).max(0.0) / n).sqrt(),
+            _ => f64::NAN,
+        }
     }
     /// max ‖e1‖ over [from, end].
     pub fn max_e_after(&self, from: f64) -> f64 {
@@ -131,6 +140,7 @@ macro_rules! run_ch3_ex1 {
                 r.beta = r.beta1 + 0.5 * o.sigma * o.sigma;
             }
             r.t.push(t);
+            r.max_abs_x2 = r.max_abs_x2.max(x[2].abs());
             r.e.push(e_of(t, &x));
             r.sigma.push(o.sigma);
             r.u.push(o.u);

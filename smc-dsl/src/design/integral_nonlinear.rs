@@ -7,7 +7,8 @@
 //! affine in F for a fixed P, so its largest eigenvalue (a convex function) is largest at a vertex
 //! of that interval matrix: a P that certifies (4.15) at every vertex certifies it for every e in
 //! the domain and every t in the range. With a constant P, Ṗ = 0 and D_tV = 0, so (4.15) with
-//! Ṗ = 0 is the whole condition. This is what the toolkit does (at most 2⁸ vertices);
+//! Ṗ = 0 is the whole condition. This is what the toolkit does (at most 2⁸ vertices; the hull is
+//! [`super::jacobian_hull`], shared with chapter 3);
 //! κ = −(1/r)BᵀPe and the integrand H(f + Bκ) keep the nonlinear f(e, t), evaluated per sample.
 //!
 //! The time range is `t in [lo, hi]` of `domain` when declared (the certificate then holds on that
@@ -20,6 +21,7 @@
 //! A state-dependent B(e) is handled in `integral_b_state` (a Loewner lower bound of B(e)B(e)ᵀ).
 
 use super::checks::{Check, CheckKind, Severity};
+use super::jacobian_hull::{self, HullError, MAX_VARYING};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -39,12 +41,8 @@ pub struct FVertices {
     pub time: Option<String>,
 }
 
-/// The largest number of state-dependent Jacobian entries (2^MAX vertices).
-const MAX_VARYING: usize = 8;
-
 /// f(0) = 0 and the Jacobian hull's vertices, or what would fix the plant.
 pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices, String> {
-    let n = f.len();
     let xs: Vec<Id> = m.states.iter().map(|s| s.id).collect();
     let (tb, t_declared) = time_box(m);
     let t_text = if t_declared {
@@ -106,33 +104,32 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
         ));
     }
     let depends_t = f.iter().any(|&e| m.arena.depends_on(e, m.t));
-    let mut centre = DMatrix::zeros(n, n);
-    let mut varying: Vec<(usize, usize, f64, f64)> = Vec::new();
-    for i in 0..n {
-        for (j, &x) in xs.iter().enumerate() {
-            let d = m.arena.diff(f[i], x).map_err(|e| e.to_string())?;
-            match m.arena.as_const(d) {
-                Some(c) => centre[(i, j)] = c,
-                None => {
-                    let iv = enclose(m, d, tb).map_err(|msg| {
-                        if m.arena.depends_on(d, m.t) {
-                            format!(
-                                "∂f{}/∂{} = {} is unbounded over the domain × {t_text}, so F(e, t) has no interval hull: a term that grows with t needs a time range, `domain: {{ …, t in [0, T] }}` (the certificate then holds for t ≤ T only)",
-                                i + 1,
-                                m.states[j].name,
-                                m.arena.display(d)
-                            )
-                        } else {
-                            msg
-                        }
-                    })?;
-                    centre[(i, j)] = iv.mid();
-                    varying.push((i, j, iv.lo, iv.hi));
-                }
+    let xs_names: Vec<String> = m.states.iter().map(|s| s.name.clone()).collect();
+    let t_msg = t_text.clone();
+    let encl = move |m: &Model, d: Id, i: usize, j: usize| -> Result<Interval, String> {
+        enclose(m, d, tb).map_err(|msg| {
+            if m.arena.depends_on(d, m.t) {
+                format!(
+                    "∂f{}/∂{} = {} is unbounded over the domain × {t_msg}, so F(e, t) has no interval hull: a term that grows with t needs a time range, `domain: {{ …, t in [0, T] }}` (the certificate then holds for t ≤ T only)",
+                    i + 1,
+                    xs_names.get(j).map_or("?", String::as_str),
+                    m.arena.display(d)
+                )
+            } else {
+                msg
             }
+        })
+    };
+    let h = match jacobian_hull::hull_with(m, f, &xs, &encl) {
+        Ok(h) => h,
+        Err(HullError::Eval(e)) => return Err(e),
+        Err(HullError::TooMany(k)) => {
+            return Err(format!(
+                "∂f/∂e has {k} state-dependent entries; the vertex enclosure of F(e) handles at most {MAX_VARYING} (2^{MAX_VARYING} LMI points) — simplify f or shrink the model"
+            ))
         }
-    }
-    if !varying.is_empty() {
+    };
+    if !h.varying.is_empty() {
         for s in &m.states {
             let iv = m.domain.iter().find(|(d, _)| *d == s.id).map(|d| d.1);
             if !iv.is_some_and(|iv| iv.lo <= 0.0 && iv.hi >= 0.0) {
@@ -143,20 +140,7 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
             }
         }
     }
-    if varying.len() > MAX_VARYING {
-        return Err(format!(
-            "∂f/∂e has {} state-dependent entries; the vertex enclosure of F(e) handles at most {MAX_VARYING} (2^{MAX_VARYING} LMI points) — simplify f or shrink the model",
-            varying.len()
-        ));
-    }
-    let mut vertices = Vec::with_capacity(1 << varying.len());
-    for mask in 0u32..(1u32 << varying.len()) {
-        let mut g = centre.clone();
-        for (k, &(i, j, lo, hi)) in varying.iter().enumerate() {
-            g[(i, j)] = if mask & (1 << k) == 0 { lo } else { hi };
-        }
-        vertices.push(g);
-    }
+    let (centre, vertices) = (h.centre, h.vertices);
     let checks = vec![if depends_t {
         Check::at_least(
             "remark4.4.f_zero",

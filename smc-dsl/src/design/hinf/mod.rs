@@ -1,7 +1,9 @@
 //! Nonlinear H∞ sliding surface for cascaded systems (thesis chapter 3, (3.8)–(3.17), (3.34)).
 //!
 //! From the cascaded form (3.1) (extracted by [`cascade`]) the design solves the Riccati
-//! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1), with the
+//! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1; for an f1
+//! nonlinear in x1, g1 = Ḡe1 with (3.25) solved at every vertex of the interval hull of
+//! ∂f1/∂x1, [`nonlinear`]), with the
 //! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]) —
 //! or, with `schedule: x_s` (Example 2: r1(x_s), C1(x_s)), for a P̂(x_s) tabulated on a grid and
 //! certified between the nodes ([`schedule`]; P̂ and ∂P̂/∂x_s enter the laws as symbols that the
@@ -9,7 +11,7 @@
 //! holds both), and derives symbolically
 //!
 //! - σ1 = (1/r1)B1ᵀPe1 + ζ (3.9)/(3.26) with ζ from Assumption 3.4,
-//! - σ = σ1 + φ(x2), φ(x2) = x2 (3.8),
+//! - σ = σ1 + φ(x2) (3.8), φ(x2) = x2 unless declared with `phi:` (one input, [`phi`]),
 //! - u_c = −Γ⁻¹[D_tσ1 + D_x1dσ1·ẋ1d + S(f1 + B1φ) + (D_x2φ)f2 + SC1C1ᵀSᵀσ/(4ρm²)] (3.16) — the
 //!   thesis prints "D_x2 f2"; its proof (3.19) and Example 1 (3.41) use (D_x2φ)f2, which is what is
 //!   generated. For an explicit x1d(t), D_tσ1 is the total t-derivative (ẋ1d folded in); for a
@@ -20,12 +22,16 @@
 // Matrix pieces are small Vec<Vec<Id>> indexed in step with each other: index loops read as the maths.
 #![allow(clippy::needless_range_loop)]
 
+pub mod b1_state;
 pub mod bound;
 pub mod cascade;
+pub mod nonlinear;
+pub mod phi;
 pub mod riccati;
 pub mod schedule;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::jacobian_hull;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -200,10 +206,26 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             None
         }
     };
+    // φ(x2) of (3.8): x2 unless declared ([`phi`])
+    let phi_opt = match o.get("phi").map(|p| (&p.value, p.span)) {
+        None => Some(None),
+        Some((OptionValue::Expr(e), sp)) => Some(Some((*e, sp))),
+        Some((OptionValue::Name(n), sp)) => match m.states.iter().find(|s| &s.name == n) {
+            Some(st) => Some(Some((st.id, sp))),
+            None => {
+                diags.error(sp, format!("`phi: {n}`: `{n}` is not a state; φ is a function of the range-space state x2, e.g. `phi: x2 + x2^3/3`"));
+                None
+            }
+        },
+        Some((_, sp)) => {
+            diags.error(sp, "`phi` of scheme `hinf` must be an expression in the range-space state, e.g. `phi: x2 + x2^3/3` (φ(x2) of (3.8)); a constant φ makes Γ = (D_x2φ)B2 singular");
+            None
+        }
+    };
     o.finish(diags);
-    let (r1, rho1, rho0, delta, eps, nu, schedule) =
-        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?);
-    let c = cascade::extract(m, diags)?;
+    let (r1, rho1, rho0, delta, eps, nu, schedule, phi_opt) =
+        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?, phi_opt?);
+    let c = cascade::extract(m, diags, phi_opt)?;
     let Some(reference) = m.reference.clone() else {
         diags.error(
             m.span,
@@ -211,13 +233,37 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         );
         return None;
     };
-    let Some(g1) = c.g1.clone() else {
-        diags.error(m.plant_span, "f1 (the x1 equations without x2 and η1) must be linear in x1 with constant coefficients: the static-P design takes g1 = G1·e1 (Remark 3.1)");
-        return None;
-    };
-    let (n, mm) = (c.x1.len(), c.x2.len());
     let mut checks = Vec::new();
     let mut derived = Vec::new();
+    // a nonlinear f1: (3.25) at every vertex of the hull of ∂f1/∂x1 ([`nonlinear`])
+    if let (Some(_), Some((_, name, sp))) = (&c.b1_state, &schedule) {
+        diags.error(*sp, format!("`schedule: {name}` with a state-dependent B1(x1) is not implemented: drop `schedule` (a static P with B1B1ᵀ bounded from below over the domain) or make B1 constant"));
+        return None;
+    }
+    let hull = match (&c.g1, &schedule) {
+        // a constant G1 with B1(x1): one vertex, solved by the same LMI
+        (Some(g), _) if c.b1_state.is_some() => Some(jacobian_hull::Hull {
+            centre: g.clone(),
+            varying: Vec::new(),
+            vertices: vec![g.clone()],
+        }),
+        (Some(_), _) => None,
+        (None, Some((_, name, sp))) => {
+            diags.error(*sp, format!("`schedule: {name}` with a nonlinear f1 (∂f1/∂x1 not constant) is not implemented: the scheduled P(x_s) is certified for a constant G1 only — drop `schedule` (a static P certified at every vertex of the Jacobian's hull, which needs a constant r1 and C1·C1ᵀ bounded over the domain) or make the x1 equations linear in x1"));
+            return None;
+        }
+        (None, None) => {
+            let h = nonlinear::g1_hull(m, diags, &c)?;
+            nonlinear::reference_in_domain(m, &reference, &c, &h, &mut checks);
+            Some(h)
+        }
+    };
+    let g1 = match (&c.g1, &hull) {
+        (Some(g), _) => g.clone(),
+        (None, Some(h)) => h.centre.clone(),
+        (None, None) => return None,
+    };
+    let (n, mm) = (c.x1.len(), c.x2.len());
     let span = scheme_span;
     let a = &mut m.arena;
     let zero = a.num(0.0);
@@ -234,11 +280,42 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             w[i][j] = simp(a, s);
         }
     }
+    let loewner = match c.b1_state {
+        Some(_) => Some(b1_state::bound(
+            m,
+            diags,
+            &c,
+            m.plant_span,
+            &mut checks,
+            &mut derived,
+        )?),
+        None => None,
+    };
     let b1 = c.b1.clone();
     // wall time of the numerical part (λmax bound + CARE, or the grid solve + certification):
     // for the expansion-time report only, never in REPORT (snapshots stay deterministic)
     let solver_start = std::time::Instant::now();
     let pm = match (r1, schedule) {
+        (R1::Const(r1v), None) if hull.is_some() => {
+            let (p, w_bar) = nonlinear::vertex_p(
+                m,
+                diags,
+                &riccati::Data {
+                    w: &w,
+                    g1: &g1,
+                    b1: &b1,
+                    rho1,
+                    span,
+                    rho1_span: o.span_of("rho1"),
+                },
+                hull.as_ref()?,
+                r1v,
+                loewner.as_ref(),
+                &mut checks,
+                &mut derived,
+            )?;
+            PMat::Static { p, w_bar, r1: r1v }
+        }
         (R1::Const(r1v), None) => {
             let (p, w_bar) = riccati::static_p(
                 m,
@@ -418,8 +495,13 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     });
 
     // --- Γ = (D_x2 φ) B2 = B2, full rank over the domain (Assumption 3.3)
+    let mut gamma = c.b2.clone();
+    if let (Some((_, dphi)), Some((_, sp))) = (c.phi, phi_opt) {
+        phi::invertible(m, diags, c.x2[0], dphi, sp, &mut checks)?;
+        let g = m.arena.mul(dphi, gamma[0][0]);
+        gamma[0][0] = simp(&mut m.arena, g);
+    }
     let a = &mut m.arena;
-    let gamma = c.b2.clone();
     let det = if mm == 1 {
         gamma[0][0]
     } else {
@@ -462,45 +544,75 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             }
         }
     }
+    // v = f1(x1d, t) − ẋ1d: written f1(0, t) + G1x1d − ẋ1d when f1 is linear in x1 (Remark 3.1)
     let x1_zero: Vec<(Id, Id)> = c.x1.iter().map(|&i| (m.states[i].id, zero)).collect();
+    let x1_ref: Vec<(Id, Id)> =
+        c.x1.iter()
+            .zip(&x1d)
+            .map(|(&i, &d)| (m.states[i].id, d))
+            .collect();
     let mut v = Vec::with_capacity(n);
     for r in 0..n {
-        let mut s = a.substitute(c.f1[r], &x1_zero).ok()?;
-        for q in 0..n {
-            let k = a.num(g1[(r, q)]);
-            let term = a.mul(k, x1d[q]);
-            s = a.add(s, term);
-        }
+        let mut s = if hull.is_some() {
+            a.substitute(c.f1[r], &x1_ref).ok()?
+        } else {
+            let mut s = a.substitute(c.f1[r], &x1_zero).ok()?;
+            for q in 0..n {
+                let k = a.num(g1[(r, q)]);
+                let term = a.mul(k, x1d[q]);
+                s = a.add(s, term);
+            }
+            s
+        };
         s = a.sub(s, dx1d[r]);
         v.push(simp(a, s));
     }
-    let btb = b1.transpose() * &b1;
-    let Some(btb_inv) = btb.try_inverse() else {
-        diags.error(
-            m.plant_span,
-            "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)",
-        );
-        return None;
+    // B1 as expressions: numbers, or B1(x1) (one input, [`b1_state`])
+    let b1e: Vec<Vec<Id>> = match &c.b1_state {
+        Some(col) => col.iter().map(|&e| vec![e]).collect(),
+        None => (0..n)
+            .map(|r| (0..mm).map(|k| a.num(b1[(r, k)])).collect())
+            .collect(),
     };
-    let pinv = btb_inv * b1.transpose();
     let mut zeta = Vec::with_capacity(mm);
-    for k in 0..mm {
-        let mut s = zero;
+    if c.b1_state.is_some() {
+        // ζ = B1(x1)ᵀv / (B1(x1)ᵀB1(x1)), defined by the check `ass3.4.b1_rank`
+        let (mut num, mut den) = (zero, zero);
         for r in 0..n {
-            let kk = a.num(pinv[(k, r)]);
-            let term = a.mul(kk, v[r]);
-            s = a.add(s, term);
+            let t = a.mul(b1e[r][0], v[r]);
+            num = a.add(num, t);
+            let sq = a.powi(b1e[r][0], 2);
+            den = a.add(den, sq);
         }
-        zeta.push(simp(a, s));
+        let z = a.div(num, den);
+        zeta.push(simp(a, z));
+    } else {
+        let btb = b1.transpose() * &b1;
+        let Some(btb_inv) = btb.try_inverse() else {
+            diags.error(
+                m.plant_span,
+                "B1 must have full column rank (Assumption 3.4: f1 − f̄ = g1 + B1ζ)",
+            );
+            return None;
+        };
+        let pinv = btb_inv * b1.transpose();
+        for k in 0..mm {
+            let mut s = zero;
+            for r in 0..n {
+                let kk = a.num(pinv[(k, r)]);
+                let term = a.mul(kk, v[r]);
+                s = a.add(s, term);
+            }
+            zeta.push(simp(a, s));
+        }
     }
     let mut residual_ok = true;
     let mut residual_symbolic = true;
     for r in 0..n {
         let mut s = v[r];
         for k in 0..mm {
-            let kk = a.num(-b1[(r, k)]);
-            let term = a.mul(kk, zeta[k]);
-            s = a.add(s, term);
+            let term = a.mul(b1e[r][k], zeta[k]);
+            s = a.sub(s, term);
         }
         match cascade::is_zero(a, s) {
             Some(sym) => residual_symbolic &= sym,
@@ -515,7 +627,11 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     checks.push(Check::at_least(
         "ass3.4.zeta",
         "Assumption 3.4",
-        "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)",
+        if hull.is_some() {
+            "f1(x1d, t) − ẋ1d lies in the range of B1 (residual (I − B1B1⁺)(f1(x1d, t) − ẋ1d) = 0; g1 = f1(x1) − f1(x1d) = Ḡe1)"
+        } else {
+            "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)"
+        },
         if residual_ok { 0.0 } else { -1.0 },
         0.0,
         kind,
@@ -529,6 +645,21 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             .collect();
     // K = B1ᵀP/r1: numbers for a static P, expressions in the P̂ symbols and r1(x_s) otherwise
     let kmat: Vec<Vec<Id>> = match &pm {
+        PMat::Static { p, r1, .. } if c.b1_state.is_some() => (0..mm)
+            .map(|k| {
+                (0..n)
+                    .map(|q| {
+                        let mut s = zero;
+                        for r in 0..n {
+                            let pr = a.num(p[(r, q)] / *r1);
+                            let t = a.mul(b1e[r][k], pr);
+                            s = a.add(s, t);
+                        }
+                        simp(a, s)
+                    })
+                    .collect()
+            })
+            .collect(),
         PMat::Static { p, r1, .. } => {
             let bp = b1.transpose() * p / *r1;
             (0..mm)
@@ -563,7 +694,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     }
     let sigma: Vec<Id> = (0..mm)
         .map(|k| {
-            let s = a.add(sigma1[k], m.states[c.x2[k]].id);
+            let s = a.add(sigma1[k], c.phi.map_or(m.states[c.x2[k]].id, |p| p.0));
             simp(a, s)
         })
         .collect();
@@ -616,7 +747,12 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             let term = a.mul(s_mat[k][q], c.f1_phi[q]);
             s = a.add(s, term);
         }
-        s = a.add(s, c.f2[k]);
+        // (D_x2φ)f2 (the proof's form of (3.16)); f2 itself for φ(x2) = x2
+        let f2k = match c.phi {
+            Some((_, dphi)) => a.mul(dphi, c.f2[k]),
+            None => c.f2[k],
+        };
+        s = a.add(s, f2k);
         // (SC1C1ᵀSᵀσ)_k / (4ρm²)
         for k2 in 0..mm {
             let mut dot = zero;
@@ -801,3 +937,6 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         report,
     })
 }
+
+#[cfg(test)]
+mod nonlinear_tests;
