@@ -123,10 +123,29 @@ fn main() {
             runs7.gain_shaped.chattering(2.0, 2.5)
         );
     }
+    eprint!("chapter 5: simulating §5.4 with b = +1 and b = −1 … ");
+    let _ = std::io::stderr().flush();
+    let runs5 = smc_examples::ch5::run_all();
+    eprintln!("done");
+    for r in &runs5 {
+        let t_end = r.run.trace.t.last().copied().unwrap_or(0.0);
+        println!(
+            "ch5  Ex54 {:<7} max|σ| over last 2 s={:<9.2e} settled |σ|≤0.01 after {:<8} max|k|={:<7.3} final k={:<7.3} v(k)={:<8.3} faults={} hard checks: {}",
+            r.label,
+            r.max_abs_sigma(t_end - 2.0, t_end),
+            r.settled_into(0.01).map_or("0".into(), |t| format!("{t:.2} s")),
+            r.max_abs_k(),
+            r.final_k(),
+            r.v.last().copied().unwrap_or(f64::NAN),
+            r.run.faults,
+            if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
+        );
+    }
     let sections = vec![
         smc_examples::ch2::section::section(&runs2),
         smc_examples::ch3::section::section(&runs3),
         smc_examples::ch4::section::section(&runs4),
+        smc_examples::ch5::section::section(&runs5),
         smc_examples::ch6::section::section(&runs),
         smc_examples::ch7::section::section(&runs7),
     ];

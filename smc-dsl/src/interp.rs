@@ -82,6 +82,8 @@ enum Law {
         phi: Option<f64>,
         integral: bool,
     },
+    /// Chapter 5: u = v(k)·z, z = z_c + z_gain·sign(aσ), k ← k + T_s·a·σ·z (`u_c` holds z_c).
+    Nussbaum { z_gain: Id, v: Id, k: Id, a: f64 },
 }
 
 /// The controller's memory (what the generated struct holds).
@@ -171,6 +173,16 @@ impl Interpreter {
                 )))
                 }
             },
+            Design::Nussbaum(d) => (
+                d.sigma,
+                d.z_c,
+                Law::Nussbaum {
+                    z_gain: d.z_gain,
+                    v: d.v,
+                    k: d.k,
+                    a: d.a,
+                },
+            ),
             Design::Hinf(d) => {
                 match (&d.sigma[..], &d.u_c[..], &d.u_s[..]) {
                     ([sigma], [u_c], [u_s]) => (*sigma, *u_c, Law::Hinf { u_s: *u_s }),
@@ -190,6 +202,10 @@ impl Interpreter {
                 .unwrap_or_default(),
             k: match &law {
                 Law::Filtering { k0, .. } => *k0,
+                Law::Nussbaum { .. } => match &c.design {
+                    Design::Nussbaum(d) => d.k0,
+                    _ => 0.0,
+                },
                 Law::Classic { .. } | Law::Integral { .. } | Law::Hinf { .. } => 0.0,
             },
             ..Memory::default()
@@ -256,6 +272,11 @@ impl Interpreter {
             if Some(id) == self.input {
                 return Some(u);
             }
+            if let Law::Nussbaum { k, .. } = &self.law {
+                if id == *k {
+                    return Some(self.memory.k);
+                }
+            }
             if let Some(i) = m.states.iter().position(|s| s.id == id) {
                 return x.get(i).copied();
             }
@@ -301,7 +322,7 @@ impl Interpreter {
             return Ok(fault);
         }
         let mut sigma = self.eval(self.sigma, t, x, 0.0)?;
-        let u_c = self.eval(self.u_c, t, x, 0.0)?;
+        let mut u_c = self.eval(self.u_c, t, x, 0.0)?;
         let mut drift_now = 0.0;
         let (u, u_s, u_v, u_sw) = match self.law.clone() {
             Law::Classic { gain, switching } => {
@@ -346,6 +367,16 @@ impl Interpreter {
                 };
                 (u_c + k_s * u_sw + u_v, k_s * u_sw, u_v, u_sw)
             }
+            Law::Nussbaum { z_gain, v, a, .. } => {
+                let z_gain = self.eval(z_gain, t, x, 0.0)?;
+                let v = self.eval(v, t, x, 0.0)?;
+                let sw = Switching::Sign.eval(a * sigma);
+                let z_c = u_c;
+                let z = z_c + z_gain * sw;
+                drift_now = a * sigma * z;
+                u_c = v * z_c;
+                (v * z, v * z_gain * sw, 0.0, 0.0)
+            }
             Law::Hinf { u_s } => {
                 let u_s = self.eval(u_s, t, x, 0.0)?;
                 (u_c + u_s, u_s, 0.0, 0.0)
@@ -387,6 +418,9 @@ impl Interpreter {
                     mem.k = a * mem.k + b * sigma.abs().powf(*q);
                 }
             }
+        }
+        if let Law::Nussbaum { .. } = &self.law {
+            self.memory.k += self.model.sample_time * drift_now;
         }
         if let Law::Integral { integral: true, .. } = &self.law {
             let z = self.memory.z + self.model.sample_time * drift_now;

@@ -9,6 +9,7 @@ mod filtering;
 mod hinf;
 mod integral;
 mod integral_mimo;
+mod nussbaum;
 mod refmodel;
 pub mod report;
 pub mod robot;
@@ -39,6 +40,7 @@ pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStre
         Design::Filtering(f) => filtering::controller(m, f, scalar)?,
         Design::Integral(d) => integral::controller(m, d, scalar)?,
         Design::Hinf(h) => hinf::controller(m, h, scalar)?,
+        Design::Nussbaum(d) => nussbaum::controller(m, d, scalar)?,
     };
     if let Some(spec) = &m.simulate {
         out.extend(sim::simulation_truth(m, spec)?);

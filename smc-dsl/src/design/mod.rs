@@ -9,6 +9,7 @@ pub mod integral;
 pub mod integral_bounds;
 pub mod integral_hb;
 pub mod integral_nonlinear;
+pub mod nussbaum;
 pub mod options;
 pub mod robot;
 pub mod smoothing;
@@ -18,7 +19,13 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "hinf", "integral"];
+pub const SCHEMES: &[&str] = &[
+    "classic",
+    "closed_loop_filtering",
+    "hinf",
+    "integral",
+    "nussbaum",
+];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
@@ -31,6 +38,8 @@ pub enum Design {
     Integral(integral::IntegralDesign),
     /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
     Hinf(Box<hinf::HinfDesign>),
+    /// Nussbaum-gain adaptive VSC for an unknown control direction (chapter 5).
+    Nussbaum(nussbaum::NussbaumDesign),
 }
 
 impl Design {
@@ -41,6 +50,7 @@ impl Design {
             Design::Filtering(d) => &d.report,
             Design::Integral(d) => &d.report,
             Design::Hinf(d) => &d.report,
+            Design::Nussbaum(d) => &d.report,
         }
     }
 }
@@ -52,6 +62,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "integral" => integral::design_integral(m, diags).map(Design::Integral),
         "hinf" => hinf::design_hinf(m, diags).map(|d| Design::Hinf(Box::new(d))),
+        "nussbaum" => nussbaum::design_nussbaum(m, diags).map(Design::Nussbaum),
         "" => None,
         other => {
             diags.error(
@@ -104,6 +115,13 @@ fn remedy(id: &str) -> &'static str {
         "plant.affine" => "the plant must be affine in the inputs (ė = f + B(e)u + …)",
         "hb.invertible" => "choose H so that H·B is invertible over the whole domain (or shrink the domain where HB(e) vanishes)",
         "ass3.4.zeta" => "make the reference compatible with the x1 equations: ẋ1d − f1(0) − G1·x1d must lie in the range of B1 (for a reference model, its x1 rows without x2 must equal the plant's, e.g. `dot(x11d) = x12d` for `dot(x11) = x12 + …`)",
+        "thm5.1.eps" => "give `eps` a positive value (ε > 0 in (5.3); any small ε works, the thesis uses 0.5)",
+        "remark5.1.alpha" => "make the surface contain the highest error e_n with a nonzero constant coefficient ((5.8): ∂σ/∂e_n ≠ 0)",
+        "ass5.b.unknown_sign" => "the `nussbaum` scheme is for an input gain of unknown sign: declare it by an interval containing both signs (`b in [-2, 2]`); for a known sign use `classic`",
+        "sim.b_nonzero" => "simulate with a nonzero true `b` ((5.1) needs b ≠ 0)",
+        "def5.1.even" => "choose an even Nussbaum function, v(−k) = v(k), e.g. `v: k^2*cos(k)` (Definition 5.1)",
+        "def5.1.smooth" => "build `v` from smooth functions only (Definition 5.1), e.g. `v: k^2*cos(k)`",
+        "def5.1.limsup" | "def5.1.liminf" => "choose a Nussbaum function whose running mean (1/s)∫₀ˢv swings to ±∞, e.g. `v: k^2*cos(k)` or `v: exp(k^2)*cos(pi*k/2)` (Definition 5.1)",
         _ => "change the design constants the condition depends on",
     }
 }

@@ -205,11 +205,18 @@ impl Cx {
             .surface
             .and_then(|(s, span)| self.lower_surface(s, span, &errors));
         let scheme = match slots.scheme {
-            Some((n, opts, span)) => SchemeDecl {
-                name: n.to_string(),
-                options: self.lower_opts(opts),
-                span,
-            },
+            Some((n, opts, span)) => {
+                // the Nussbaum function `v` of chapter 5 is written in the adaptive gain `k`,
+                // a name of the scheme (a declared `k` is rejected by the design)
+                if n == "nussbaum" && self.names.get(crate::design::nussbaum::GAIN).is_none() {
+                    self.declare_one(crate::design::nussbaum::GAIN, NameKind::Reference, span);
+                }
+                SchemeDecl {
+                    name: n.to_string(),
+                    options: self.lower_opts(opts),
+                    span,
+                }
+            }
             None => {
                 self.diags.error(
                     desc.span,
