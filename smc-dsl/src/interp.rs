@@ -420,7 +420,10 @@ impl Interpreter {
             }
         }
         if let Law::Nussbaum { .. } = &self.law {
-            self.memory.k += self.model.sample_time * drift_now;
+            let k = self.memory.k + self.model.sample_time * drift_now;
+            if k.is_finite() {
+                self.memory.k = k;
+            }
         }
         if let Law::Integral { integral: true, .. } = &self.law {
             let z = self.memory.z + self.model.sample_time * drift_now;

@@ -58,6 +58,7 @@ fn all_sources() -> Vec<(String, String)> {
         smc_examples::ch3::SOURCES,
         smc_examples::ch4::SOURCES,
         smc_examples::ch4::mimo::SOURCES,
+        smc_examples::ch5::SOURCES,
         smc_examples::ch6::SOURCES,
         smc_examples::ch7::SOURCES,
     ] {

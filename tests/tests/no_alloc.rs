@@ -254,3 +254,51 @@ fn two_input_ismc_never_allocates() {
     assert_eq!(a.1, None, "ISMC: first bad sample");
     assert_eq!(b.1, None, "linear: first bad sample");
 }
+
+/// The chapter-5 Nussbaum controller (one state, an adaptive gain k in the struct): no
+/// allocation; finite outputs without a fault for measurements in the operating range; a fault
+/// (u = 0) for non-finite ones; after hostile huge measurements k stays finite, so the
+/// controller recovers instead of faulting forever.
+#[test]
+fn nussbaum_never_allocates() {
+    use smc_examples::ch5::{Ex54, Ex54F32};
+    let mut rng = Rng(0x0BAD_5EED_1234_4321);
+    let mut v: Vec<(f64, f64, bool)> = Vec::with_capacity(20_016);
+    for k in 0..10_000 {
+        v.push((0.01 * f64::from(k), 0.3 + 0.3 * rng.unit(), true));
+        if k % 100 == 0 {
+            v.push((rng.finite().abs(), rng.finite(), false));
+        }
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        v.push((bad, 0.3, false));
+        v.push((0.3, bad, false));
+    }
+    v.push((0.5, 0.3, true));
+    macro_rules! go {
+        ($ctl:ty, $T:ty) => {{
+            let mut c = <$ctl>::new();
+            let mut problem = None;
+            for (i, &(t, x, in_range)) in v.iter().enumerate() {
+                let (t, x) = (t as $T, [x as $T]);
+                let finite_in = t.is_finite() && x[0].is_finite();
+                let o = c.step(t, &x);
+                let fin = [o.u, o.sigma, o.u_c, o.u_s, o.k, o.v, o.z]
+                    .iter()
+                    .all(|y| y.is_finite());
+                if (in_range && (o.fault || !fin))
+                    || (!finite_in && !o.fault)
+                    || (o.fault && o.u != 0.0)
+                    || !c.gain().is_finite()
+                {
+                    problem.get_or_insert(i);
+                }
+            }
+            problem
+        }};
+    }
+    let (allocs, (a, b)) = counted(|| (go!(Ex54, f64), go!(Ex54F32, f32)));
+    assert_eq!(allocs, 0, "step() allocated {allocs} times");
+    assert_eq!(a, None, "f64: first bad sample");
+    assert_eq!(b, None, "f32: first bad sample");
+}

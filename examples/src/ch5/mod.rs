@@ -14,9 +14,12 @@ pub mod section;
 #[doc(hidden)]
 macro_rules! ch5 {
     ($(#[$doc:meta])* $name:ident, b: $b:expr) => {
+        $crate::ch5!($(#[$doc])* $name, scalar: f64, b: $b);
+    };
+    ($(#[$doc:meta])* $name:ident, scalar: $s:ident, b: $b:expr) => {
         $crate::ch5!(@emit $(#[$doc])* $name {
             name: $name,
-            scalar: f64,
+            scalar: $s,
             sample_time: 1e-4,
             states: [x1],
             input: u,
@@ -43,8 +46,15 @@ ch5!(/// §5.4 with the thesis' b = 1 (sign unknown to the controller).
 ch5!(/// §5.4 with b = −1: the same description, only the simulated direction flipped.
     Ex54NegB, b: -1);
 
+ch5!(/// §5.4 in f32 (for the no-alloc and embedded checks).
+    Ex54F32, scalar: f32, b: 1);
+
 /// The shipped chapter-5 descriptions.
-pub const SOURCES: &[(&str, &str)] = &[("Ex54", Ex54::SOURCE), ("Ex54NegB", Ex54NegB::SOURCE)];
+pub const SOURCES: &[(&str, &str)] = &[
+    ("Ex54", Ex54::SOURCE),
+    ("Ex54NegB", Ex54NegB::SOURCE),
+    ("Ex54F32", Ex54F32::SOURCE),
+];
 
 /// One chapter-5 run: the closed loop and the adaptive gain.
 pub struct Ch5Run {

@@ -36,8 +36,12 @@ pub fn controller(m: &Model, d: &NussbaumDesign, s: Scalar) -> Result<TokenStrea
             let __u = __v * __z;
         },
         post: quote! {
-            // k̇ = a·σ·z, forward Euler with this sample's σ and z
-            self.k = __k + #step * sigma * __z;
+            // k̇ = a·σ·z, forward Euler with this sample's σ and z; a step that overflows
+            // (hostile measurements) keeps the last finite k instead of poisoning every later sample
+            let __k_next = __k + #step * sigma * __z;
+            if <#ty as ::smc_runtime::Real>::is_finite(__k_next) {
+                self.k = __k_next;
+            }
         },
         out_fields: quote! {
             /// The adaptive gain k used in this sample.
