@@ -98,3 +98,29 @@ fn interpreter_matches_generated_nussbaum() {
     assert!(gen.gain() != 0.0, "k adapted");
     assert!(worst < 1e-9, "largest relative difference {worst}");
 }
+
+/// Remark 5.1 for n = 2 (not in the thesis): σ = e2 + 2e1 → 0 for b = 2 and b = −2 with the
+/// same controller, and the tracking error follows (ė1 = −2e1 on σ = 0).
+#[test]
+fn second_order_remark_5_1_for_both_signs() {
+    for r in ch5::run_second_order() {
+        let t_end = r.run.trace.t.last().copied().unwrap();
+        let tail = r.max_abs_sigma(t_end - 2.0, t_end);
+        let e1 = r.run.steady_max_abs_e1;
+        eprintln!(
+            "{}: max|σ| last 2 s = {tail:.3e}, steady max|e1| = {e1:.3e}, max|k| = {:.4}, final v = {:.4}",
+            r.label,
+            r.max_abs_k(),
+            r.v.last().unwrap()
+        );
+        assert!(r.run.completed && r.run.faults == 0, "{}", r.label);
+        assert!(
+            tail < 5e-3,
+            "{}: max |σ| over the last 2 s = {tail}",
+            r.label
+        );
+        assert!(e1 < 5e-3, "{}: steady max |e1| = {e1}", r.label);
+        assert!(r.max_abs_k() < 10.0, "{}: k bounded", r.label);
+        assert!(r.b * r.v.last().unwrap() < 0.0, "{}", r.label);
+    }
+}

@@ -27,6 +27,13 @@ const CASES: &[(&str, &str, &str, u64, &str)] = &[
         "thm7.2.alpha",
     ),
     ("arm3_classic", "Arm3Sat", "robot_classic", 7, "robot.skew"),
+    (
+        "nussbaum_ex54",
+        "NussbaumEx54",
+        "nussbaum",
+        5,
+        "def5.1.liminf",
+    ),
 ];
 
 #[test]
@@ -291,4 +298,33 @@ fn the_build_script_api_takes_the_robot_form() {
     assert!(
         code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2usize]")
     );
+}
+
+/// `smc sim` on §5.4 (the interpreter of the `nussbaum` scheme): with b = 1 (the fixture) σ
+/// enters |σ| ≤ 0.01 about 1.08 s after the start and stays there; with b = −1 (the same file,
+/// only the true b flipped) the run also completes and ends in the band, later.
+#[test]
+fn sim_nussbaum_both_directions() {
+    let v = sim_json("nussbaum_ex54");
+    assert_eq!(v["status"], "completed");
+    let d = scratch("sim-nussbaum");
+    let src = std::fs::read_to_string(fixture("nussbaum_ex54")).expect("fixture");
+    let neg = common::write(&d, "neg.smc", src.replace("b: 1,", "b: -1,"));
+    for (f, t_end, band, t_r_max) in [
+        (fixture("nussbaum_ex54"), "10", "0.01", 1.5),
+        (neg, "30", "0.1", 25.0),
+    ] {
+        let r = smc_within(
+            &["sim", &f, "--json", "--t-end", t_end, "--band", band],
+            Duration::from_secs(300),
+        );
+        assert_eq!(r.code, 0, "{f}: {}", r.err);
+        let v: serde_json::Value = serde_json::from_str(&r.out).expect("JSON");
+        assert_eq!(v["status"], "completed", "{f}");
+        let m = &v["metrics"];
+        let t_r = m["reaching_time"].as_f64().expect("reached");
+        let after = m["max_abs_sigma_after_reach"].as_f64().expect("max");
+        assert!(t_r < t_r_max, "{f}: t_r = {t_r}");
+        assert!(after <= band.parse::<f64>().unwrap(), "{f}: {m}");
+    }
 }

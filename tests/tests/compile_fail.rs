@@ -24,6 +24,7 @@ fn ui() {
         "lmi",
         "multi",
         "names",
+        "nussbaum",
         "plant",
         "robot",
         "scheme",

@@ -49,11 +49,41 @@ ch5!(/// §5.4 with b = −1: the same description, only the simulated direction
 ch5!(/// §5.4 in f32 (for the no-alloc and embedded checks).
     Ex54F32, scalar: f32, b: 1);
 
+/// Remark 5.1's n-th order form for n = 2 (not in the thesis: it gives no example): ẍ = η + b·u
+/// with the sign of b unknown, σ = e2 + 2·e1 (α = 1), x1d = sin t, β_η = 0.5 + 0.5·x1².
+#[macro_export]
+#[doc(hidden)]
+macro_rules! ch5_second_order {
+    ($(#[$doc:meta])* $name:ident, b: $b:expr) => {
+        $crate::ch5!(@emit $(#[$doc])* $name {
+            name: $name,
+            scalar: f64,
+            sample_time: 1e-4,
+            states: [x1, x2],
+            input: u,
+            params: { b in [-3, 3] },
+            plant: { dot(x1) = x2, dot(x2) = eta + b*u },
+            reference: { x1 = sin(t) },
+            uncertainty: { |eta| <= 0.5 + 0.5*x1^2 },
+            surface: sigma = e2 + 2*e1,
+            scheme: nussbaum { eps: 0.5 },
+            simulate: { x0: [0.5, 0], eta: 0.5*sin(3*t) + 0.5*x1^2*cos(t), b: $b, t_end: 20, substeps: 2 },
+        });
+    };
+}
+
+ch5_second_order!(/// Remark 5.1, n = 2 (not in the thesis), simulated with b = 2.
+    SecondOrder, b: 2);
+ch5_second_order!(/// Remark 5.1, n = 2 (not in the thesis), simulated with b = −2.
+    SecondOrderNegB, b: -2);
+
 /// The shipped chapter-5 descriptions.
 pub const SOURCES: &[(&str, &str)] = &[
     ("Ex54", Ex54::SOURCE),
     ("Ex54NegB", Ex54NegB::SOURCE),
     ("Ex54F32", Ex54F32::SOURCE),
+    ("SecondOrder", SecondOrder::SOURCE),
+    ("SecondOrderNegB", SecondOrderNegB::SOURCE),
 ];
 
 /// One chapter-5 run: the closed loop and the adaptive gain.
@@ -103,20 +133,23 @@ impl Ch5Run {
     }
 }
 
-/// Run the one controller [`Ex54`] on the plant truth of `T` (b = +1 or b = −1).
+/// Run the one controller `$ctl` on the plant truth of `$truth` (b = +1 or b = −1).
 macro_rules! run_on {
-    ($truth:ty, $label:expr, $b:expr) => {{
+    ($truth:ty, $label:expr, $b:expr) => {
+        run_on!(Ex54, $truth, $label, $b)
+    };
+    ($ctl:ty, $truth:ty, $label:expr, $b:expr) => {{
         let spec = crate::run::RunSpec {
-            ts: Ex54::SAMPLE_TIME,
+            ts: <$ctl>::SAMPLE_TIME,
             t_end: <$truth>::SIM_T_END,
             substeps: <$truth>::SIM_SUBSTEPS,
             x0: <$truth>::SIM_X0,
             band: 0.01,
             surge: None,
         };
-        let mut c = Ex54::new();
+        let mut c = <$ctl>::new();
         let (mut k, mut v) = (Vec::new(), Vec::new());
-        let run = crate::run::run(&spec, <$truth>::sim_plant, Ex54::reference, |t, x| {
+        let run = crate::run::run(&spec, <$truth>::sim_plant, <$ctl>::reference, |t, x| {
             let o = c.step(t, x);
             k.push(o.k);
             v.push(o.v);
@@ -129,7 +162,7 @@ macro_rules! run_on {
         Ch5Run {
             label: $label,
             b: $b,
-            report: &Ex54::REPORT,
+            report: &<$ctl>::REPORT,
             run,
             k,
             v,
@@ -142,5 +175,14 @@ pub fn run_all() -> Vec<Ch5Run> {
     vec![
         run_on!(Ex54, "b = +1", 1.0),
         run_on!(Ex54NegB, "b = −1", -1.0),
+    ]
+}
+
+/// Simulate the second-order example (Remark 5.1, not in the thesis) with b = 2 and b = −2, the
+/// same controller [`SecondOrder`].
+pub fn run_second_order() -> Vec<Ch5Run> {
+    vec![
+        run_on!(SecondOrder, SecondOrder, "n = 2, b = +2", 2.0),
+        run_on!(SecondOrder, SecondOrderNegB, "n = 2, b = −2", -2.0),
     ]
 }

@@ -99,6 +99,9 @@ fn sampled_means(v: &dyn Fn(f64) -> Option<f64>, s_max: f64) -> (f64, f64, f64) 
         hi = hi.max(mean);
         lo = lo.min(mean);
         reached = s;
+        if hi > 1e5 && lo < -1e5 {
+            break; // both swings established far beyond the test level
+        }
     }
     (hi, lo, reached)
 }
@@ -153,8 +156,9 @@ fn input_gain(m: &mut Model, diags: &mut Diagnostics) -> Option<(usize, f64)> {
             diags.error(
                 m.plant_span,
                 format!(
-                    "scheme `nussbaum`: `{}` (the input gain of unknown sign) must appear only in front of u; `dot({})` uses it elsewhere — bound that part by the uncertainty instead",
-                    m.params[i].sym.name, m.states[j].name
+                    "scheme `nussbaum`: `{b}` (the input gain of unknown sign) must appear only in front of u, ẋ_n = f + η + {b}·u (5.1); `dot({})` also uses it without u — write e.g. `eta + {b}*u` rather than `{b}*(u + eta)`, with the bound of η covering the lumped disturbance",
+                    m.states[j].name,
+                    b = m.params[i].sym.name
                 ),
             );
             return None;
