@@ -39,13 +39,13 @@ fn ch6_generated_code() {
 fn ch5_generated_code() {
     assert_eq!(
         smc_examples::ch5::SOURCES.len(),
-        3,
+        5,
         "every §5.4 controller is snapshotted"
     );
     for &(name, source) in smc_examples::ch5::SOURCES {
-        if name != "Ex54" {
-            // Ex54NegB is the same controller (ch5_thesis checks it token for token) and Ex54F32
-            // the f32 snapshot of Ex54 under another name
+        if name != "Ex54" && name != "SecondOrder" {
+            // the *NegB descriptions give the same controllers (ch5_thesis checks it token for
+            // token) and Ex54F32 is the f32 snapshot of Ex54 under another name
             continue;
         }
         for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {

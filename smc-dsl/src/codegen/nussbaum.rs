@@ -12,7 +12,15 @@ use quote::quote;
 /// The controller.
 pub fn controller(m: &Model, d: &NussbaumDesign, s: Scalar) -> Result<TokenStream, String> {
     let ty = scalar_ty(s);
-    let a = lit(d.a, s);
+    // sign(a·σ); a = ±1 (σ = ±e for n = 1) without the multiplication
+    let a_sigma = if d.a == 1.0 {
+        quote!(sigma)
+    } else if d.a == -1.0 {
+        quote!(-sigma)
+    } else {
+        let a = lit(d.a, s);
+        quote!(#a * sigma)
+    };
     let step = lit(m.sample_time * d.a, s);
     let k0 = lit(d.k0, s);
     shell(Shell {
@@ -29,7 +37,7 @@ pub fn controller(m: &Model, d: &NussbaumDesign, s: Scalar) -> Result<TokenStrea
             ("__v".into(), d.v),
         ],
         law: quote! {
-            let __sw = ::smc_runtime::switching::sign(#a * sigma);
+            let __sw = ::smc_runtime::switching::sign(#a_sigma);
             let __z = __z_c + __z_gain * __sw;
             let u_c = __v * __z_c;
             let u_s = __v * __z_gain * __sw;
