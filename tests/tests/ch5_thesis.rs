@@ -124,3 +124,21 @@ fn second_order_remark_5_1_for_both_signs() {
         assert!(r.b * r.v.last().unwrap() < 0.0, "{}", r.label);
     }
 }
+
+/// The chapter-5 report section: Figs. 5.1/5.2 and u(t) as SVG for both directions, one finding
+/// per run with its numbers, and the JSON entry per design.
+#[test]
+fn report_section_for_chapter_5() {
+    let runs = ch5::run_all();
+    let s = ch5::section::section(&runs);
+    assert_eq!(s.chapter, 5);
+    assert_eq!(s.plots.len(), 3);
+    for (caption, svg) in &s.plots {
+        assert!(svg.starts_with("<svg") && svg.contains("b = −1"), "{caption}");
+    }
+    assert!(s.findings.iter().any(|f| f.starts_with("b = +1: max |σ|")));
+    assert!(s.findings.iter().any(|f| f.starts_with("b = −1: max |σ|")));
+    let j = smc_examples::report::report_json(&[s]);
+    let text = j.to_string();
+    assert!(text.contains("\"scheme\":\"nussbaum\""), "{text:.400}");
+}

@@ -563,3 +563,40 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         report,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form of the doc comment against the quadrature the sampled check uses.
+    #[test]
+    fn closed_form_mean_of_k2cos_matches_quadrature() {
+        let v = |k: f64| Some(k * k * k.cos());
+        for s_max in [1.0, 10.0, 64.4, 120.0] {
+            let (_, _, reached) = sampled_means(&v, s_max);
+            let mut integral = 0.0;
+            let h = 1e-3;
+            let mut s = 0.0;
+            while s < reached - 0.5 * h {
+                integral +=
+                    h / 6.0 * (v(s).unwrap() + 4.0 * v(s + 0.5 * h).unwrap() + v(s + h).unwrap());
+                s += h;
+            }
+            let exact = mean_k2cos(s);
+            assert!(
+                (integral / s - exact).abs() < 1e-6 * (1.0 + exact.abs()),
+                "s = {s}"
+            );
+        }
+        // the swings of Definition 5.1 grow like s
+        let (hi, lo, _) = sampled_means(&v, 200.0);
+        assert!(hi > 190.0 && lo < -190.0, "{hi} {lo}");
+    }
+
+    /// A function that is not Nussbaum: the mean of k² only grows, never swings below 0.
+    #[test]
+    fn k_squared_has_no_negative_swing() {
+        let (hi, lo, _) = sampled_means(&|k: f64| Some(k * k), 200.0);
+        assert!(hi > 100.0 && lo > -1e-6, "{hi} {lo}");
+    }
+}
