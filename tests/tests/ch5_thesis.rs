@@ -134,7 +134,10 @@ fn report_section_for_chapter_5() {
     assert_eq!(s.chapter, 5);
     assert_eq!(s.plots.len(), 3);
     for (caption, svg) in &s.plots {
-        assert!(svg.starts_with("<svg") && svg.contains("b = −1"), "{caption}");
+        assert!(
+            svg.starts_with("<svg") && svg.contains("b = −1"),
+            "{caption}"
+        );
     }
     assert!(s.findings.iter().any(|f| f.starts_with("b = +1: max |σ|")));
     assert!(s.findings.iter().any(|f| f.starts_with("b = −1: max |σ|")));

@@ -347,21 +347,21 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         surface_span,
     ));
     // unknown sign: the interval must contain both signs (b = 0 itself is excluded by (5.1))
-    checks.push(Check {
-        id: "ass5.b.unknown_sign".into(),
-        reference: "(5.1): b ≠ 0, sign unknown".into(),
-        statement: format!(
-            "`{}` ∈ [{}, {}] contains both signs (lo < 0 < hi); b = 0 excluded by (5.1), its value is never used",
+    // the smaller extent of the interval on either side of 0: positive iff it has both signs
+    let extent = (-b.interval.lo).min(b.interval.hi);
+    checks.push(Check::greater(
+        "ass5.b.unknown_sign",
+        "(5.1): b ≠ 0, sign unknown",
+        &format!(
+            "`{}` ∈ [{}, {}] contains both signs: min(−lo, hi) > 0 (b = 0 is excluded by (5.1); the controller never uses b's value)",
             b.sym.name, b.interval.lo, b.interval.hi
         ),
-        lhs: b.interval.lo.min(-b.interval.hi),
-        rhs: 0.0,
-        margin: -(b.interval.lo.max(-b.interval.hi)),
-        pass: b.interval.lo < 0.0 && b.interval.hi > 0.0,
-        kind: CheckKind::Exact,
-        severity: Severity::Hard,
-        span: b.sym.span,
-    });
+        extent,
+        0.0,
+        CheckKind::Exact,
+        Severity::Hard,
+        b.sym.span,
+    ));
     if let Some(sim) = &m.simulate {
         if let Some(&bt) = sim.params.get(bi) {
             checks.push(Check::greater(
