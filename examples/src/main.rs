@@ -125,12 +125,13 @@ fn main() {
     }
     eprint!("chapter 5: simulating §5.4 with b = +1 and b = −1 … ");
     let _ = std::io::stderr().flush();
-    let runs5 = smc_examples::ch5::run_all();
+    let mut runs5 = smc_examples::ch5::run_all();
+    runs5.extend(smc_examples::ch5::run_second_order());
     eprintln!("done");
     for r in &runs5 {
         let t_end = r.run.trace.t.last().copied().unwrap_or(0.0);
         println!(
-            "ch5  Ex54 {:<7} max|σ| over last 2 s={:<9.2e} settled |σ|≤0.01 after {:<8} max|k|={:<7.3} final k={:<7.3} v(k)={:<8.3} faults={} hard checks: {}",
+            "ch5  {:<13} max|σ| over last 2 s={:<9.2e} settled |σ|≤0.01 after {:<8} max|k|={:<7.3} final k={:<7.3} v(k)={:<8.3} faults={} hard checks: {}",
             r.label,
             r.max_abs_sigma(t_end - 2.0, t_end),
             r.settled_into(0.01).map_or("0".into(), |t| format!("{t:.2} s")),

@@ -129,7 +129,8 @@ fn second_order_remark_5_1_for_both_signs() {
 /// per run with its numbers, and the JSON entry per design.
 #[test]
 fn report_section_for_chapter_5() {
-    let runs = ch5::run_all();
+    let mut runs = ch5::run_all();
+    runs.extend(ch5::run_second_order());
     let s = ch5::section::section(&runs);
     assert_eq!(s.chapter, 5);
     assert_eq!(s.plots.len(), 3);
@@ -141,6 +142,16 @@ fn report_section_for_chapter_5() {
     }
     assert!(s.findings.iter().any(|f| f.starts_with("b = +1: max |σ|")));
     assert!(s.findings.iter().any(|f| f.starts_with("b = −1: max |σ|")));
+    assert!(s
+        .findings
+        .iter()
+        .any(|f| f.starts_with("n = 2, b = −2: max |σ|")));
+    for (_, svg) in &s.plots {
+        assert!(
+            !svg.contains("n = 2"),
+            "the second-order runs are not in Figs. 5.1/5.2"
+        );
+    }
     let j = smc_examples::report::report_json(&[s]);
     let text = j.to_string();
     assert!(text.contains("\"scheme\":\"nussbaum\""), "{text:.400}");

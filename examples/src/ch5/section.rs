@@ -5,9 +5,13 @@ use super::Ch5Run;
 use crate::report::svg::{line_chart, Series};
 use crate::report::{DesignEntry, Section};
 
+/// The §5.4 runs (the first-order example; the second-order runs only add findings).
+fn thesis_runs(runs: &[Ch5Run]) -> impl Iterator<Item = &Ch5Run> {
+    runs.iter().filter(|r| r.label.starts_with("b ="))
+}
+
 fn chart(runs: &[Ch5Run], title: &str, y: &str, pick: impl Fn(&Ch5Run) -> &[f64]) -> String {
-    let series: Vec<Series> = runs
-        .iter()
+    let series: Vec<Series> = thesis_runs(runs)
         .map(|r| Series {
             label: r.label,
             x: &r.run.trace.t,
@@ -17,7 +21,8 @@ fn chart(runs: &[Ch5Run], title: &str, y: &str, pick: impl Fn(&Ch5Run) -> &[f64]
     line_chart(title, "t [s]", y, &series, None)
 }
 
-/// Build the section.
+/// Build the section from the §5.4 runs ([`super::run_all`]) and, optionally, the second-order
+/// runs of Remark 5.1 ([`super::run_second_order`]), which add findings but no plots.
 pub fn section(runs: &[Ch5Run]) -> Section<'_> {
     let plots = vec![
         (
@@ -48,6 +53,13 @@ pub fn section(runs: &[Ch5Run]) -> Section<'_> {
             r.b * r.v.last().copied().unwrap_or(f64::NAN),
             r.run.faults
         ));
+    }
+    if runs.iter().any(|r| r.label.starts_with("n = 2")) {
+        findings.push(
+            "Remark 5.1 for n = 2 (not in the thesis, which gives no example): ẍ = η + b·u, σ = e2 + 2e1, x1d = sin t, \
+             β_η = 0.5 + 0.5x1², ε = 0.5, the same generated controller for b = ±2 (findings above)."
+                .into(),
+        );
     }
     findings.push(
         "Thesis: σ = 0 is achieved (Fig. 5.1) and k(t) is bounded (Fig. 5.2), b = 1 only: <b>reproduced</b>, and for b = −1 with \
