@@ -189,8 +189,22 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         diags.error(o.span_of("k0"), "`k0` must be finite");
         return None;
     }
-    // the Nussbaum function v(k)
-    let k = m.arena.sym(GAIN);
+    // the Nussbaum function v(k). `k` is the scheme's name for the gain; a description that
+    // declares its own `k` gets the reserved `__k` for the default v (so the gain can never be
+    // confused with the user's k), and must rename its `k` to write `v` itself
+    let clash = m
+        .states
+        .iter()
+        .chain(&m.inputs)
+        .map(|s| &s.name)
+        .chain(m.params.iter().map(|p| &p.sym.name))
+        .chain(m.uncertainties.iter().map(|w| &w.sym.name))
+        .any(|n| n == GAIN);
+    let k = if clash && v_opt.is_none() {
+        m.arena.sym("__k")
+    } else {
+        m.arena.sym(GAIN)
+    };
     let (v, v_span, v_default) = match &v_opt {
         None => {
             let a = &mut m.arena;
@@ -199,14 +213,6 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
             (a.mul(k2, c), scheme.span, true)
         }
         Some(opt) => {
-            let clash = m
-                .states
-                .iter()
-                .chain(&m.inputs)
-                .map(|s| &s.name)
-                .chain(m.params.iter().map(|p| &p.sym.name))
-                .chain(m.uncertainties.iter().map(|w| &w.sym.name))
-                .any(|n| n == GAIN);
             if clash {
                 diags.error(
                     opt.span,

@@ -1,0 +1,15 @@
+// v must be a function of the adaptive gain k alone.
+smc_macros::controller! {
+    name: Ctl,
+    sample_time: 1e-3,
+    states: [x1],
+    input: u,
+    params: { b in [-2, 2] },
+    plant: { dot(x1) = eta + b*u },
+    reference: { x1 = 0.2 + 0.2*sin(pi*t)^2 },
+    uncertainty: { |eta| <= 2*x1^2 },
+    surface: sigma = -e1,
+    scheme: nussbaum { eps: 0.5, v: k^2*cos(x1) },
+}
+
+fn main() {}
