@@ -156,3 +156,32 @@ fn report_section_for_chapter_5() {
     let text = j.to_string();
     assert!(text.contains("\"scheme\":\"nussbaum\""), "{text:.400}");
 }
+
+/// The interpreter (`smc sim`) and the generated code agree on the second-order controller too.
+#[test]
+fn interpreter_matches_generated_second_order() {
+    use smc_examples::ch5::SecondOrder;
+    let c = smc_dsl::compile_str(SecondOrder::SOURCE, Default::default()).expect("compiles");
+    let mut ip = Interpreter::new(&c).expect("an interpreter");
+    let mut gen = SecondOrder::new();
+    let ts = SecondOrder::SAMPLE_TIME;
+    let mut x = SecondOrder::SIM_X0;
+    let mut worst = 0.0f64;
+    for i in 0..20000 {
+        let t = i as f64 * ts;
+        let g = gen.step(t, &x);
+        let o = ip.step(t, &x).expect("evaluates");
+        for (a, b) in [
+            (g.u, o.u),
+            (g.sigma, o.sigma),
+            (g.u_c, o.u_c),
+            (g.u_s, o.u_s),
+        ] {
+            worst = worst.max((a - b).abs() / (1.0 + a.abs()));
+        }
+        let dx = SecondOrder::sim_plant(t, &x, g.u);
+        x = [x[0] + ts * dx[0], x[1] + ts * dx[1]];
+    }
+    assert!(gen.gain() != 0.0, "k adapted");
+    assert!(worst < 1e-9, "largest relative difference {worst}");
+}
