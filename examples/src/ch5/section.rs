@@ -70,10 +70,12 @@ pub fn section(runs: &[Ch5Run]) -> Section<'_> {
             .into(),
     );
     findings.push(
-        "Remark 5.1 as printed is not consistent with (5.2)–(5.3): g must be Σ (∂σ/∂e<sub>i</sub>) e<sub>i+1</sub> (the printed \
-         (∂σ/∂e<sub>n</sub>)⁻¹ Σ (∂σ/∂e<sub>n</sub>) e<sub>i+1</sub> is a typo), and with e<sub>1</sub> = x<sub>1</sub> − x<sub>1d</sub> \
-         its k̇ = −αzσ and −(β_η + ε)sign(ασ) do not reduce to (5.2)–(5.3) at n = 1. The toolkit derives the law itself: \
-         k̇ = aσz, z = (σ + θ)/a + (β_η + ε)sign(aσ) with θ = σ̇|<sub>u=η=0</sub>, which is (5.2)–(5.3) for σ = x_d − x."
+        "Remark 5.1 as printed is not consistent with (5.2)–(5.3): its g = (∂σ/∂e<sub>n</sub>)⁻¹ Σ (∂σ/∂e<sub>n</sub>) e<sub>i+1</sub> \
+         must read (∂σ/∂e<sub>n</sub>)⁻¹ Σ (∂σ/∂e<sub>i</sub>) e<sub>i+1</sub> (chain rule), and with the errors it defines, \
+         e<sub>1</sub> = x<sub>1</sub> − x<sub>1d</sub>, its k̇ = −αzσ and −(β_η + ε)sign(ασ) do not reduce to (5.2)–(5.3) at n = 1 \
+         (α = −1 there). It holds with the chapter's convention e = x_d − x and α &gt; 0 only. The toolkit derives the law \
+         itself: k̇ = aσz, z = (σ + θ)/a + (β_η + ε)sign(aσ) with θ = σ̇|<sub>u=η=0</sub> and a = ∂σ̇/∂(b·u), valid for either \
+         sign of a, and exactly (5.2)–(5.3) for σ = x_d − x."
             .into(),
     );
     Section {

@@ -22,11 +22,13 @@
 //! k̇ = −zσ, z = −σ − ẋ_d − (β_η + ε)·sign(σ).
 //!
 //! Remark 5.1 as printed differs, and we believe it is in error twice. (i) Its
-//! g = (∂σ/∂e_n)⁻¹ Σ (∂σ/∂e_n)·e_{i+1} must read Σ (∂σ/∂e_i)·e_{i+1} (the chain rule); (ii) with
-//! the errors it defines, e_1 = x_1 − x_1d, its k̇ = −αzσ, z = −σ − g − ẋ_nd − (β_η + ε)sign(ασ)
-//! does not reduce to (5.2)–(5.3) at n = 1 (σ = x_d − x gives α = −1, k̇ = +zσ and +(β_η + ε)
-//! sign σ); it does with the chapter's own sign convention e = x_d − x and α > 0, and then
-//! needs −σ/α in place of −σ. The law above holds for either convention and either sign of α.
+//! g = (∂σ/∂e_n)⁻¹ Σ (∂σ/∂e_n)·e_{i+1} must read (∂σ/∂e_n)⁻¹ Σ (∂σ/∂e_i)·e_{i+1} (the chain
+//! rule). (ii) With the errors it defines, e_1 = x_1 − x_1d, its k̇ = −αzσ,
+//! z = −σ − g − ẋ_nd − (β_η + ε)sign(ασ) does not reduce to (5.2)–(5.3) at n = 1 (σ = x_d − x
+//! gives α = −1, hence k̇ = +zσ and +(β_η + ε)sign σ). It is right with the chapter's own sign
+//! convention e_i = x_id − x_i (then σ = x_d − x is σ = e_1, α = 1) and α > 0, where it gives
+//! V̇ ≤ [bv + 1]k̇ − ασ² − ε|ασ|; for α < 0 its −σ term would have to be −σ/α. The law above
+//! holds for either convention and either sign of α.
 //!
 //! # Why k²cos k is a Nussbaum function (Definition 5.1)
 //!
