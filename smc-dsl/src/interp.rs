@@ -105,6 +105,8 @@ enum Law {
         u_s: Vec<Id>,
         schedule: Option<Box<schedule::Lookup>>,
     },
+    /// Chapter 5: u = v(k)·z, z = z_c + z_gain·sign(aσ), k ← k + T_s·a·σ·z (`u_c` holds z_c).
+    Nussbaum { z_gain: Id, v: Id, k: Id, a: f64 },
     /// Chapter 4: σ = He − He(0) − z (integral) or He (linear), u = κ − β·unit; m > 1: the unit
     /// vector ν/‖ν‖, ν = (HB)ᵀσ, of `codegen::integral_mimo`.
     Integral {
@@ -207,6 +209,16 @@ impl Interpreter {
                     },
                 )
             }
+            Design::Nussbaum(d) => (
+                vec![d.sigma],
+                vec![d.z_c],
+                Law::Nussbaum {
+                    z_gain: d.z_gain,
+                    v: d.v,
+                    k: d.k,
+                    a: d.a,
+                },
+            ),
             Design::Hinf(d) => {
                 let mi = d.sigma.len();
                 if mi == 0 || d.u_c.len() != mi || d.u_s.len() != mi {
@@ -241,6 +253,10 @@ impl Interpreter {
                 .unwrap_or_default(),
             k: match &law {
                 Law::Filtering { k0, .. } => *k0,
+                Law::Nussbaum { .. } => match &c.design {
+                    Design::Nussbaum(d) => d.k0,
+                    _ => 0.0,
+                },
                 Law::Classic { .. } | Law::Integral { .. } | Law::Hinf { .. } => 0.0,
             },
             s0: vec![0.0; mi],
@@ -317,6 +333,11 @@ impl Interpreter {
             }
             if let Some(v) = self.memory.leaves.iter().find(|l| l.0 == id) {
                 return Some(v.1);
+            }
+            if let Law::Nussbaum { k, .. } = &self.law {
+                if id == *k {
+                    return Some(self.memory.k);
+                }
             }
             if let Some(i) = m.states.iter().position(|s| s.id == id) {
                 return x.get(i).copied();
@@ -416,7 +437,7 @@ impl Interpreter {
             .iter()
             .map(|&e| self.eval(e, t, x, &[]))
             .collect::<Result<Vec<_>, _>>()?;
-        let u_c = self
+        let mut u_c = self
             .u_c
             .iter()
             .map(|&e| self.eval(e, t, x, &[]))
@@ -467,6 +488,18 @@ impl Interpreter {
                     k0
                 };
                 vec![k_s * u_sw]
+            }
+            Law::Nussbaum { z_gain, v, a, .. } => {
+                let s = sigma.first().copied().unwrap_or(f64::NAN);
+                let z_gain = self.eval(z_gain, t, x, &[])?;
+                let v = self.eval(v, t, x, &[])?;
+                let sw = Switching::Sign.eval(a * s);
+                let z_c = u_c.first().copied().unwrap_or(f64::NAN);
+                let z = z_c + z_gain * sw;
+                drift_now = vec![a * s * z];
+                // u = v·z = v·z_c + v·z_gain·sign(aσ): u_c reports v·z_c, as the generated code
+                u_c = vec![v * z_c];
+                vec![v * z_gain * sw]
             }
             Law::Hinf { u_s, .. } => u_s
                 .iter()
@@ -520,6 +553,13 @@ impl Interpreter {
                     let s = sigma.first().copied().unwrap_or(0.0);
                     mem.k = a * mem.k + b * s.abs().powf(*q);
                 }
+            }
+        }
+        if let Law::Nussbaum { .. } = &self.law {
+            let k =
+                self.memory.k + self.model.sample_time * drift_now.first().copied().unwrap_or(0.0);
+            if k.is_finite() {
+                self.memory.k = k;
             }
         }
         if let Law::Integral { integral: true, .. } = &self.law {

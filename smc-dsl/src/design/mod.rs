@@ -17,6 +17,7 @@ mod integral_plant;
 mod integral_roles;
 mod integral_structure;
 pub mod jacobian_hull;
+pub mod nussbaum;
 pub mod options;
 pub mod robot;
 pub mod smoothing;
@@ -26,7 +27,13 @@ use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Severity};
 
 /// The schemes the toolkit knows.
-pub const SCHEMES: &[&str] = &["classic", "closed_loop_filtering", "hinf", "integral"];
+pub const SCHEMES: &[&str] = &[
+    "classic",
+    "closed_loop_filtering",
+    "hinf",
+    "integral",
+    "nussbaum",
+];
 
 /// A designed controller of any scheme.
 #[derive(Clone, Debug)]
@@ -39,6 +46,8 @@ pub enum Design {
     Integral(integral::IntegralDesign),
     /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
     Hinf(Box<hinf::HinfDesign>),
+    /// Nussbaum-gain adaptive VSC for an unknown control direction (chapter 5).
+    Nussbaum(nussbaum::NussbaumDesign),
 }
 
 impl Design {
@@ -49,6 +58,7 @@ impl Design {
             Design::Filtering(d) => &d.report,
             Design::Integral(d) => &d.report,
             Design::Hinf(d) => &d.report,
+            Design::Nussbaum(d) => &d.report,
         }
     }
 }
@@ -60,6 +70,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "integral" => integral::design_integral(m, diags).map(Design::Integral),
         "hinf" => hinf::design_hinf(m, diags).map(|d| Design::Hinf(Box::new(d))),
+        "nussbaum" => nussbaum::design_nussbaum(m, diags).map(Design::Nussbaum),
         "" => None,
         other => {
             diags.error(
@@ -115,6 +126,13 @@ fn remedy(id: &str) -> &'static str {
         "phi.invertible" => "choose a φ that is strictly monotone over the domain of x2 (φ'(x2) ≠ 0 there, e.g. `phi: x2 + x2^3/3`), or narrow the domain of x2 to where it is",
         "ass3.3.gamma" => "Γ = (D_x2φ)B2 must be invertible over the whole domain (Assumption 3.3): make B2 and φ' nonzero there, or narrow `domain` to where they are",
         "ass3.4.reference_in_domain" => "widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
+        "thm5.1.eps" => "give `eps` a positive value (ε > 0 in (5.3); any small ε works, the thesis uses 0.5)",
+        "remark5.1.alpha" => "make the surface contain the highest error e_n with a nonzero constant coefficient ((5.8): ∂σ/∂e_n ≠ 0)",
+        "ass5.b.unknown_sign" => "the `nussbaum` scheme is for an input gain of unknown sign: declare it by an interval containing both signs (`b in [-2, 2]`); for a known sign use `classic`",
+        "sim.b_nonzero" => "simulate with a nonzero true `b` ((5.1) needs b ≠ 0)",
+        "def5.1.even" => "choose an even Nussbaum function, v(−k) = v(k), e.g. `v: k^2*cos(k)` (Definition 5.1)",
+        "def5.1.smooth" => "build `v` from smooth functions only (Definition 5.1), e.g. `v: k^2*cos(k)`",
+        "def5.1.limsup" | "def5.1.liminf" => "choose a Nussbaum function whose running mean (1/s)∫₀ˢv swings to ±∞, e.g. `v: k^2*cos(k)` or `v: exp(k^2)*cos(pi*k/2)` (Definition 5.1)",
         _ => "change the design constants the condition depends on",
     }
 }
