@@ -118,3 +118,19 @@ smc_macros::controller! {
     scheme: gain_shaped { lambda: [5, 5], eps: [1, 1], T1: [0.1, 0.1], T2: [0.1, 0.1],
                           Gamma2: [1, 1], Kg: [1, 1], alpha: 1.1, rho: [1, 1] },
 }
+
+smc_macros::controller! {
+    /// §5.4 Nussbaum-gain adaptive VSC, f32: u = v(k)z with k integrated per sample, for an input
+    /// gain of unknown sign (`examples/src/ch5/mod.rs`).
+    name: Nussbaum54,
+    scalar: f32,
+    sample_time: 1e-4,
+    states: [x1],
+    input: u,
+    params: { b in [-2, 2] },
+    plant: { dot(x1) = eta + b*u },
+    reference: { x1 = 0.2 + 0.2*sin(pi*t)^2 },
+    uncertainty: { |eta| <= 2*x1^2 },
+    surface: sigma = -e1,
+    scheme: nussbaum { eps: 0.5 },
+}

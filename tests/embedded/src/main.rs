@@ -1,6 +1,6 @@
 //! A `#![no_std]` consumer of generated f32 controllers (chapter 6, the chapter-3 H∞ surfaces of
-//! Examples 1 and 2, the chapter-4 ISMC and the chapter-7 gain-shaped two-link arm), for a
-//! Cortex-M4F.
+//! Examples 1 and 2, the chapter-4 ISMC, the chapter-5 Nussbaum controller and the chapter-7
+//! gain-shaped two-link arm), for a Cortex-M4F.
 //!
 //! Why it exists: building it proves the generated code needs only `core` + `smc-runtime`, and its
 //! link proves `step()` has no panic path. The `#[panic_handler]` calls an `extern "C"` function
@@ -16,7 +16,7 @@ mod controllers;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    HinfEx2, IsmcCase1,
+    HinfEx2, IsmcCase1, Nussbaum54,
 };
 
 // RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
@@ -34,6 +34,8 @@ const _: () = {
     // chapter 7, two joints: phase flags and reached[2] (4 bytes), σ_prev, K, u_v (2 f32 each),
     // t_r and the fault counter
     assert!(core::mem::size_of::<ArmGainShaped>() == 36);
+    // chapter 5: the adaptive gain k and the fault counter
+    assert!(core::mem::size_of::<Nussbaum54>() == 8);
 };
 
 extern "C" {
@@ -137,10 +139,28 @@ pub unsafe extern "C" fn smc_arm_gain_shaped_step(
     o.fault as u32 | (o.sliding as u32) << 1
 }
 
+/// One sample of the chapter-5 controller: `x1` the measured state, `out` receives
+/// `[u, sigma, k, v]`; returns 1 on a fault sample.
+///
+/// # Safety
+/// The pointers must be valid and aligned (the C caller's contract).
+#[no_mangle]
+pub unsafe extern "C" fn smc_nussbaum54_step(
+    state: *mut Nussbaum54,
+    t: f32,
+    x1: f32,
+    out: *mut [f32; 4],
+) -> u32 {
+    let c = &mut *state;
+    let o = c.step(t, &[x1]);
+    *out = [o.u, o.sigma, o.k, o.v];
+    o.fault as u32
+}
+
 /// The ELF entry symbol: references every step entry point so `--gc-sections` keeps them all.
 #[no_mangle]
 pub extern "C" fn smc_entry() -> usize {
-    let fns: [usize; 10] = [
+    let fns: [usize; 11] = [
         smc_case1_new_step as *const () as usize,
         smc_case1_sat_step as *const () as usize,
         smc_case1_zinober_step as *const () as usize,
@@ -151,6 +171,7 @@ pub extern "C" fn smc_entry() -> usize {
         smc_hinf_ex1_step as *const () as usize,
         smc_hinf_ex2_step as *const () as usize,
         smc_arm_gain_shaped_step as *const () as usize,
+        smc_nussbaum54_step as *const () as usize,
     ];
     fns.iter().fold(0, |a, &f| a ^ core::hint::black_box(f))
 }

@@ -18,7 +18,7 @@ pub mod hand;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    HinfEx2, IsmcCase1,
+    HinfEx2, IsmcCase1, Nussbaum54,
 };
 use core::fmt::Write;
 use core::hint::black_box;
@@ -206,6 +206,25 @@ pub fn run(sink: &mut impl Sink) {
                 k,
                 o.fault as u32 | (o.sliding as u32) << 1,
                 &v,
+            );
+        }
+    }
+    {
+        sink.group("Nussbaum54");
+        let mut c = Nussbaum54::new();
+        let mut r = Lcg(0x5eed_0005);
+        for k in 0..STEPS {
+            let t = k as f32 * 1e-4;
+            let x = [r.next(-0.5, 1.0)];
+            sink.begin();
+            let o = black_box(c.step(t, &black_box(x)));
+            sink.end();
+            emit(
+                sink,
+                "Nussbaum54",
+                k,
+                o.fault as u32,
+                &[o.u, o.sigma, o.k, o.v],
             );
         }
     }
