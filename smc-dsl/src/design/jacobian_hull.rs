@@ -60,13 +60,16 @@ pub fn hull(m: &mut Model, f: &[Id], vars: &[Id]) -> Result<Hull, HullError> {
     hull_with(m, f, vars, &|m: &Model, d: Id, _, _| eval_over_domain(m, d))
 }
 
+/// The enclosure of a Jacobian entry `d` at (row, column) over the caller's box.
+pub type Enclose = dyn Fn(&Model, Id, usize, usize) -> Result<Interval, String>;
+
 /// [`hull`] with the enclosure of each non-constant entry `d` (at row `i`, column `j`) given by
 /// the caller: chapter 4 encloses over the state domain × a time range.
 pub fn hull_with(
     m: &mut Model,
     f: &[Id],
     vars: &[Id],
-    enclose: &dyn Fn(&Model, Id, usize, usize) -> Result<Interval, String>,
+    enclose: &Enclose,
 ) -> Result<Hull, HullError> {
     let mut centre = DMatrix::zeros(f.len(), vars.len());
     let mut varying = Vec::new();
