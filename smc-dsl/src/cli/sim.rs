@@ -133,6 +133,52 @@ pub(super) fn show(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "—".into(), |x| format!("{x:.6}{unit}"))
 }
 
+/// The reaching and tracking-error lines of the SISO and multi-input reports (the tracking error
+/// only when a reference is declared; otherwise the states are the errors).
+pub(super) fn write_reaching_and_tracking(out: &mut dyn Write, m: &MetricsReport, tracking: bool) {
+    let _ = writeln!(
+        out,
+        "  reaching time              {}",
+        show(m.reaching_time, " s")
+    );
+    let _ = writeln!(
+        out,
+        "  max |σ| after reaching     {}",
+        show(m.max_abs_sigma_after_reach, "")
+    );
+    if tracking {
+        let _ = writeln!(
+            out,
+            "  RMS e1 after reaching      {}",
+            show(m.rms_error_after_reach, "")
+        );
+        let _ = writeln!(
+            out,
+            "  max |e1| after reaching    {}",
+            show(m.max_error_after_reach, "")
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "  tracking error             — (no reference declared: the states are the errors, see max |σ|)"
+        );
+    }
+}
+
+/// The largest |v_i| (NaN if any is NaN): the max-norm the multi-channel metrics use.
+pub(super) fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(
+        0.0,
+        |m: f64, x| {
+            if x.is_nan() {
+                f64::NAN
+            } else {
+                m.max(x.abs())
+            }
+        },
+    )
+}
+
 /// The text lines every `smc sim` run ends with (SISO and robot): chattering, recovery after the
 /// first surge, share of time in the band. `u_note` qualifies "total variation of u per second".
 pub(super) fn write_chattering_and_recovery(
@@ -291,33 +337,7 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
     } else {
         let _ = writeln!(out, "simulated {name}: {} samples, T_s = {ts} s, t_end = {t_end} s, {substeps} RK4 substeps: {status}", m.samples);
         let _ = writeln!(out, "  reaching band              |σ| ≤ {band}");
-        let _ = writeln!(
-            out,
-            "  reaching time              {}",
-            show(m.reaching_time, " s")
-        );
-        let _ = writeln!(
-            out,
-            "  max |σ| after reaching     {}",
-            show(m.max_abs_sigma_after_reach, "")
-        );
-        if tracking {
-            let _ = writeln!(
-                out,
-                "  RMS e1 after reaching      {}",
-                show(m.rms_error_after_reach, "")
-            );
-            let _ = writeln!(
-                out,
-                "  max |e1| after reaching    {}",
-                show(m.max_error_after_reach, "")
-            );
-        } else {
-            let _ = writeln!(
-                out,
-                "  tracking error             — (no reference declared: the states are the errors, see max |σ|)"
-            );
-        }
+        write_reaching_and_tracking(out, m, tracking);
         write_chattering_and_recovery(out, m, first_surge, "");
     }
     if blew_up {

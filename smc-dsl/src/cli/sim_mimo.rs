@@ -9,7 +9,9 @@
 // Per-channel loops over several parallel arrays read as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
-use super::sim::{opt, show, write_chattering_and_recovery, SimArgs};
+use super::sim::{
+    max_abs, opt, show, write_chattering_and_recovery, write_reaching_and_tracking, SimArgs,
+};
 use crate::interp::Interpreter;
 use smc_runtime::sim::{
     simulate, FnPlant, Metrics, MetricsConfig, MetricsReport, SimConfig, Status,
@@ -33,19 +35,6 @@ struct Trace {
 struct Channel {
     metrics: MetricsReport,
     max_abs_u: f64,
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(
-        0.0,
-        |m: f64, x| {
-            if x.is_nan() {
-                f64::NAN
-            } else {
-                m.max(x.abs())
-            }
-        },
-    )
 }
 
 /// Run the loop for `N` states and `M` inputs.
@@ -267,33 +256,7 @@ pub(super) fn sim(
             "  reaching band              max_j |σ_j| ≤ {}",
             run.band
         );
-        let _ = writeln!(
-            out,
-            "  reaching time              {}",
-            show(m.reaching_time, " s")
-        );
-        let _ = writeln!(
-            out,
-            "  max |σ| after reaching     {}",
-            show(m.max_abs_sigma_after_reach, "")
-        );
-        if tracking {
-            let _ = writeln!(
-                out,
-                "  RMS e1 after reaching      {}",
-                show(m.rms_error_after_reach, "")
-            );
-            let _ = writeln!(
-                out,
-                "  max |e1| after reaching    {}",
-                show(m.max_error_after_reach, "")
-            );
-        } else {
-            let _ = writeln!(
-                out,
-                "  tracking error             — (no reference declared: the states are the errors, see max |σ|)"
-            );
-        }
+        write_reaching_and_tracking(out, &m, tracking);
         write_chattering_and_recovery(out, &m, run.first_surge, ", summed over inputs");
         if trace.faults > 0 {
             let _ = writeln!(

@@ -7,7 +7,9 @@
 // Per-joint loops over several parallel arrays read as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
-use super::sim::{opt, show, write_chattering_and_recovery, SimArgs, MAX_RK4_STEPS, MAX_SAMPLES};
+use super::sim::{
+    max_abs, opt, show, write_chattering_and_recovery, SimArgs, MAX_RK4_STEPS, MAX_SAMPLES,
+};
 use crate::interp::robot::RobotInterpreter;
 use crate::CompiledRobot;
 use smc_runtime::sim::{
@@ -28,19 +30,6 @@ struct Trace {
     /// The controller's phase switch t_r (gain-shaped law).
     t_r: Option<f64>,
     faults: u32,
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(
-        0.0,
-        |m: f64, x| {
-            if x.is_nan() {
-                f64::NAN
-            } else {
-                m.max(x.abs())
-            }
-        },
-    )
 }
 
 /// Run the loop for `N = 2n` states and `M = n` joints.
