@@ -134,3 +134,20 @@ smc_macros::controller! {
     surface: sigma = -e1,
     scheme: nussbaum { eps: 0.5 },
 }
+
+smc_macros::controller! {
+    /// The chapter-4 ISMC with a nonlinear f(e) (inverted pendulum with cubic friction,
+    /// `examples/src/ch4/nonlinear.rs`, not in the thesis), f32: (4.15) certified at the four
+    /// vertices of the Jacobian hull, f(e) evaluated per sample.
+    name: IsmcNonlinear,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [x1, x2],
+    input: u,
+    plant: { dot(x1) = x2 + cos(x2)*w1,
+             dot(x2) = 2*sin(x1) - 0.5*x2 - 0.2*x2^3 + (1 + db)*u + eta + sin(x1)*w1 },
+    uncertainty: { |db| <= 0.2, |eta| <= 1, |w1| <= 1 },
+    domain: { x1 in [-2, 2], x2 in [-2, 2] },
+    scheme: integral { H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db,
+                       boundary_layer: 0.02, surface: integral, r: 0.1, rho: 1.5 },
+}

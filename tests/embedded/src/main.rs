@@ -1,5 +1,5 @@
 //! A `#![no_std]` consumer of generated f32 controllers (chapter 6, the chapter-3 H∞ surfaces of
-//! Examples 1 and 2, the chapter-4 ISMC, the chapter-5 Nussbaum controller and the chapter-7
+//! Examples 1 and 2, the chapter-4 ISMC (linear and nonlinear f), the chapter-5 Nussbaum controller and the chapter-7
 //! gain-shaped two-link arm), for a Cortex-M4F.
 //!
 //! Why it exists: building it proves the generated code needs only `core` + `smc-runtime`, and its
@@ -16,7 +16,7 @@ mod controllers;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    HinfEx2, IsmcCase1, Nussbaum54,
+    HinfEx2, IsmcCase1, IsmcNonlinear, Nussbaum54,
 };
 
 // RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
@@ -82,6 +82,7 @@ entry!(smc_case1_sign_step, Case1Sign);
 entry!(smc_case2b_new_step, Case2bNew);
 entry!(smc_case2b_sat_step, Case2bSat);
 entry!(smc_ismc_case1_step, IsmcCase1);
+entry!(smc_ismc_nonlinear_step, IsmcNonlinear);
 
 /// One sample of the chapter-3 controller: `x` the three measured states (x11, x12, x2), `out`
 /// receives `[u, sigma, u_c, u_s]`; returns 1 on a fault sample.
@@ -160,7 +161,7 @@ pub unsafe extern "C" fn smc_nussbaum54_step(
 /// The ELF entry symbol: references every step entry point so `--gc-sections` keeps them all.
 #[no_mangle]
 pub extern "C" fn smc_entry() -> usize {
-    let fns: [usize; 11] = [
+    let fns: [usize; 12] = [
         smc_case1_new_step as *const () as usize,
         smc_case1_sat_step as *const () as usize,
         smc_case1_zinober_step as *const () as usize,
@@ -168,6 +169,7 @@ pub extern "C" fn smc_entry() -> usize {
         smc_case2b_new_step as *const () as usize,
         smc_case2b_sat_step as *const () as usize,
         smc_ismc_case1_step as *const () as usize,
+        smc_ismc_nonlinear_step as *const () as usize,
         smc_hinf_ex1_step as *const () as usize,
         smc_hinf_ex2_step as *const () as usize,
         smc_arm_gain_shaped_step as *const () as usize,
