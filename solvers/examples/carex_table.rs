@@ -11,7 +11,10 @@ use solvers::riccati::solve_care;
 use std::time::Instant;
 
 fn main() {
-    let only: Vec<usize> = std::env::args().skip(1).filter_map(|s| s.parse().ok()).collect();
+    let only: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|s| s.parse().ok())
+        .collect();
     println!("| case | CAREX | n | scipy residual | scipy | smc status | smc residual | method | ‖X−X_scipy‖/‖X_scipy‖ | max Re λ(A−SX) | time |");
     println!("|---:|---:|---:|---:|---|---|---:|---|---:|---:|---:|");
     for k in 0..load::FILES.len() {
@@ -25,6 +28,7 @@ fn main() {
             .map_or(c.scipy_residual, |x| load::relative_residual(&c, x));
         // best of a few runs for the small cases, one for the large
         let reps = if c.a.nrows() > 100 { 1 } else { 5 };
+        let verbose = std::env::var_os("CAREX_VERBOSE").is_some();
         let mut best = f64::INFINITY;
         let mut sol = None;
         for _ in 0..reps {
@@ -34,6 +38,12 @@ fn main() {
             sol = Some(s);
         }
         let sol = sol.expect("one run");
+        if verbose {
+            eprintln!(
+                "case {k}: sign iterations {}, refinement steps {}, basis rcond {:.1e}, asymmetry {:.1e}, balanced {}",
+                sol.sign_iterations, sol.refinement_steps, sol.basis_rcond, sol.asymmetry, sol.balanced
+            );
+        }
         let dist = c
             .scipy_x
             .as_ref()
@@ -54,10 +64,12 @@ fn main() {
             k + 1,
             c.a.nrows(),
             scipy_res,
-            c.scipy_known_failure.as_deref().map_or("solved", |_| "known failure"),
+            c.scipy_known_failure
+                .as_deref()
+                .map_or("solved", |_| "known failure"),
             sol.status,
             sol.residual,
-            "sign",
+            format!("{:?}", sol.method),
         );
     }
 }

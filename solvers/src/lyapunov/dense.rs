@@ -6,9 +6,9 @@
 //! 2-core machine), and a library must not change the global setting for its
 //! caller, so these wrappers call faer's kernels with `Par::Seq`.
 
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::matmul::matmul;
-use faer::linalg::qr;
+use faer::linalg::{lu, qr};
 use faer::{Accum, Mat, MatRef, Par};
 
 /// `a · b`.
@@ -85,6 +85,85 @@ pub(crate) fn invert_in_place(a: &mut [f64], n: usize, piv: &mut [usize]) -> Opt
             for i in 0..n {
                 a.swap(i + k * n, i + p * n);
             }
+        }
+    }
+    a.iter().all(|v| v.is_finite()).then_some(logdet)
+}
+
+/// Workspace of [`invert_blocked`] for one order `n` (allocated once per
+/// sign iteration, reused by every step).
+pub(crate) struct BlockedInverse {
+    lu: Mat<f64>,
+    inv: Mat<f64>,
+    fwd: Vec<usize>,
+    bwd: Vec<usize>,
+    buf: MemBuffer,
+}
+
+impl BlockedInverse {
+    pub(crate) fn new(n: usize) -> Self {
+        let req = StackReq::any_of(&[
+            lu::partial_pivoting::factor::lu_in_place_scratch::<usize, f64>(
+                n,
+                n,
+                Par::Seq,
+                Default::default(),
+            ),
+            lu::partial_pivoting::inverse::inverse_scratch::<usize, f64>(n, Par::Seq),
+        ]);
+        Self {
+            lu: Mat::zeros(n, n),
+            inv: Mat::zeros(n, n),
+            fwd: vec![0; n],
+            bwd: vec![0; n],
+            buf: MemBuffer::new(req),
+        }
+    }
+}
+
+/// Inverts the column-major `n×n` matrix in `a` in place through faer's
+/// blocked LU with partial pivoting (`Par::Seq`) and its triangular
+/// inverses; returns `ln|det a|` as [`invert_in_place`] does. For large `n`
+/// this is the sign iteration's whole cost: Gauss–Jordan sweeps the full
+/// matrix once per pivot (memory bound beyond the cache, ~8× slower at
+/// n = 842), faer's kernels run at matrix-multiply speed.
+pub(crate) fn invert_blocked(a: &mut [f64], ws: &mut BlockedInverse) -> Option<f64> {
+    let n = ws.lu.nrows();
+    debug_assert_eq!(a.len(), n * n);
+    for j in 0..n {
+        for i in 0..n {
+            ws.lu[(i, j)] = a[i + j * n];
+        }
+    }
+    let mut stack = MemStack::new(&mut ws.buf);
+    let (_, perm) = lu::partial_pivoting::factor::lu_in_place(
+        ws.lu.as_mut(),
+        &mut ws.fwd,
+        &mut ws.bwd,
+        Par::Seq,
+        &mut stack,
+        Default::default(),
+    );
+    let mut logdet = 0.0;
+    for k in 0..n {
+        let u = ws.lu[(k, k)].abs();
+        if u == 0.0 || !u.is_finite() {
+            return None;
+        }
+        logdet += u.ln();
+    }
+    // L (unit lower) and U are read from their triangles of the one LU matrix
+    lu::partial_pivoting::inverse::inverse(
+        ws.inv.as_mut(),
+        ws.lu.as_ref(),
+        ws.lu.as_ref(),
+        perm,
+        Par::Seq,
+        &mut stack,
+    );
+    for j in 0..n {
+        for i in 0..n {
+            a[i + j * n] = ws.inv[(i, j)];
         }
     }
     a.iter().all(|v| v.is_finite()).then_some(logdet)

@@ -10,8 +10,11 @@
 //! [`LyapunovStatus::NearlySingular`] so the caller can judge the residual.
 
 mod dense;
+pub(crate) mod reorder;
 pub(crate) mod schur;
-pub(crate) use dense::{fro, fro_slice, invert_in_place, lstsq_col_piv, mul, mul3};
+pub(crate) use dense::{
+    fro, fro_slice, invert_blocked, invert_in_place, lstsq_col_piv, mul, mul3, BlockedInverse,
+};
 mod sylvester;
 
 use faer::{Mat, MatRef};

@@ -4,8 +4,12 @@
 //! QR sweep private, so only its Hessenberg reduction and Householder
 //! accumulation are used here; the Schur iteration itself is a compact
 //! Francis double-shift QR in the style of LAPACK's `dlahqr` (small-subdiagonal
-//! deflation, exceptional shifts at iterations 10 and 20, at most
-//! `30·max(10, n)` sweeps). The 2×2 diagonal blocks are not standardised: a
+//! deflation, an exceptional shift after every 10 sweeps without a deflation —
+//! alternately from the top and the bottom of the active block, as LAPACK
+//! 3.10's `dlahqr` — and at most `30·max(10, n)` sweeps per deflation). A
+//! schedule with only two exceptional shifts (sweeps 10 and 20) cycled without
+//! converging on the closed loop of CAREX example 6 (‖A − SX‖_F = 1e6 with an
+//! eigenvalue −3.6e-3). The 2×2 diagonal blocks are not standardised: a
 //! block may hold two real eigenvalues, which Bartels–Stewart and
 //! [`block_eigenvalues`] handle as they are. Intended for the small dense
 //! matrices of this crate (n up to a few hundred).
@@ -93,9 +97,8 @@ fn francis_qr(h: &mut Mat<f64>, z: &mut Mat<f64>) -> bool {
     let eps = f64::EPSILON;
     let small = f64::MIN_POSITIVE * (n as f64 / eps);
     let itmax = 30 * n.max(10);
-    let mut total = 0usize;
     let mut i = n - 1; // last row of the active block
-    let mut its = 0usize;
+    let mut its = 0usize; // sweeps since the last deflation
     loop {
         // find the start l of the unreduced block ending at i
         let mut l = i;
@@ -125,19 +128,21 @@ fn francis_qr(h: &mut Mat<f64>, z: &mut Mat<f64>) -> bool {
             i = l - 1;
             continue;
         }
-        total += 1;
         its += 1;
-        if total > itmax {
+        if its > itmax {
             return false;
         }
         // shifts: trailing 2×2 (trace s, determinant t), or exceptional
-        let (s, t) = if its == 10 || its == 20 {
-            let w = if its == 10 {
-                h[(l + 1, l)].abs() + h[(l + 2, l + 1)].abs()
-            } else {
+        // (every 10th sweep without deflation: from the bottom on multiples
+        // of 20, from the top otherwise)
+        let (s, t) = if its % 10 == 0 {
+            let bottom = its % 20 == 0;
+            let w = if bottom {
                 h[(i, i - 1)].abs() + h[(i - 1, i - 2)].abs()
+            } else {
+                h[(l + 1, l)].abs() + h[(l + 2, l + 1)].abs()
             };
-            let base = if its == 10 { h[(l, l)] } else { h[(i, i)] };
+            let base = if bottom { h[(i, i)] } else { h[(l, l)] };
             let h11 = 0.75 * w + base;
             (2.0 * h11, h11 * h11 + 0.4375 * w * w)
         } else {

@@ -13,12 +13,16 @@
 //! convergence within [`MAX_SIGN_ITERATIONS`], means the Hamiltonian has
 //! eigenvalues on (or numerically on) the imaginary axis.
 
-use crate::lyapunov::{fro_slice, invert_in_place, lstsq_col_piv};
+use crate::lyapunov::{fro_slice, invert_blocked, invert_in_place, lstsq_col_piv, BlockedInverse};
 use faer::{Mat, MatRef};
 
 /// Iteration cap for the sign function (quadratic convergence needs ~10
 /// steps for well-separated spectra; 100 leaves room for hard cases).
 pub const MAX_SIGN_ITERATIONS: usize = 100;
+
+/// Order of the Hamiltonian (2n) from which the iterate is inverted by
+/// faer's blocked LU instead of in-cache Gauss–Jordan.
+pub const BLOCKED_INVERSE_MIN: usize = 96;
 
 /// What the sign-function stage produced.
 pub(crate) enum SignOutcome {
@@ -56,6 +60,7 @@ pub(crate) fn stable_subspace(
         .collect();
     let mut zinv = vec![0.0f64; m * m];
     let mut piv = vec![0usize; m];
+    let mut blocked = (m >= BLOCKED_INVERSE_MIN).then(|| BlockedInverse::new(m));
     let mut scaling = true;
     let mut prev = f64::INFINITY;
     let mut converged = false;
@@ -63,7 +68,11 @@ pub(crate) fn stable_subspace(
     while iterations < MAX_SIGN_ITERATIONS {
         iterations += 1;
         zinv.copy_from_slice(&z);
-        let Some(logdet) = invert_in_place(&mut zinv, m, &mut piv) else {
+        let inverted = match blocked.as_mut() {
+            Some(ws) => invert_blocked(&mut zinv, ws),
+            None => invert_in_place(&mut zinv, m, &mut piv),
+        };
+        let Some(logdet) = inverted else {
             return SignOutcome::Failed { iterations };
         };
         let c = if scaling {
