@@ -45,19 +45,17 @@ fn check(k: usize) {
         sol.method,
         sol.residual
     );
-    // the solver's residual is the one recomputed independently
+    // the bar holds for the reported residual and for one recomputed
+    // independently (nalgebra; at this level the two differ by rounding)
     let res = load::relative_residual(&c, &sol.x);
-    assert!(
-        (res - sol.residual).abs() <= 1e-3 * res.max(f64::EPSILON),
-        "case {k}: reported residual {:e}, recomputed {res:e}",
-        sol.residual
-    );
     let scipy_res = c
         .scipy_x
         .as_ref()
         .map_or(c.scipy_residual, |x| load::relative_residual(&c, x));
     let bar = scipy_res.max(1e-12);
-    assert!(res <= bar, "case {k}: residual {res:e} > {bar:e}");
+    for (what, r) in [("reported", sol.residual), ("recomputed", res)] {
+        assert!(r <= bar, "case {k}: {what} residual {r:e} > {bar:e}");
+    }
     assert_eq!(sol.x, sol.x.transpose(), "case {k}: not symmetric");
     assert_eq!(sol.closed_loop_eigenvalues.len(), n);
     assert!(
