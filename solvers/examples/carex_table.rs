@@ -60,7 +60,7 @@ fn main() {
             format!("{:.1} ms", best * 1e3)
         };
         println!(
-            "| {k} | {} | {} | {:.1e} | {} | {:?} | {:.1e} | {} | {dist} | {max_re:.2e} | {time} |",
+            "| {k} | {} | {} | {:.1e} | {} | {:?} | {:.1e} | {:?} | {dist} | {max_re:.2e} | {time} |",
             k + 1,
             c.a.nrows(),
             scipy_res,
@@ -69,7 +69,7 @@ fn main() {
                 .map_or("solved", |_| "known failure"),
             sol.status,
             sol.residual,
-            format!("{:?}", sol.method),
+            sol.method,
         );
     }
 }

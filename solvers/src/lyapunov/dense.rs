@@ -135,13 +135,13 @@ pub(crate) fn invert_blocked(a: &mut [f64], ws: &mut BlockedInverse) -> Option<f
             ws.lu[(i, j)] = a[i + j * n];
         }
     }
-    let mut stack = MemStack::new(&mut ws.buf);
+    let stack = MemStack::new(&mut ws.buf);
     let (_, perm) = lu::partial_pivoting::factor::lu_in_place(
         ws.lu.as_mut(),
         &mut ws.fwd,
         &mut ws.bwd,
         Par::Seq,
-        &mut stack,
+        stack,
         Default::default(),
     );
     let mut logdet = 0.0;
@@ -159,7 +159,7 @@ pub(crate) fn invert_blocked(a: &mut [f64], ws: &mut BlockedInverse) -> Option<f
         ws.lu.as_ref(),
         perm,
         Par::Seq,
-        &mut stack,
+        stack,
     );
     for j in 0..n {
         for i in 0..n {

@@ -175,6 +175,7 @@ pub(crate) fn block_size(t: &Mat<f64>, k: usize) -> usize {
 /// pivoting on the Kronecker matrix `I⊗T₁₁ − T₂₂ᵀ⊗I`; a pivot below
 /// `ε·max|K|` is replaced by that value (as `dlasy2`). Returns `Y`
 /// (column-major, p×q) and `γ ∈ (0, 1]`.
+#[allow(clippy::needless_range_loop)] // 4×4 kernels read clearer with indices
 fn small_sylvester(t: &Mat<f64>, j: usize, p: usize, q: usize) -> ([f64; 4], f64) {
     let m = p * q;
     let mut k = [[0.0f64; 4]; 4];
@@ -261,6 +262,7 @@ fn small_sylvester(t: &Mat<f64>, j: usize, p: usize, q: usize) -> ([f64; 4], f64
 /// Exchanges the adjacent diagonal blocks of sizes `p` (at `j`) and `q` (at
 /// `j + p`) of the quasi-triangular `t`, updating `z`. Returns `false` (and
 /// leaves `t`, `z` unchanged) when the exchange would not be stable.
+#[allow(clippy::needless_range_loop)] // 4×4 kernels read clearer with indices
 pub(crate) fn swap_adjacent(
     t: &mut Mat<f64>,
     z: &mut Mat<f64>,
@@ -342,7 +344,7 @@ pub(crate) fn swap_adjacent(
     let leak = (q..k)
         .flat_map(|r| (0..q).map(move |c| (r, c)))
         .fold(0.0f64, |a, (r, c)| a.max(qtdq[r][c].abs()));
-    if !(leak <= thresh) {
+    if leak.is_nan() || leak > thresh {
         return false;
     }
     // apply Q to rows j..j+k (columns j..n) and columns j..j+k (rows 0..j+k) of T, and to Z

@@ -135,8 +135,8 @@ fn francis_qr(h: &mut Mat<f64>, z: &mut Mat<f64>) -> bool {
         // shifts: trailing 2×2 (trace s, determinant t), or exceptional
         // (every 10th sweep without deflation: from the bottom on multiples
         // of 20, from the top otherwise)
-        let (s, t) = if its % 10 == 0 {
-            let bottom = its % 20 == 0;
+        let (s, t) = if its.is_multiple_of(10) {
+            let bottom = its.is_multiple_of(20);
             let w = if bottom {
                 h[(i, i - 1)].abs() + h[(i - 1, i - 2)].abs()
             } else {

@@ -10,10 +10,10 @@
 //! Stopping (each rule saves a Schur form + Lyapunov solve, the dominant cost
 //! of a step): refinement stops
 //! - at a relative residual ≤ [`STOP_RESIDUAL`] (a thousand times below the
-//!   [`RESIDUAL_TOL`](super::RESIDUAL_TOL) bar; on the scipy fixtures the
+//!   [`RESIDUAL_TOL`] bar; on the scipy fixtures the
 //!   distance to scipy's X stays ≤ 1.4e-12 either way),
 //! - when a step gains less than a factor 2 below the
-//!   [`RESIDUAL_TOL`](super::RESIDUAL_TOL) bar (rounding level reached: the
+//!   [`RESIDUAL_TOL`] bar (rounding level reached: the
 //!   quadratic convergence is over),
 //! - when a step does not lower the residual (it is then rejected),
 //! - after [`MAX_REFINEMENT_STEPS`] ([`MAX_RESCUE_STEPS`] for a candidate
@@ -52,7 +52,7 @@ pub const MAX_RESCUE_STEPS: usize = 12;
 pub const STOP_RESIDUAL: f64 = 1e-13;
 
 /// Order from which a Newton step solves its Lyapunov equation by the sign
-/// function ([`lyapunov_sign`]) and the closed-loop eigenvalues come from
+/// function (`lyapunov_sign`) and the closed-loop eigenvalues come from
 /// faer's eigenvalue routine (multishift QR with aggressive early deflation)
 /// instead of this crate's unblocked Schur form: at n = 421 (CAREX example 20)
 /// one unblocked Schur form took 4.6 s, a Lyapunov solve by the sign function
