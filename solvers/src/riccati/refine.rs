@@ -58,7 +58,7 @@ pub const STOP_RESIDUAL: f64 = 1e-13;
 /// one unblocked Schur form took 4.6 s, a Lyapunov solve by the sign function
 /// 3.4 s (30 iterations) and faer's eigenvalues 0.4 s, on a loaded 2-core
 /// machine.
-pub const LARGE_ORDER: usize = 128;
+pub const LARGE_ORDER: usize = 96;
 
 /// What refinement produced.
 pub(crate) struct Refined {
