@@ -75,6 +75,12 @@ impl<T: Real> LowPass<T> {
         self.b
     }
 
+    /// The next state `a·y + b·u`, without storing it (for a state a caller keeps elsewhere).
+    #[inline]
+    pub fn next(&self, y: T, u: T) -> T {
+        self.a * y + self.b * u
+    }
+
     /// One sample: `state ← a·state + b·u`, returns the new state `y[k+1]`.
     ///
     /// The output therefore depends on inputs up to `u[k]` only (one-sample delay, as the exact ZOH
@@ -82,7 +88,7 @@ impl<T: Real> LowPass<T> {
     /// steady state).
     #[inline]
     pub fn step(&self, state: &mut T, u: T) -> T {
-        *state = self.a * *state + self.b * u;
+        *state = self.next(*state, u);
         *state
     }
 }

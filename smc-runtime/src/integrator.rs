@@ -135,6 +135,114 @@ impl<T: Real> LeakyIntegrator<T> {
     }
 }
 
+/// One classical Runge–Kutta (RK4) step of length `h` for ẋ = f(t, x): a reference model (thesis
+/// (2.2), (2.40)) integrated inside the controller, exact to O(h⁴) and needing no measurement.
+///
+/// `x ← x + h/6·(k1 + 2k2 + 2k3 + k4)` with `k1 = f(t, x)`, `k2 = f(t + h/2, x + h/2·k1)`,
+/// `k3 = f(t + h/2, x + h/2·k2)`, `k4 = f(t + h, x + h·k3)`. The coefficients `h`, `h/2` and
+/// `h/6` are stored, so a code generator folds them at design time (in f64, then rounded once to
+/// the controller's scalar) and the step is the same arithmetic in generated code and in an
+/// interpreter that uses [`Rk4::step_slices`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4<T> {
+    h: T,
+    half: T,
+    sixth: T,
+}
+
+impl<T: Real> Rk4<T> {
+    /// A step of length `h`.
+    pub fn new(h: T) -> Self {
+        Rk4 {
+            h,
+            half: h * T::HALF,
+            sixth: h / T::from_f64(6.0),
+        }
+    }
+
+    /// A step from already computed coefficients `h`, `h/2`, `h/6`.
+    pub const fn from_coefficients(h: T, half: T, sixth: T) -> Self {
+        Rk4 { h, half, sixth }
+    }
+
+    /// One step from `x` at `t`; returns x(t + h).
+    #[inline]
+    pub fn step<const N: usize>(
+        &self,
+        x: &[T; N],
+        t: T,
+        mut f: impl FnMut(T, &[T; N]) -> [T; N],
+    ) -> [T; N] {
+        let axpy = |c: T, k: &[T; N]| -> [T; N] {
+            let mut out = *x;
+            for (o, ki) in out.iter_mut().zip(k.iter()) {
+                *o += c * *ki;
+            }
+            out
+        };
+        let k1 = f(t, x);
+        let k2 = f(t + self.half, &axpy(self.half, &k1));
+        let k3 = f(t + self.half, &axpy(self.half, &k2));
+        let k4 = f(t + self.h, &axpy(self.h, &k3));
+        let mut next = *x;
+        for (((xn, a), (b, c)), d) in next
+            .iter_mut()
+            .zip(k1.iter())
+            .zip(k2.iter().zip(k3.iter()))
+            .zip(k4.iter())
+        {
+            *xn += self.sixth * (*a + T::TWO * *b + T::TWO * *c + *d);
+        }
+        next
+    }
+
+    /// [`step`](Self::step) over slices, for callers whose dimension is only known at run time
+    /// (an interpreter): `x` is advanced in place; `work` holds five scratch vectors of `x`'s
+    /// length (`k1…k4` and the stage point). The arithmetic is the same as `step`'s, operation
+    /// for operation. Returns `false` (and leaves `x` alone) when `work` is too short.
+    pub fn step_slices(
+        &self,
+        x: &mut [T],
+        t: T,
+        work: [&mut [T]; 5],
+        mut f: impl FnMut(T, &[T], &mut [T]),
+    ) -> bool {
+        let n = x.len();
+        let [k1, k2, k3, k4, y] = work;
+        let (Some(k1), Some(k2), Some(k3), Some(k4), Some(y)) = (
+            k1.get_mut(..n),
+            k2.get_mut(..n),
+            k3.get_mut(..n),
+            k4.get_mut(..n),
+            y.get_mut(..n),
+        ) else {
+            return false;
+        };
+        let axpy = |y: &mut [T], x: &[T], c: T, k: &[T]| {
+            for ((o, xi), ki) in y.iter_mut().zip(x.iter()).zip(k.iter()) {
+                *o = *xi;
+                *o += c * *ki;
+            }
+        };
+        f(t, x, k1);
+        axpy(y, x, self.half, k1);
+        f(t + self.half, y, k2);
+        axpy(y, x, self.half, k2);
+        f(t + self.half, y, k3);
+        axpy(y, x, self.h, k3);
+        f(t + self.h, y, k4);
+        for (((xn, a), (b, c)), d) in x
+            .iter_mut()
+            .zip(k1.iter())
+            .zip(k2.iter().zip(k3.iter()))
+            .zip(k4.iter())
+        {
+            *xn += self.sixth * (*a + T::TWO * *b + T::TWO * *c + *d);
+        }
+        true
+    }
+}
+
 #[inline]
 fn clamp<T: Real>(x: T, lo: T, hi: T) -> T {
     if x < lo {
@@ -203,6 +311,56 @@ mod tests {
             -0.5,
             "recovers immediately (no windup)"
         );
+    }
+
+    /// RK4 is fourth order, and the slice form is the array form operation for operation.
+    #[test]
+    fn rk4_order_and_slice_form() {
+        let f = |_t: f64, x: &[f64; 2]| [x[1], -x[0] + 0.3 * (1.0 - x[0] * x[0]) * x[1]];
+        let run = |h: f64| {
+            let r = Rk4::new(h);
+            let mut x = [1.0, 0.0];
+            let n = libm::round(1.0 / h) as usize;
+            for k in 0..n {
+                x = r.step(&x, k as f64 * h, f);
+            }
+            x
+        };
+        let fine = run(1e-4);
+        let e = |h: f64| {
+            let x = run(h);
+            (x[0] - fine[0]).abs() + (x[1] - fine[1]).abs()
+        };
+        let ratio = e(0.02) / e(0.01);
+        assert!((ratio - 16.0).abs() < 2.0, "RK4 error ratio {ratio}");
+        let r = Rk4::<f32>::from_coefficients(0.05, 0.025, 0.05 / 6.0);
+        let g = |t: f32, x: &[f32; 3]| [x[1] * t, -x[2] + x[0], 0.5 * x[0] * x[1]];
+        let mut a = [0.3f32, -1.2, 2.0];
+        let mut b = a;
+        let (mut w0, mut w1, mut w2, mut w3, mut w4) =
+            ([0f32; 3], [0f32; 3], [0f32; 3], [0f32; 3], [0f32; 3]);
+        for k in 0..200 {
+            let t = k as f32 * 0.05;
+            a = r.step(&a, t, g);
+            let ok = r.step_slices(
+                &mut b,
+                t,
+                [&mut w0, &mut w1, &mut w2, &mut w3, &mut w4],
+                |t, x, out| {
+                    let y = g(t, &[x[0], x[1], x[2]]);
+                    out.copy_from_slice(&y);
+                },
+            );
+            assert!(ok);
+            assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "sample {k}");
+        }
+        let mut short = [0f32; 2];
+        assert!(!r.step_slices(
+            &mut b,
+            0.0,
+            [&mut short, &mut w1, &mut w2, &mut w3, &mut w4],
+            |_, _, _| {}
+        ));
     }
 
     #[test]

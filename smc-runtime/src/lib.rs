@@ -11,7 +11,9 @@
 //!   fractional interpolation (6.7) with δ1 from (6.9), and their equivalent gains (6.5), (6.8).
 //! - [`vector`]: the unit vector (3.17) and its smoothed form (3.34) over `[T; N]`.
 //! - [`filter`]: first-order low-pass filters discretised exactly (ZOH) for a sample time.
-//! - [`integrator`]: discrete integrators for integral sliding surfaces.
+//! - [`integrator`]: discrete integrators for integral sliding surfaces, and the RK4 step of a
+//!   reference model inside the controller.
+//! - [`table`]: uniform piecewise-linear tables (a design-time solution on a grid).
 //! - [`sim`]: an allocation-free fixed-step closed-loop simulator (RK4 sub-steps, ZOH control,
 //!   seeded noise, saturation) and online metrics.
 //!
@@ -34,6 +36,7 @@ mod real;
 pub mod report;
 pub mod sim;
 pub mod switching;
+pub mod table;
 pub mod vector;
 
 pub use error::ParamError;

@@ -91,6 +91,11 @@ pub trait Real:
     fn is_nan(self) -> bool;
     /// `self * a + b`, evaluated as two rounded operations (see the trait docs).
     fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `self as usize`: truncation towards 0, saturating (negative and NaN give 0, +∞ gives
+    /// `usize::MAX`); for table and memory indices.
+    fn to_index(self) -> usize;
+    /// `i as Self` (exact below 2²⁴ for `f32`, 2⁵³ for `f64`).
+    fn from_index(i: usize) -> Self;
 }
 
 /// The operations whose definition does not depend on precision.
@@ -147,6 +152,14 @@ macro_rules! common {
         #[inline]
         fn is_nan(self) -> bool {
             <$t>::is_nan(self)
+        }
+        #[inline]
+        fn to_index(self) -> usize {
+            self as usize
+        }
+        #[inline]
+        fn from_index(i: usize) -> Self {
+            i as $t
         }
         #[inline]
         fn powi(self, n: i32) -> Self {
