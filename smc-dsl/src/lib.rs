@@ -12,6 +12,7 @@ pub mod design;
 pub mod diag;
 pub mod interp;
 pub mod ir;
+pub mod program;
 pub mod sym;
 pub mod syntax;
 

@@ -153,7 +153,7 @@ fn example2_table_against_the_thesis_closed_form() {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for k in 0..=400 {
         let x11 = -2.0 + 0.01 * f64::from(k);
-        let (p, _) = ch3::HinfEx2::p_schedule(x11).expect("finite");
+        let (p, _) = ch3::HinfEx2::P_TABLE.lookup(x11).expect("finite");
         let th = ex2::thesis_p(x11);
         for (v, t) in p.iter().zip([th[0], th[1], th[2]]) {
             let rel = (v - t) / t;
@@ -164,11 +164,11 @@ fn example2_table_against_the_thesis_closed_form() {
     println!("table − closed form, relative: [{lo:.4}, {hi:.4}]");
     assert!(lo > 0.0 && hi < 0.015, "[{lo}, {hi}]");
     // clamped outside the domain, with zero slope
-    let (p3, d3) = ch3::HinfEx2::p_schedule(3.0).unwrap();
-    let (p2, _) = ch3::HinfEx2::p_schedule(2.0).unwrap();
+    let (p3, d3) = ch3::HinfEx2::P_TABLE.lookup(3.0).unwrap();
+    let (p2, _) = ch3::HinfEx2::P_TABLE.lookup(2.0).unwrap();
     assert_eq!(p3, p2);
     assert_eq!(d3, [0.0; 3]);
-    assert!(ch3::HinfEx2::p_schedule(f64::NAN).is_none());
+    assert!(ch3::HinfEx2::P_TABLE.lookup(f64::NAN).is_none());
 }
 
 #[test]

@@ -313,7 +313,7 @@ fn the_build_script_api_takes_the_robot_form() {
     let code = std::fs::read_to_string(d.join("arm_gain_shaped.rs")).expect("written");
     syn::parse_file(&code).expect("parses");
     assert!(
-        code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2usize]")
+        code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2]")
     );
 }
 

@@ -89,7 +89,7 @@ pub fn parts(r: &Ex2Runs) -> (Vec<(String, String)>, Vec<String>, DesignEntry<'s
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..=400 {
         let x11 = -2.0 + 0.01 * f64::from(k);
-        if let Some((p, _)) = HinfEx2::p_schedule(x11) {
+        if let Some((p, _)) = HinfEx2::P_TABLE.lookup(x11) {
             for (v, t) in p.iter().zip(ex2::thesis_p(x11)) {
                 lo = lo.min((v - t) / t);
                 hi = hi.max((v - t) / t);
@@ -131,7 +131,7 @@ pub fn parts(r: &Ex2Runs) -> (Vec<(String, String)>, Vec<String>, DesignEntry<'s
             r.vsc.escape.unwrap_or(f64::NAN)
         ),
     ];
-    let pm = HinfEx2::p_schedule(0.0).map_or([f64::NAN; 3], |p| p.0);
+    let pm = HinfEx2::P_TABLE.lookup(0.0).map_or([f64::NAN; 3], |p| p.0);
     let entry = DesignEntry {
         label: "hinf Example 2 (P̂(x11) scheduled)".into(),
         report: rep,

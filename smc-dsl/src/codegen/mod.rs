@@ -4,16 +4,9 @@
 //! `#![no_std]`-compatible, allocates nothing and has no panic path: no indexing, no unwrap, no
 //! division the optimiser cannot see through, non-finite results turn into a fault output.
 
-mod classic;
-mod filtering;
-mod hinf;
-mod integral;
-mod integral_mimo;
-mod nussbaum;
-mod refmodel;
+pub mod print;
 pub mod report;
 pub mod robot;
-mod shell;
 pub(crate) mod sim;
 mod stub;
 
@@ -36,11 +29,11 @@ pub struct CodegenOptions {
 pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStream, String> {
     let scalar = opts.scalar.unwrap_or(m.scalar);
     let mut out = match d {
-        Design::Classic(c) => classic::controller(m, c, scalar)?,
-        Design::Filtering(f) => filtering::controller(m, f, scalar)?,
-        Design::Integral(d) => integral::controller(m, d, scalar)?,
-        Design::Hinf(h) => hinf::controller(m, h, scalar)?,
-        Design::Nussbaum(d) => nussbaum::controller(m, d, scalar)?,
+        Design::Classic(c) => print::print(&c.program, &m.arena, &c.report, scalar)?,
+        Design::Filtering(f) => print::print(&f.program, &m.arena, &f.report, scalar)?,
+        Design::Integral(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
+        Design::Hinf(h) => print::print(&h.program, &m.arena, &h.report, scalar)?,
+        Design::Nussbaum(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
     };
     if let Some(spec) = &m.simulate {
         out.extend(sim::simulation_truth(m, spec)?);

@@ -9,6 +9,7 @@ use super::options::Options;
 use super::smoothing::{parse_switching, smoothing_checks, Switching};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
+use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Arena, Id};
 use solvers::interval::Interval;
 
@@ -26,6 +27,8 @@ pub struct ClassicDesign {
     pub switching: Switching,
     /// Design report.
     pub report: DesignReport,
+    /// The controller program: u = u_c − k·s(σ).
+    pub program: Program,
 }
 
 /// Pieces shared by the schemes that start from σ̇ = θ + ρ(u + η) (2.3).
@@ -442,6 +445,13 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
             format!("-{k}*{}(sigma)", switching.name()),
         ),
     ];
+    let program = match classic_program(m, dynamics.sigma, u_c, k, &switching, &laws) {
+        Ok(p) => p,
+        Err(e) => {
+            diags.error(scheme.span, e);
+            return None;
+        }
+    };
     let report = DesignReport {
         name: m.name.clone(),
         chapter: 6,
@@ -456,5 +466,41 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         gain,
         switching,
         report,
+        program,
     })
+}
+
+/// u = u_c − k·s(σ): σ and u_c from one block, the switching call, the fault test.
+fn classic_program(
+    m: &Model,
+    sigma: Id,
+    u_c: Id,
+    k: f64,
+    switching: &Switching,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
+    use super::common::program::{all_finite, standard_outputs, ModelProgram};
+    let mut mp = ModelProgram::new(m, "classic sliding-mode control", laws);
+    let b = &mut mp.b;
+    let (s, uc, us, u) = (b.real("sigma"), b.real("u_c"), b.real("u_s"), b.real("__u"));
+    let mut body = mp.prologue();
+    body.push(Stmt::Eval(vec![(s, sigma), (uc, u_c)]));
+    body.push(Stmt::Let(
+        us,
+        Expr::Real(-k).mul(switching.call(Expr::local(s))),
+    ));
+    body.push(Stmt::Let(u, Expr::local(uc).add(Expr::local(us))));
+    body.push(Stmt::FaultUnless(all_finite(&[u, s, uc])));
+    body.extend(mp.epilogue());
+    let b = &mut mp.b;
+    b.task("control", 1, body);
+    standard_outputs(
+        b,
+        u,
+        s,
+        uc,
+        us,
+        "Compensation (equivalent) control u_c = −θ/ρ.",
+    );
+    mp.b.finish().map_err(|e| e.to_string())
 }

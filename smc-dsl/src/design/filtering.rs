@@ -10,6 +10,7 @@ use super::classic::{compensation, eval_over_domain, rho_bounds, surface_dynamic
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
+use crate::program::{ConstValue, Expr, Program, Stmt};
 use crate::sym::Id;
 
 /// How the reaching phase ends.
@@ -62,6 +63,8 @@ pub struct FilteringDesign {
     pub reaching: Reaching,
     /// Report.
     pub report: DesignReport,
+    /// The controller program.
+    pub program: Program,
 }
 
 fn block<'a>(
@@ -406,7 +409,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         derived,
         laws,
     };
-    Some(FilteringDesign {
+    let mut d = FilteringDesign {
         sigma: dynamics.sigma,
         u_c,
         rho: dynamics.rho,
@@ -418,7 +421,176 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         lpf2: shaping.map(|s| s.0),
         reaching,
         report,
-    })
+        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
+            .program()
+            .clone(),
+    };
+    match filtering_program(m, &d) {
+        Ok(p) => d.program = p,
+        Err(e) => {
+            diags.error(scheme.span, e);
+            return None;
+        }
+    }
+    Some(d)
+}
+
+/// `(a, b)` of the exact ZOH discretisation of τẏ + y = γ·input: y ← a·y + b·input.
+fn zoh(tau: f64, gamma: f64, ts: f64) -> ConstValue {
+    ConstValue::LowPass {
+        a: (-ts / tau).exp(),
+        b: -(-ts / tau).exp_m1() * gamma,
+    }
+}
+
+/// The law of (2.5)–(2.9): the reaching phase with k_s = β0 + βk, the phase switch at t_r, then
+/// LPF1 and LPF2 (runtime `LowPass` blocks, coefficients folded).
+fn filtering_program(m: &Model, d: &FilteringDesign) -> Result<Program, String> {
+    use super::common::program::{all_finite, standard_outputs, ModelProgram};
+    let doc = if d.lpf2.is_some() {
+        "SMC with closed-loop filtering, thesis (2.5)–(2.9)"
+    } else {
+        "SMC with LPF1 only, no gain shaping"
+    };
+    let mut mp = ModelProgram::new(m, doc, &d.report.laws);
+    let (prologue, epilogue) = (mp.prologue(), mp.epilogue());
+    let b = &mut mp.b;
+    let started = match d.reaching {
+        Reaching::WorstCaseBound => Some(b.bool_reg("started", false)),
+        Reaching::Detect { .. } => None,
+    };
+    let t_r = b.real_reg("t_r", 0.0);
+    let sliding = b.bool_reg("sliding", false);
+    let u_v = b.real_reg("u_v", 0.0);
+    let k = b.real_reg("k", d.k0);
+    let lpf1 = b.constant("LPF1", "", zoh(d.tau1, d.gamma1, m.sample_time));
+    let lpf2 = d
+        .lpf2
+        .map(|g| b.constant("LPF2", "", zoh(g.tau, g.gamma * g.kg, m.sample_time)));
+    let (sigma, u_c, rho) = (b.real("sigma"), b.real("u_c"), b.real("__rho"));
+    let reached = b.local("__reached", crate::program::Ty::Bool);
+    let (u_sw, k_s, uv_now) = (b.real("__u_sw"), b.real("__k_s"), b.real("__u_v"));
+    let (u_s, u) = (b.real("u_s"), b.real("__u"));
+    let s = || Expr::local(sigma);
+    let abs_sigma = || s().un(crate::program::Un::Abs);
+    let mut body = prologue;
+    body.push(Stmt::Eval(vec![
+        (sigma, d.sigma),
+        (u_c, d.u_c),
+        (rho, d.rho),
+    ]));
+    match (d.reaching, started) {
+        (Reaching::WorstCaseBound, Some(started)) => {
+            // §2.3 A: t_r = |σ(0)|/(βk|ρ|min) from the first sample
+            body.push(Stmt::If(
+                Expr::reg(started).not(),
+                vec![
+                    Stmt::Set(started, Expr::Bool(true)),
+                    Stmt::Set(
+                        t_r,
+                        Expr::time().add(abs_sigma().mul(Expr::Real(1.0 / (d.beta_k * d.rho_min)))),
+                    ),
+                ],
+                Vec::new(),
+            ));
+            body.push(Stmt::Let(
+                reached,
+                Expr::time().bin(crate::program::Bin::Ge, Expr::reg(t_r)),
+            ));
+        }
+        (Reaching::Detect { eps }, _) => {
+            body.push(Stmt::Let(
+                reached,
+                abs_sigma().bin(crate::program::Bin::Le, Expr::Real(eps)),
+            ));
+            body.push(Stmt::If(
+                Expr::local(reached).and(Expr::reg(sliding).not()),
+                vec![Stmt::Set(t_r, Expr::time())],
+                Vec::new(),
+            ));
+        }
+        _ => return Err("the reaching rule has no start flag".into()),
+    }
+    // LPF1 starts from u_v(t_r) = 0, LPF2 from k(t_r) = β0 + βk (2.6)–(2.8)
+    body.push(Stmt::If(
+        Expr::reg(sliding).not().and(Expr::local(reached)),
+        vec![
+            Stmt::Set(sliding, Expr::Bool(true)),
+            Stmt::Set(u_v, Expr::Real(0.0)),
+            Stmt::Set(k, Expr::Real(d.k0)),
+        ],
+        Vec::new(),
+    ));
+    body.push(Stmt::Let(
+        u_sw,
+        Expr::call(crate::program::Call::Sign, vec![s().mul(Expr::local(rho))]).neg(),
+    ));
+    body.push(Stmt::Let(
+        k_s,
+        Expr::reg(sliding).select(Expr::reg(k), Expr::Real(d.k0)),
+    ));
+    body.push(Stmt::Let(
+        uv_now,
+        Expr::reg(sliding).select(Expr::reg(u_v), Expr::Real(0.0)),
+    ));
+    body.push(Stmt::Let(u_s, Expr::local(k_s).mul(Expr::local(u_sw))));
+    body.push(Stmt::Let(
+        u,
+        Expr::local(u_c)
+            .add(Expr::local(u_s))
+            .add(Expr::local(uv_now)),
+    ));
+    body.push(Stmt::FaultUnless(all_finite(&[u, sigma, u_c])));
+    let mut filters = vec![Stmt::Set(
+        u_v,
+        Expr::filter(lpf1, Expr::reg(u_v), Expr::local(u_sw)),
+    )];
+    if let (Some(g), Some(lpf2)) = (d.lpf2, lpf2) {
+        let g_sigma = if g.q == 1.0 {
+            abs_sigma()
+        } else if g.q == 0.5 {
+            abs_sigma().un(crate::program::Un::Sqrt)
+        } else {
+            abs_sigma().bin(crate::program::Bin::Powf, Expr::Real(g.q))
+        };
+        filters.push(Stmt::Set(k, Expr::filter(lpf2, Expr::reg(k), g_sigma)));
+    }
+    body.push(Stmt::If(Expr::reg(sliding), filters, Vec::new()));
+    body.extend(epilogue);
+    b.task("control", 1, body);
+    standard_outputs(
+        b,
+        u,
+        sigma,
+        u_c,
+        u_s,
+        "Compensation (equivalent) control u_c = −θ/ρ.",
+    );
+    b.output(
+        "u_v",
+        "LPF1 output u_v (the equivalent-control estimate, ≈ −η in sliding).",
+        crate::program::Ty::Real,
+        Expr::local(uv_now),
+    )
+    .output(
+        "k",
+        "Switching gain k_s in force.",
+        crate::program::Ty::Real,
+        Expr::local(k_s),
+    )
+    .output(
+        "sliding",
+        "Whether the reaching phase is over.",
+        crate::program::Ty::Bool,
+        Expr::reg(sliding),
+    );
+    b.accessor(
+        "reaching_time",
+        "The reaching time t_r in force (the worst-case bound from the first sample, or the detection time); 0 before the first sample.",
+        crate::program::Ty::Real,
+        Expr::reg(t_r),
+    );
+    mp.b.finish().map_err(|e| e.to_string())
 }
 
 fn l1_span_of(opts: &[crate::ir::SchemeOption], key: &str, default: SpanRange) -> SpanRange {

@@ -73,6 +73,8 @@ pub struct IntegralDesign {
     pub report: DesignReport,
     /// Time spent in the LMI solver (s), for the expansion-time report.
     pub solver_seconds: f64,
+    /// The controller program.
+    pub program: crate::program::Program,
 }
 
 /// Design `scheme: integral { r, rho, gamma3?, alpha, matched?, input_uncertainty?,
@@ -505,7 +507,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         derived,
         laws,
     };
-    Some(IntegralDesign {
+    let mut d = IntegralDesign {
         form,
         s_lin,
         drift,
@@ -517,7 +519,18 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         p: p_out,
         report,
         solver_seconds,
-    })
+        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
+            .program()
+            .clone(),
+    };
+    match super::integral_program::integral_program(m, &d) {
+        Ok(p) => d.program = p,
+        Err(e) => {
+            diags.error(m.scheme.span, e);
+            return None;
+        }
+    }
+    Some(d)
 }
 /// One expression, or a list `[a, b, …]`, as the report prints laws.
 fn show_list(m: &Model, v: &[Id]) -> String {

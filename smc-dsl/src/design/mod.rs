@@ -2,6 +2,7 @@
 
 pub mod checks;
 pub mod classic;
+pub mod common;
 pub mod filtering;
 pub mod hinf;
 pub mod hurwitz;
@@ -14,6 +15,7 @@ mod integral_lmi;
 mod integral_nn;
 pub mod integral_nonlinear;
 mod integral_plant;
+mod integral_program;
 mod integral_roles;
 mod integral_structure;
 pub mod jacobian_hull;

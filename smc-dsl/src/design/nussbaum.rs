@@ -50,6 +50,7 @@ use super::classic::surface_dynamics;
 use super::options::Options;
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
+use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Func, Id};
 
 /// The name of the adaptive gain inside the `v` option.
@@ -74,6 +75,8 @@ pub struct NussbaumDesign {
     pub k0: f64,
     /// The report.
     pub report: DesignReport,
+    /// The controller program.
+    pub program: Program,
 }
 
 /// (1/s)∫₀ˢ k²cos k dk in closed form.
@@ -560,6 +563,23 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         derived,
         laws,
     };
+    let program = match nussbaum_program(
+        m,
+        dynamics.sigma,
+        z_c,
+        z_gain,
+        v,
+        k,
+        a_const,
+        k0,
+        &report.laws,
+    ) {
+        Ok(p) => p,
+        Err(e) => {
+            diags.error(m.scheme.span, e);
+            return None;
+        }
+    };
     Some(NussbaumDesign {
         sigma: dynamics.sigma,
         z_c,
@@ -569,7 +589,122 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         k,
         k0,
         report,
+        program,
     })
+}
+
+/// u = v(k)·z with z = z_c + z_gain·sign(aσ), k ← k + T_s·a·σ·z (forward Euler of k̇ = aσz); a
+/// step that overflows (hostile measurements) keeps the last finite k instead of poisoning every
+/// later sample. Nothing depends on the sign of b.
+#[allow(clippy::too_many_arguments)]
+fn nussbaum_program(
+    m: &Model,
+    sigma_e: Id,
+    z_c_e: Id,
+    z_gain_e: Id,
+    v_e: Id,
+    k_sym: Id,
+    a: f64,
+    k0: f64,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
+    use super::common::program::{all_finite, standard_outputs, ModelProgram};
+    use crate::program::{Binding, Call, Ty, Var};
+    let mut mp = ModelProgram::new(
+        m,
+        "Nussbaum-gain adaptive VSC for an unknown control direction, thesis (5.2)–(5.3), Remark 5.1",
+        laws,
+    );
+    let (prologue, epilogue) = (mp.prologue(), mp.epilogue());
+    let b = &mut mp.b;
+    let k = b.real_reg("k", k0);
+    let k_now = b.real("__k");
+    b.bind(k_sym, Binding::Var(Var::Local(k_now)));
+    let (sigma, z_c, z_gain, v) = (
+        b.real("sigma"),
+        b.real("__z_c"),
+        b.real("__z_gain"),
+        b.real("__v"),
+    );
+    let (sw, z, u_c, u_s, u, k_next) = (
+        b.real("__sw"),
+        b.real("__z"),
+        b.real("u_c"),
+        b.real("u_s"),
+        b.real("__u"),
+        b.real("__k_next"),
+    );
+    let mut body = prologue;
+    body.push(Stmt::Let(k_now, Expr::reg(k)));
+    body.push(Stmt::Eval(vec![
+        (sigma, sigma_e),
+        (z_c, z_c_e),
+        (z_gain, z_gain_e),
+        (v, v_e),
+    ]));
+    // sign(a·σ); a = ±1 (σ = ±e for n = 1) without the multiplication
+    let a_sigma = if a == 1.0 {
+        Expr::local(sigma)
+    } else if a == -1.0 {
+        Expr::local(sigma).neg()
+    } else {
+        Expr::Real(a).mul(Expr::local(sigma))
+    };
+    body.push(Stmt::Let(sw, Expr::call(Call::Sign, vec![a_sigma])));
+    body.push(Stmt::Let(
+        z,
+        Expr::local(z_c).add(Expr::local(z_gain).mul(Expr::local(sw))),
+    ));
+    body.push(Stmt::Let(u_c, Expr::local(v).mul(Expr::local(z_c))));
+    body.push(Stmt::Let(
+        u_s,
+        Expr::local(v).mul(Expr::local(z_gain)).mul(Expr::local(sw)),
+    ));
+    body.push(Stmt::Let(u, Expr::local(v).mul(Expr::local(z))));
+    body.push(Stmt::FaultUnless(all_finite(&[u, sigma, u_c])));
+    body.push(Stmt::Let(
+        k_next,
+        Expr::local(k_now).add(
+            Expr::Real(m.sample_time * a)
+                .mul(Expr::local(sigma))
+                .mul(Expr::local(z)),
+        ),
+    ));
+    body.push(Stmt::If(
+        Expr::local(k_next).is_finite(),
+        vec![Stmt::Set(k, Expr::local(k_next))],
+        Vec::new(),
+    ));
+    body.extend(epilogue);
+    b.task("control", 1, body);
+    standard_outputs(
+        b,
+        u,
+        sigma,
+        u_c,
+        u_s,
+        "The part v(k)·z_c of u that does not switch (z = z_c + z_gain·sign(aσ), u = v(k)·z).",
+    );
+    b.output(
+        "k",
+        "The adaptive gain k used in this sample.",
+        Ty::Real,
+        Expr::local(k_now),
+    )
+    .output(
+        "v",
+        "The Nussbaum function value v(k).",
+        Ty::Real,
+        Expr::local(v),
+    )
+    .output("z", "z of (5.3): u = v(k)·z.", Ty::Real, Expr::local(z));
+    b.accessor(
+        "gain",
+        "The adaptive gain k the next sample will use.",
+        Ty::Real,
+        Expr::reg(k),
+    );
+    mp.b.finish().map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

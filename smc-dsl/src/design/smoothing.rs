@@ -48,6 +48,22 @@ impl Switching {
         }
     }
 
+    /// The call of the runtime's switching function on `sigma`, constants folded.
+    pub fn call(&self, sigma: crate::program::Expr) -> crate::program::Expr {
+        use crate::program::{Call, Expr};
+        match *self {
+            Switching::Sign => Expr::call(Call::Sign, vec![sigma]),
+            Switching::Sat { alpha } => Expr::call(Call::Sat, vec![sigma, Expr::Real(alpha)]),
+            Switching::Zinober { delta, .. } => {
+                Expr::call(Call::Zinober, vec![sigma, Expr::Real(delta)])
+            }
+            Switching::NewFractional { delta, delta1, .. } => Expr::call(
+                Call::NewFractionalUnit,
+                vec![sigma, Expr::Real(delta), Expr::Real(delta1)],
+            ),
+        }
+    }
+
     /// f64 value of the (unit-gain) switching function, the reference the generated code and the
     /// runtime are tested against.
     pub fn eval(&self, s: f64) -> f64 {

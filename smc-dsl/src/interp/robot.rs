@@ -2,16 +2,13 @@
 //! `gain_shaped` / `robot_classic`, and the plant M(q)q̈ + C(q, q̇)q̇ + g(q) = ψ(u) with the true
 //! parameters of `simulate:`, both evaluated in f64 from the IR.
 //!
-//! Why: `smc sim` must simulate a robot description without compiling Rust. The per-sample
-//! expressions (σ, u_c, [|E| r̄], [|E_d| r̄]) come from [`step_exprs`], the function the code
-//! generator builds its block from, and the phase logic below mirrors the emitted one line by
-//! line, so the two agree to rounding (tests/tests/interp_robot.rs holds them to 1e-9).
+//! Why: `smc sim` must simulate a robot description without compiling Rust. The controller is
+//! the design's program, evaluated by the [`Machine`]; the plant is the declared M, C, g.
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
+use super::machine::Machine;
 use super::InterpError;
-use crate::codegen::robot::{step_exprs, StepExprs};
-use crate::design::robot::{RobotLaw, Switching};
 use crate::ir::robot::{RobotModel, RobotSim};
 use crate::sym::Id;
 use crate::CompiledRobot;
@@ -35,48 +32,13 @@ pub struct RobotOutput {
     pub fault: bool,
 }
 
-/// The constants of the law after the per-sample expressions, as the generated code folds them.
-#[derive(Clone, Debug)]
-enum Law {
-    Classic {
-        switching: Switching,
-    },
-    GainShaped {
-        /// e^{−T_s/T1}, 1 − e^{−T_s/T1} (LPF1, exact ZOH).
-        a1: Vec<f64>,
-        b1: Vec<f64>,
-        /// e^{−T_s/T2}, (1 − e^{−T_s/T2}) Γ2 K_g (LPF2).
-        a2: Vec<f64>,
-        b2: Vec<f64>,
-        alpha: f64,
-        t1: Vec<f64>,
-        rho: Vec<f64>,
-    },
-}
-
-/// The controller's memory (the fields of the generated struct).
-#[derive(Clone, Debug)]
-struct Memory {
-    sliding: bool,
-    started: bool,
-    reached: Vec<bool>,
-    prev_sigma: Vec<f64>,
-    k: Vec<f64>,
-    uv: Vec<f64>,
-    t_r: f64,
-    faults: u32,
-}
-
 /// An interpreted robot controller and its plant truth.
 #[derive(Clone, Debug)]
 pub struct RobotInterpreter {
     model: RobotModel,
-    exprs: StepExprs,
+    machine: Machine,
     /// C(q, q̇) q̇ + g(q) per joint, in the physical parameters.
     bias: Vec<Id>,
-    law: Law,
-    eps: Vec<f64>,
-    memory: Memory,
     /// True parameters from `at` on: the base truth first, then the surges in time order.
     phases: Vec<(f64, Vec<f64>)>,
 }
@@ -86,10 +48,10 @@ impl RobotInterpreter {
     /// nominal parameters without one).
     pub fn new(c: &CompiledRobot) -> Result<Self, InterpError> {
         let mut model = c.model.clone();
-        let d = &c.design;
         let n = model.n();
+        let machine = Machine::new(c.design.program.clone(), model.arena.clone())
+            .map_err(|e| InterpError::Eval(e.to_string()))?;
         let mut arena = model.arena.clone();
-        let exprs = step_exprs(&model, d, &mut arena).map_err(InterpError::Eval)?;
         let mut bias = Vec::new();
         for i in 0..n {
             let mut s = model.gravity[i];
@@ -100,30 +62,6 @@ impl RobotInterpreter {
             bias.push(s);
         }
         model.arena = arena;
-        let ts = model.sample_time;
-        let law = match &d.law {
-            RobotLaw::Classic(sw) => Law::Classic {
-                switching: sw.clone(),
-            },
-            RobotLaw::GainShaped {
-                t1,
-                t2,
-                gamma2,
-                kg,
-                alpha,
-                rho,
-            } => Law::GainShaped {
-                a1: t1.iter().map(|&t| (-ts / t).exp()).collect(),
-                b1: t1.iter().map(|&t| 1.0 - (-ts / t).exp()).collect(),
-                a2: t2.iter().map(|&t| (-ts / t).exp()).collect(),
-                b2: (0..n)
-                    .map(|i| (1.0 - (-ts / t2[i]).exp()) * gamma2[i] * kg[i])
-                    .collect(),
-                alpha: *alpha,
-                t1: t1.clone(),
-                rho: rho.clone(),
-            },
-        };
         let nominal: Vec<f64> = model.params.iter().map(|p| p.nominal).collect();
         let mut phases = vec![(
             f64::NEG_INFINITY,
@@ -146,21 +84,9 @@ impl RobotInterpreter {
             }
         }
         Ok(RobotInterpreter {
-            memory: Memory {
-                sliding: false,
-                started: false,
-                reached: vec![false; n],
-                prev_sigma: vec![0.0; n],
-                k: vec![0.0; n],
-                uv: vec![0.0; n],
-                t_r: 0.0,
-                faults: 0,
-            },
             model,
-            exprs,
+            machine,
             bias,
-            law,
-            eps: d.eps.clone(),
             phases,
         })
     }
@@ -182,12 +108,16 @@ impl RobotInterpreter {
 
     /// The reaching time t_r, once the sliding phase started (gain-shaped law).
     pub fn reaching_time(&self) -> Option<f64> {
-        self.memory.sliding.then_some(self.memory.t_r)
+        self.machine
+            .accessor("reaching_time")
+            .ok()
+            .flatten()
+            .and_then(|v| v.as_real())
     }
 
     /// Fault samples so far.
     pub fn faults(&self) -> u32 {
-        self.memory.faults
+        self.machine.faults()
     }
 
     /// Evaluate `ids` at (t, q, q̇) with the physical parameters `p`, in one pass.
@@ -231,156 +161,23 @@ impl RobotInterpreter {
         }
     }
 
-    fn fault(&mut self) -> RobotOutput {
-        self.memory.faults = self.memory.faults.saturating_add(1);
-        let n = self.joints();
-        RobotOutput {
-            u: vec![0.0; n],
-            sigma: vec![0.0; n],
-            k: vec![0.0; n],
-            uv: vec![0.0; n],
-            gamma1: vec![0.0; n],
-            sliding: false,
-            fault: true,
-        }
-    }
-
     /// One controller sample at `t` for the measured q, q̇, advancing the memory exactly as the
     /// generated `step` does (phase logic, LPF1/LPF2, fault rule).
     pub fn step(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<RobotOutput, InterpError> {
         self.check_len(q)?;
         self.check_len(dq)?;
-        if !(t.is_finite() && q.iter().chain(dq).all(|v| v.is_finite())) {
-            return Ok(self.fault());
-        }
-        let n = self.joints();
-        let nominal: Vec<f64> = self.model.params.iter().map(|p| p.nominal).collect();
-        let x = &self.exprs;
-        let ids: Vec<Id> = [&x.sigma, &x.uc, &x.eb, &x.edb]
-            .into_iter()
-            .flatten()
-            .copied()
-            .collect();
-        let v = self.eval(&ids, t, q, dq, &nominal)?;
-        let (sigma, rest) = v.split_at(n.min(v.len()));
-        let (uc, rest) = rest.split_at(n.min(rest.len()));
-        let (eb, edb) = rest.split_at(n.min(rest.len()));
-        let (sigma, uc, eb, edb) = (sigma.to_vec(), uc.to_vec(), eb.to_vec(), edb.to_vec());
-        let sign = |s: f64| {
-            if s > 0.0 {
-                1.0
-            } else if s < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
-        let mem = &self.memory;
-        let mut u = vec![0.0; n];
-        let mut gamma1 = vec![0.0; n];
-        let (k_now, uv_now, sliding, entering, reached, next_k, next_uv) = match &self.law {
-            Law::Classic { switching } => {
-                let k: Vec<f64> = (0..n).map(|i| eb[i] + self.eps[i]).collect();
-                for i in 0..n {
-                    let s = match switching {
-                        Switching::Sign => sign(sigma[i]),
-                        Switching::Sat(phi) => (sigma[i] * (1.0 / phi[i])).clamp(-1.0, 1.0),
-                    };
-                    u[i] = uc[i] + -k[i] * s;
-                }
-                let z = vec![0.0; n];
-                (
-                    k,
-                    z.clone(),
-                    false,
-                    false,
-                    mem.reached.clone(),
-                    z.clone(),
-                    z,
-                )
-            }
-            Law::GainShaped {
-                a1,
-                b1,
-                a2,
-                b2,
-                alpha,
-                t1,
-                rho,
-            } => {
-                let reached: Vec<bool> = (0..n)
-                    .map(|i| mem.reached[i] || (mem.started && sigma[i] * mem.prev_sigma[i] <= 0.0))
-                    .collect();
-                let entering = !mem.sliding && reached.iter().all(|r| *r);
-                let k: Vec<f64> = (0..n)
-                    .map(|i| {
-                        if mem.sliding {
-                            mem.k[i]
-                        } else {
-                            eb[i] + self.eps[i]
-                        }
-                    })
-                    .collect();
-                let uv: Vec<f64> = if mem.sliding {
-                    mem.uv.clone()
-                } else {
-                    vec![0.0; n]
-                };
-                let us: Vec<f64> = sigma.iter().map(|&s| -sign(s)).collect();
-                for i in 0..n {
-                    gamma1[i] = alpha * eb[i] + t1[i] * edb[i] + rho[i];
-                    u[i] = uc[i] + k[i] * us[i] + uv[i];
-                }
-                let sliding = mem.sliding || entering;
-                let (next_k, next_uv) = if sliding {
-                    (
-                        (0..n)
-                            .map(|i| a2[i] * k[i] + b2[i] * sigma[i].abs())
-                            .collect(),
-                        (0..n)
-                            .map(|i| a1[i] * uv[i] + b1[i] * gamma1[i] * us[i])
-                            .collect(),
-                    )
-                } else {
-                    (k.clone(), vec![0.0; n])
-                };
-                (k, uv, sliding, entering, reached, next_k, next_uv)
-            }
-        };
-        for (i, x) in u.iter_mut().enumerate() {
-            let s = self.limit(i);
-            let mx = if s.is_finite() { s } else { f64::MAX };
-            *x = x.max(-mx).min(mx);
-        }
-        let finite = u
-            .iter()
-            .chain(&sigma)
-            .chain(&k_now)
-            .chain(&gamma1)
-            .all(|v| v.is_finite());
-        if !finite {
-            return Ok(self.fault());
-        }
-        if let Law::GainShaped { .. } = self.law {
-            let mem = &mut self.memory;
-            if entering {
-                mem.t_r = t;
-            }
-            mem.sliding = sliding;
-            mem.started = true;
-            mem.reached = reached;
-            mem.prev_sigma = sigma.clone();
-            mem.k = next_k;
-            mem.uv = next_uv;
-        }
+        let s = self
+            .machine
+            .step(t, &[q, dq])
+            .map_err(|e| InterpError::Eval(e.to_string()))?;
         Ok(RobotOutput {
-            u,
-            sigma,
-            k: k_now,
-            uv: uv_now,
-            gamma1,
-            sliding,
-            fault: false,
+            u: s.reals("u"),
+            sigma: s.reals("sigma"),
+            k: s.reals("k"),
+            uv: s.reals("uv"),
+            gamma1: s.reals("gamma1"),
+            sliding: s.get("sliding").and_then(|v| v.as_bool()).unwrap_or(false),
+            fault: s.fault,
         })
     }
 

@@ -141,7 +141,7 @@ pub fn exercise() -> f64 {
     acc += f64::from(o.u[0] + o.u[1] + o.sigma[0] + o.u_c[1] + o.u_s[0]) + f64::from(u8::from(o.fault));
     h.reset();
     acc += f64::from(h.faults()) + f64::from(LintHinf2::SAMPLE_TIME) + LintHinf2::STATES.len() as f64;
-    acc += f64::from(LintHinf2::p_schedule(0.3).map_or(0.0, |p| p.0[0] + p.1[2]) + LintHinf2::P_TABLE[0][0]);
+    acc += f64::from(LintHinf2::P_TABLE.lookup(0.3).map_or(0.0, |p| p.0[0] + p.1[2]) + LintHinf2::P_TABLE.cells()[0].0[0]);
     acc += f64::from(LintHinf2::reference(0.0)[0]) + LintHinf2::sim_plant(0.0, &LintHinf2::SIM_X0, [0.0, 0.0])[0];
     acc += LintHinf2::sim_disturbance(0.0, &LintHinf2::SIM_X0)[0] + LintHinf2::SIM_T_END + f64::from(LintHinf2::SIM_SUBSTEPS);
     acc += LintHinf2::SIM_BAND.unwrap_or(0.0) + LintHinf2::SIM_SURGES.len() as f64;

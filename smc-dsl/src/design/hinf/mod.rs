@@ -27,6 +27,7 @@ pub mod bound;
 pub mod cascade;
 pub mod nonlinear;
 pub mod phi;
+pub mod program;
 pub mod riccati;
 pub mod schedule;
 
@@ -101,6 +102,8 @@ pub struct HinfDesign {
     pub cascade: cascade::Cascade,
     /// Design report.
     pub report: DesignReport,
+    /// The controller program.
+    pub program: crate::program::Program,
 }
 
 /// What the code generator needs of a scheduled P.
@@ -879,7 +882,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         laws.push((
             "P".into(),
             format!(
-                "P̂({0}) = p_schedule({0}), linear in P_TABLE ({1} nodes on [{2}, {3}]); __smc_p_i_j are its entries, __smc_dp_i_j their derivatives in {0}",
+                "P̂({0}) = P_TABLE.lookup({0}), linear in P_TABLE ({1} nodes on [{2}, {3}]); __smc_p_i_j are its entries, __smc_dp_i_j their derivatives in {0}",
                 table.var_name,
                 table.nodes.len(),
                 table.lo,
@@ -925,7 +928,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             (p_mid, f64::NAN, Some(sch))
         }
     };
-    Some(HinfDesign {
+    let mut d = HinfDesign {
         sigma,
         u_c,
         u_s,
@@ -935,7 +938,18 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         solver_seconds,
         cascade: c,
         report,
-    })
+        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
+            .program()
+            .clone(),
+    };
+    match program::hinf_program(m, &d) {
+        Ok(p) => d.program = p,
+        Err(e) => {
+            diags.error(m.scheme.span, e);
+            return None;
+        }
+    }
+    Some(d)
 }
 
 #[cfg(test)]

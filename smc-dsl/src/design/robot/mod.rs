@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod model_checks;
+pub mod program;
 pub mod recovery;
 pub mod regressor;
 
@@ -86,6 +87,8 @@ pub struct RobotDesign {
     pub lambda_max: f64,
     /// The report.
     pub report: DesignReport,
+    /// The controller program.
+    pub program: crate::program::Program,
 }
 
 fn list(
@@ -502,7 +505,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
         derived,
         laws: Vec::new(),
     };
-    Some(RobotDesign {
+    let mut d = RobotDesign {
         law,
         lambda,
         eps,
@@ -513,7 +516,20 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
         qr_syms: qr,
         lambda_max,
         report,
-    })
+        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
+            .program()
+            .clone(),
+    };
+    let mut arena = m.arena.clone();
+    match program::robot_program(m, &d, &mut arena) {
+        Ok(p) => d.program = p,
+        Err(e) => {
+            diags.error(m.scheme.span, e);
+            return None;
+        }
+    }
+    m.arena = arena;
+    Some(d)
 }
 
 /// What would satisfy a failed hard check of the robot form, for its error message.

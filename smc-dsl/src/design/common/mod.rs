@@ -1,0 +1,3 @@
+//! Services every scheme shares: the controller-program skeleton of a state-space model, …
+
+pub mod program;
