@@ -14,7 +14,7 @@
 //! diagnostic (`error: …`, ` --> file:line:col`, the source line and carets), so a build script can
 //! print it and exit instead of panicking with a debug dump.
 
-use crate::{compile_any_str, format_code, CodegenOptions, Scalar};
+use crate::{compile_str, format_code, CodegenOptions, Scalar};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -157,12 +157,12 @@ fn header(path: &Path) -> String {
 /// Compile description text of either form (SISO or robot) to a formatted Rust file (header
 /// included). `path` labels diagnostics.
 pub fn compile_source(src: &str, path: &Path, opts: CodegenOptions) -> Result<String, BuildError> {
-    let compiled = compile_any_str(src, opts).map_err(|e| BuildError::Compile {
+    let compiled = compile_str(src, opts).map_err(|e| BuildError::Compile {
         path: path.to_path_buf(),
         count: e.clone().into_iter().count(),
         rendered: render_diagnostics(&e, &path.display().to_string(), src),
     })?;
-    let code = format_code(compiled.code()).map_err(|e| BuildError::Format {
+    let code = format_code(&compiled.code).map_err(|e| BuildError::Format {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;

@@ -8,16 +8,17 @@
 //! declared disturbance, surges).
 //!
 //! Multi-input designs (m > 1) are stepped with [`Interpreter::step_vec`] (one entry per input);
-//! [`Interpreter::step`] is the single-input view of the same sample.
+//! [`Interpreter::step`] is the single-input view of the same sample. A robot-form model's state
+//! is q then q̇; its controller takes them as two arguments, which the interpreter splits.
 
 pub mod machine;
 pub mod robot;
+mod truth;
 
-use crate::codegen::sim::true_plant;
-use crate::design::Design;
 use crate::ir::Model;
-use crate::sym::Id;
 use crate::Compiled;
+pub use truth::solve;
+use truth::Truth;
 
 /// Why an interpreter could not be built or evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -83,63 +84,25 @@ struct Sample {
     u_v: f64,
 }
 
-/// The plant truth in force from `at` on.
-#[derive(Debug, Clone)]
-struct Phase {
-    at: f64,
-    rhs: Vec<Id>,
-}
-
 /// An interpreted controller (and, with `simulate:`, its plant truth).
 #[derive(Debug, Clone)]
 pub struct Interpreter {
     model: Model,
     machine: machine::Machine,
-    inputs: Vec<Id>,
-    /// Base truth first, then the surges in time order.
-    phases: Vec<Phase>,
+    truth: Truth,
 }
 
 impl Interpreter {
     /// Build from a compiled description. The plant truth is built when `simulate:` is present.
     pub fn new(c: &Compiled) -> Result<Self, InterpError> {
         let mut model = c.model.clone();
-        let program = match &c.design {
-            Design::Classic(d) => &d.program,
-            Design::Filtering(d) => &d.program,
-            Design::Integral(d) => &d.program,
-            Design::Nussbaum(d) => &d.program,
-            Design::Hinf(d) => &d.program,
-        };
-        let machine = machine::Machine::new(program.clone(), model.arena.clone())
+        let machine = machine::Machine::new(c.design.program().clone(), model.arena.clone())
             .map_err(|e| InterpError::Eval(e.to_string()))?;
-        let inputs = model.inputs.iter().map(|u| u.id).collect();
-        let mut phases = Vec::new();
-        if let Some(spec) = model.simulate.clone() {
-            let base =
-                true_plant(&mut model, &spec, &spec.disturbance).map_err(InterpError::Eval)?;
-            phases.push(Phase {
-                at: f64::NEG_INFINITY,
-                rhs: base,
-            });
-            let mut surges = spec.surges.clone();
-            surges.sort_by(|a, b| a.at.total_cmp(&b.at));
-            for sg in &surges {
-                let mut dist = spec.disturbance.clone();
-                for (i, e) in &sg.disturbance {
-                    if let Some(slot) = dist.get_mut(*i) {
-                        *slot = *e;
-                    }
-                }
-                let rhs = true_plant(&mut model, &spec, &dist).map_err(InterpError::Eval)?;
-                phases.push(Phase { at: sg.at, rhs });
-            }
-        }
+        let truth = Truth::new(&mut model)?;
         Ok(Interpreter {
             model,
             machine,
-            inputs,
-            phases,
+            truth,
         })
     }
 
@@ -153,7 +116,7 @@ impl Interpreter {
         &self.machine
     }
 
-    /// Number of states.
+    /// Number of states (2n for a robot of n joints: q then q̇).
     pub fn states(&self) -> usize {
         self.model.states.len()
     }
@@ -170,26 +133,7 @@ impl Interpreter {
 
     /// Whether the description declared a plant truth (`simulate:`).
     pub fn has_plant(&self) -> bool {
-        !self.phases.is_empty()
-    }
-
-    fn eval(&self, e: Id, t: f64, x: &[f64], u: &[f64]) -> Result<f64, InterpError> {
-        let m = &self.model;
-        let env = |id: Id| -> Option<f64> {
-            if id == m.t {
-                return Some(t);
-            }
-            if let Some(i) = self.inputs.iter().position(|s| *s == id) {
-                return Some(u.get(i).copied().unwrap_or(0.0));
-            }
-            if let Some(i) = m.states.iter().position(|s| s.id == id) {
-                return x.get(i).copied();
-            }
-            m.param_value(id)
-        };
-        m.arena
-            .eval(e, &env)
-            .map_err(|e| InterpError::Eval(e.to_string()))
+        self.truth.is_some(&self.model)
     }
 
     fn check_len(&self, x: &[f64]) -> Result<(), InterpError> {
@@ -239,17 +183,27 @@ impl Interpreter {
     }
 
     /// One controller sample of an m-input controller (m ≥ 1), advancing its memory as
-    /// [`step`](Self::step) does: the `[T; m]` fields of the generated output.
+    /// [`step`](Self::step) does: the `[T; m]` fields of the generated output (`u_c`, `u_s`
+    /// are empty for a program that has no such output, e.g. the robot form).
     pub fn step_vec(&mut self, t: f64, x: &[f64]) -> Result<MimoOutput, InterpError> {
         Ok(self.sample(t, x)?.out)
     }
 
-    fn sample(&mut self, t: f64, x: &[f64]) -> Result<Sample, InterpError> {
+    /// One sample with every output field of the program.
+    pub fn step_fields(&mut self, t: f64, x: &[f64]) -> Result<machine::Sample, InterpError> {
         self.check_len(x)?;
-        let s = self
-            .machine
-            .step(t, &[x])
-            .map_err(|e| InterpError::Eval(e.to_string()))?;
+        let n = self.model.joints();
+        let r = if n > 0 {
+            let (q, dq) = x.split_at(n);
+            self.machine.step(t, &[q, dq])
+        } else {
+            self.machine.step(t, &[x])
+        };
+        r.map_err(|e| InterpError::Eval(e.to_string()))
+    }
+
+    fn sample(&mut self, t: f64, x: &[f64]) -> Result<Sample, InterpError> {
+        let s = self.step_fields(t, x)?;
         Ok(Sample {
             out: MimoOutput {
                 u: s.reals("u"),
@@ -266,32 +220,46 @@ impl Interpreter {
     /// [`tracking_error`](Self::tracking_error) measures anything: without one the plant is
     /// written in error coordinates (chapter 4) or regulated to the origin, and the error is 0.
     pub fn has_reference(&self) -> bool {
-        self.model
-            .reference
-            .as_ref()
-            .is_some_and(|r| !r.signals.is_empty())
+        !self.model.reference_signals().is_empty()
     }
 
-    /// The tracking error e1 = x1 − x1d(t) (0 when there is no reference).
-    pub fn tracking_error(&self, t: f64, x: &[f64]) -> Result<f64, InterpError> {
-        self.check_len(x)?;
+    /// The reference values at `t` (q_d(t) for the robot form; x_d(t) of an explicit reference;
+    /// the reference model's current state).
+    pub fn reference(&self, t: f64) -> Result<Vec<f64>, InterpError> {
         let Some(r) = self.model.reference.as_ref() else {
-            return Ok(0.0);
+            return Ok(Vec::new());
         };
-        let x1 = x.first().copied().unwrap_or(0.0);
         if r.model.is_some() {
-            // a reference model lives in the controller: its state at this sample
-            let xd = self
+            return Ok(self
                 .machine
                 .register("xd")
                 .map(|v| v.reals())
-                .unwrap_or_default();
-            return Ok(x1 - xd.first().copied().unwrap_or(f64::NAN));
+                .unwrap_or_default());
         }
-        let Some(&r) = r.signals.first() else {
+        let z = vec![0.0; self.states()];
+        truth::eval_at(&self.model, &r.signals, t, &z, &[], None)
+    }
+
+    /// The tracking error (0 when there is no reference): e1 = x1 − x1d(t) for a state-space
+    /// plant, max_i |q_i − q_d,i(t)| over the joints for the robot form.
+    pub fn tracking_error(&self, t: f64, x: &[f64]) -> Result<f64, InterpError> {
+        self.check_len(x)?;
+        if !self.has_reference() {
             return Ok(0.0);
-        };
-        Ok(x1 - self.eval(r, t, x, &[])?)
+        }
+        let xd = self.reference(t)?;
+        let n = self.model.joints();
+        if n > 0 {
+            return Ok(x.iter().zip(&xd).take(n).fold(0.0, |m: f64, (a, b)| {
+                let e = (a - b).abs();
+                if e.is_nan() || m.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(e)
+                }
+            }));
+        }
+        Ok(x.first().copied().unwrap_or(0.0) - xd.first().copied().unwrap_or(f64::NAN))
     }
 
     /// The true plant ẋ = f(t, x, u) with the disturbance (and surge) in force at `t`, written
@@ -317,16 +285,6 @@ impl Interpreter {
                 u.len()
             )));
         }
-        let phase = self
-            .phases
-            .iter()
-            .rev()
-            .find(|p| t >= p.at)
-            .or(self.phases.first())
-            .ok_or(InterpError::NoSimulation)?;
-        for (o, &r) in out.iter_mut().zip(&phase.rhs) {
-            *o = self.eval(r, t, x, u)?;
-        }
-        Ok(())
+        self.truth.derivative(&self.model, t, x, u, out)
     }
 }

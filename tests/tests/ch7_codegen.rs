@@ -97,7 +97,7 @@ fn generated(source: &str, scalar: Scalar) -> String {
     let opts = CodegenOptions {
         scalar: Some(scalar),
     };
-    let compiled = match smc_dsl::compile_robot_str(source, opts) {
+    let compiled = match smc_dsl::compile_str(source, opts) {
         Ok(c) => c,
         Err(e) => panic!("an example description failed to compile: {e}"),
     };

@@ -71,7 +71,7 @@ fn theorem_7_2_conditions() {
     ] {
         assert!(r.check(id).is_some_and(|c| c.pass), "{id}");
     }
-    let e = smc_dsl::compile_robot_str(
+    let e = smc_dsl::compile_str(
         &ArmGainShaped::SOURCE
             .replace("T2 : [0.1 , 0.1]", "T2 : [0.05 , 0.1]")
             .replace("T2: [0.1, 0.1]", "T2: [0.05, 0.1]"),
@@ -88,7 +88,7 @@ fn the_printed_coriolis_matrix_is_rejected() {
         "[- m2 * l1 * lc2 * sin(q2)* dq1, 0]",
     );
     assert_ne!(src, ArmGainShaped::SOURCE, "the replacement must hit");
-    let e = smc_dsl::compile_robot_str(&src, Default::default()).expect_err("rejected");
+    let e = smc_dsl::compile_str(&src, Default::default()).expect_err("rejected");
     assert!(e.to_string().contains("robot.skew"), "{e}");
 }
 

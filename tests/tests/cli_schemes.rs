@@ -312,9 +312,7 @@ fn the_build_script_api_takes_the_robot_form() {
     assert_eq!(written.len(), 2);
     let code = std::fs::read_to_string(d.join("arm_gain_shaped.rs")).expect("written");
     syn::parse_file(&code).expect("parses");
-    assert!(
-        code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2]")
-    );
+    assert!(code.contains("pub struct ArmGainShaped") && code.contains("prev_sigma: [f32; 2]"));
 }
 
 /// The per-channel part of a multi-input `smc sim --json`: (input, max |σ_j| after reaching,

@@ -12,7 +12,7 @@
 use std::collections::BTreeSet;
 use syn::visit::Visit;
 
-use smc_dsl::{AnyCompiled, CodegenOptions};
+use smc_dsl::{CodegenOptions, Compiled};
 
 /// Every identifier bound by a pattern inside function bodies (`let`, closure parameters, `for`,
 /// `match` arms), not the function parameters themselves.
@@ -36,19 +36,15 @@ impl<'ast> Visit<'ast> for Bindings {
     }
 }
 
-fn compiled(src: &str) -> AnyCompiled {
-    match smc_dsl::compile_any_str(src, CodegenOptions::default()) {
+fn compiled(src: &str) -> Compiled {
+    match smc_dsl::compile_str(src, CodegenOptions::default()) {
         Ok(c) => c,
         Err(e) => panic!("a shipped description failed to compile: {e}"),
     }
 }
 
-fn symbol_names(c: &AnyCompiled) -> BTreeSet<String> {
-    let arena = match c {
-        AnyCompiled::Siso(c) => &c.model.arena,
-        AnyCompiled::Robot(c) => &c.model.arena,
-    };
-    arena.symbol_names().map(str::to_owned).collect()
+fn symbol_names(c: &Compiled) -> BTreeSet<String> {
+    c.model.arena.symbol_names().map(str::to_owned).collect()
 }
 
 fn all_sources() -> Vec<(String, String)> {
@@ -95,7 +91,7 @@ fn every_generated_local_is_prefixed_or_a_description_name() {
     let mut bad = Vec::new();
     for (name, src) in &sources {
         let c = compiled(src);
-        let file: syn::File = match syn::parse2(c.code().clone()) {
+        let file: syn::File = match syn::parse2(c.code.clone()) {
             Ok(f) => f,
             Err(e) => panic!("{name}: generated code does not parse: {e}"),
         };
@@ -144,7 +140,7 @@ fn rename_idents(src: &str, map: &[(&str, &str)]) -> String {
 }
 
 fn formatted(src: &str) -> String {
-    match smc_dsl::format_code(compiled(src).code()) {
+    match smc_dsl::format_code(&compiled(src).code) {
         Ok(s) => s,
         Err(e) => panic!("generated code does not format: {e}"),
     }

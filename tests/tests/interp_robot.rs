@@ -6,7 +6,7 @@
 
 #[path = "cli_common.rs"]
 mod common;
-use smc_dsl::interp::robot::RobotInterpreter;
+use smc_dsl::interp::Interpreter;
 use smc_examples::ch7::{self, sim::solve, ArmConventional, ArmGainShaped, ArmSat005};
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -18,8 +18,8 @@ fn rel(a: f64, b: f64) -> f64 {
 /// output and of the plant's accelerations, and whether the sliding phase was reached.
 macro_rules! lockstep {
     ($ty:ty, $src:expr) => {{
-        let c = smc_dsl::compile_robot_str($src, Default::default()).expect("compiles");
-        let mut ip = RobotInterpreter::new(&c).expect("an interpreter");
+        let c = smc_dsl::compile_str($src, Default::default()).expect("compiles");
+        let mut ip = Interpreter::new(&c).expect("an interpreter");
         let mut gen = <$ty>::new();
         let p = ch7::truth2(ch7::DEV_BEFORE);
         let ts = <$ty>::TS;
@@ -28,7 +28,7 @@ macro_rules! lockstep {
         for k in 0..2000 {
             let t = k as f64 * ts;
             let g = gen.step(t, &q, &dq);
-            let i = ip.step(t, &q, &dq).expect("evaluates");
+            let i = ip.step_robot(t, &q, &dq).expect("evaluates");
             assert_eq!((g.fault, g.sliding), (i.fault, i.sliding), "t = {t}");
             slid |= g.sliding;
             for j in 0..2 {
@@ -47,8 +47,7 @@ macro_rules! lockstep {
             let tau = <$ty>::saturate(&g.u);
             let acc = solve(<$ty>::mass_matrix(&p, &q), [tau[0] - b[0], tau[1] - b[1]]);
             let (mass, bias) = ip.mass_and_bias(&p, &q, &dq).expect("evaluates");
-            let acc_i =
-                smc_dsl::interp::robot::solve(mass, vec![tau[0] - bias[0], tau[1] - bias[1]]);
+            let acc_i = smc_dsl::interp::solve(mass, vec![tau[0] - bias[0], tau[1] - bias[1]]);
             for j in 0..2 {
                 worst_plant = worst_plant.max(rel(acc[j], acc_i[j]));
             }
@@ -60,12 +59,12 @@ macro_rules! lockstep {
         }
         // a non-finite measurement is a fault sample, never a panic
         assert!(
-            ip.step(1.0, &[f64::NAN, 0.0], &[0.0, 0.0])
+            ip.step_robot(1.0, &[f64::NAN, 0.0], &[0.0, 0.0])
                 .expect("evaluates")
                 .fault
         );
         assert!(
-            ip.step(1.0, &[0.0], &[0.0, 0.0]).is_err(),
+            ip.step_robot(1.0, &[0.0], &[0.0, 0.0]).is_err(),
             "wrong length is an error"
         );
         (worst, worst_plant, slid)

@@ -88,5 +88,5 @@ fn every_spacing_of_the_tolerance_parses_the_same() {
             Some(0.0)
         }
     };
-    assert_eq!(m.arena.eval(m.plant[1], &env).expect("evaluates"), -3.0);
+    assert_eq!(m.arena.eval(m.rhs()[1], &env).expect("evaluates"), -3.0);
 }

@@ -150,7 +150,10 @@ fn compiled_and_interpreted_toy_agree_bit_for_bit() {
     assert_eq!(c.faults(), 1);
     assert_eq!(m.faults(), 1);
     type Toy = generated::ToyTwoRate<8>;
-    assert_eq!((Toy::SAMPLE_TIME, Toy::STATES, Toy::INPUTS), (1e-3, ["x1", "x2"], ["u"]));
+    assert_eq!(
+        (Toy::SAMPLE_TIME, Toy::STATES, Toy::INPUTS),
+        (1e-3, ["x1", "x2"], ["u"])
+    );
     assert_eq!(Toy::REPORT.scheme, "toy");
     c.reset();
     m.reset();

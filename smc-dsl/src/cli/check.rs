@@ -1,6 +1,6 @@
 //! `smc check`: the design report, as a table or JSON.
 
-use crate::{compile_any_str, partial_report, CodegenOptions};
+use crate::{compile_str, partial_report, CodegenOptions};
 use std::io::Write;
 use std::path::Path;
 
@@ -25,8 +25,8 @@ pub(super) fn check(file: &Path, json: bool, out: &mut dyn Write, err: &mut dyn 
         Ok(s) => s,
         Err(code) => return code,
     };
-    let (report, errors) = match compile_any_str(&src, CodegenOptions::default()) {
-        Ok(c) => (Some(c.report().clone()), None),
+    let (report, errors) = match compile_str(&src, CodegenOptions::default()) {
+        Ok(c) => (Some(c.design.report().clone()), None),
         Err(e) => (partial_report(&src), Some(e)),
     };
     let hard_fail = report

@@ -8,8 +8,6 @@
 mod check;
 mod gen;
 mod sim;
-mod sim_mimo;
-mod sim_robot;
 mod svg;
 
 use clap::{Parser, Subcommand, ValueEnum};

@@ -34,8 +34,9 @@ pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStre
         Design::Integral(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
         Design::Hinf(h) => print::print(&h.program, &m.arena, &h.report, scalar)?,
         Design::Nussbaum(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
+        Design::Robot(d) => robot::controller(m, d, scalar)?,
     };
-    if let Some(spec) = &m.simulate {
+    if let (Some(spec), Some(_)) = (&m.simulate, m.ode()) {
         out.extend(sim::simulation_truth(m, spec)?);
     }
     Ok(out)

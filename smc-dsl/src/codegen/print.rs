@@ -858,7 +858,9 @@ impl Printer<'_> {
             if t.divisor > 1 {
                 let d = Literal::u32_suffixed(t.divisor);
                 // `checked_rem`: no `%` a user's clippy would rewrite, and no panic path
-                tasks.extend(quote!(if __tick.checked_rem(#d) == ::core::option::Option::Some(0) { #body }));
+                tasks.extend(
+                    quote!(if __tick.checked_rem(#d) == ::core::option::Option::Some(0) { #body }),
+                );
             } else {
                 tasks.extend(body);
             }

@@ -6,7 +6,7 @@
 use super::report::f64_tokens;
 use super::{emit_scalar, print};
 use crate::design::robot::RobotDesign;
-use crate::ir::robot::RobotModel;
+use crate::ir::Model;
 use crate::ir::Scalar;
 use crate::sym::{emit, Arena, Id};
 use proc_macro2::TokenStream;
@@ -39,10 +39,10 @@ fn idents(p: &str, n: usize) -> Vec<proc_macro2::Ident> {
 }
 
 /// The controller tokens: the program, and the model functions in an `impl` of their own.
-pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<TokenStream, String> {
+pub fn controller(m: &Model, d: &RobotDesign, scalar: Scalar) -> Result<TokenStream, String> {
     let mut out = print::print(&d.program, &m.arena, &d.report, scalar)?;
     let name = print::ident(&m.name)?;
-    let model_fns = model_functions(m, m.n())?;
+    let model_fns = model_functions(m, m.joints())?;
     out.extend(quote! {
         impl #name {
             #model_fns
@@ -53,25 +53,26 @@ pub fn controller(m: &RobotModel, d: &RobotDesign, scalar: Scalar) -> Result<Tok
 
 /// `mass_matrix(p, q)`, `bias(p, q, dq)` = C q̇ + g and `saturate(u)` = ψ(u), in f64 with the
 /// physical parameters as an argument (the simulation truth uses the true values).
-fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
+fn model_functions(m: &Model, n: usize) -> Result<TokenStream, String> {
+    let rp = m.robot_plant();
     let mut a = m.arena.clone();
     let mut outs = Vec::new();
     for i in 0..n {
         for j in 0..n {
-            outs.push((format!("__m{}_{}", i + 1, j + 1), m.mass[i][j]));
+            outs.push((format!("__m{}_{}", i + 1, j + 1), rp.mass[i][j]));
         }
     }
     let mut bias = Vec::new();
     for i in 0..n {
-        let mut s = m.gravity[i];
+        let mut s = rp.gravity[i];
         for k in 0..n {
-            let t = a.mul(m.coriolis[i][k], m.dq[k].id);
+            let t = a.mul(rp.coriolis[i][k], m.dq()[k].id);
             s = a.add(s, t);
         }
         bias.push((format!("__b{}", i + 1), s));
     }
     let mut leaves: Vec<(Id, TokenStream)> = Vec::new();
-    for s in m.q.iter().chain(m.dq.iter()) {
+    for s in m.q().iter().chain(m.dq().iter()) {
         let id = format_ident!("{}", s.name);
         leaves.push((s.id, quote!(#id)));
     }
@@ -95,10 +96,10 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
         .collect()
     };
     let pm = pat(&outs, &mut m.params.iter().map(|p| &p.sym));
-    let qm = pat(&outs, &mut m.q.iter());
+    let qm = pat(&outs, &mut m.q().iter());
     let pb = pat(&bias, &mut m.params.iter().map(|p| &p.sym));
-    let qb = pat(&bias, &mut m.q.iter());
-    let dqb = pat(&bias, &mut m.dq.iter());
+    let qb = pat(&bias, &mut m.q().iter());
+    let dqb = pat(&bias, &mut m.dq().iter());
     let rows: Vec<TokenStream> = (0..n)
         .map(|i| {
             let r: Vec<_> = (0..n)
@@ -109,7 +110,7 @@ fn model_functions(m: &RobotModel, n: usize) -> Result<TokenStream, String> {
         .collect();
     let bs = idents("b", n);
     let np = m.params.len();
-    let sats: Vec<TokenStream> = m
+    let sats: Vec<TokenStream> = rp
         .saturation
         .iter()
         .zip(idents("u", n))

@@ -9,6 +9,7 @@ use quote::{format_ident, quote};
 
 /// The plant right-hand side with true parameters and the disturbance `dist` substituted.
 pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
+    let rhs = m.rhs().to_vec();
     let a = &mut m.arena;
     let mut sub: Vec<(Id, Id)> = m
         .params
@@ -23,7 +24,7 @@ pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>,
             .map(|(w, d)| (w.sym.id, *d)),
     );
     let mut out = Vec::new();
-    for &r in &m.plant {
+    for &r in &rhs {
         // the disturbance itself may use parameters: substitute twice
         let once = a.substitute(r, &sub).map_err(|e| e.to_string())?;
         out.push(a.substitute(once, &sub).map_err(|e| e.to_string())?);

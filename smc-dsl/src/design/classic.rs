@@ -66,13 +66,13 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     let u = m.inputs[0].id;
     // chain of integrators: dot(x_i) = x_{i+1}
     for i in 0..n.saturating_sub(1) {
-        if m.plant[i] != m.states[i + 1].id {
+        if m.rhs()[i] != m.states[i + 1].id {
             let (a, b) = (&m.states[i].name, &m.states[i + 1].name);
             diags.error(
                 m.plant_span,
                 format!(
                     "the plant is not a chain of integrators (thesis (2.1)/(6.1)): `dot({a})` must be `{b}`, found `{}`",
-                    m.arena.display(m.plant[i])
+                    m.arena.display(m.rhs()[i])
                 ),
             );
             return None;
@@ -92,6 +92,7 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         );
         return None;
     };
+    let rhs = m.rhs().to_vec();
     let a = &mut m.arena;
     // ∂σ/∂e_n must be a nonzero constant (thesis §2.2 B)
     let den = match a.diff(surface.in_errors, m.errors[n - 1].id) {
@@ -144,9 +145,9 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
             return None;
         }
     };
-    for i in 0..n {
-        let d = a.diff(sigma, m.states[i].id).ok()?;
-        let term = a.mul(d, m.plant[i]);
+    for (state, f) in m.states.iter().zip(rhs) {
+        let d = a.diff(sigma, state.id).ok()?;
+        let term = a.mul(d, f);
         sdot = a.add(sdot, term);
     }
     // a reference model moves x_d along ψ (2.2): σ̇ gains Σ ∂σ/∂x_id · ψ_i
@@ -414,7 +415,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         checks.push(c);
     }
     for p in &m.params {
-        let in_plant = m.plant.iter().any(|&r| m.arena.depends_on(r, p.sym.id));
+        let in_plant = m.rhs().iter().any(|&r| m.arena.depends_on(r, p.sym.id));
         if p.interval.lo < p.interval.hi && in_plant {
             checks.push(Check {
                 id: format!("params.{}", p.sym.name),

@@ -39,9 +39,10 @@ pub(super) fn plant_parts(
 ) -> Option<PlantParts> {
     let mi = m.inputs.len();
     let us: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
+    let rhs = m.rhs().to_vec();
     let a: &mut Arena = &mut m.arena;
     let zero = a.num(0.0);
-    let plant: Vec<Id> = m.plant.clone();
+    let plant: Vec<Id> = rhs;
     let sub_p: Vec<(Id, Id)> = m
         .params
         .iter()

@@ -50,6 +50,8 @@ pub enum Design {
     Hinf(Box<hinf::HinfDesign>),
     /// Nussbaum-gain adaptive VSC for an unknown control direction (chapter 5).
     Nussbaum(nussbaum::NussbaumDesign),
+    /// Gain-shaped (or conventional) SMC of the robot form (chapter 7).
+    Robot(Box<robot::RobotDesign>),
 }
 
 impl Design {
@@ -61,13 +63,51 @@ impl Design {
             Design::Integral(d) => &d.report,
             Design::Hinf(d) => &d.report,
             Design::Nussbaum(d) => &d.report,
+            Design::Robot(d) => &d.report,
+        }
+    }
+
+    /// The controller program.
+    pub fn program(&self) -> &crate::program::Program {
+        match self {
+            Design::Classic(d) => &d.program,
+            Design::Filtering(d) => &d.program,
+            Design::Integral(d) => &d.program,
+            Design::Hinf(d) => &d.program,
+            Design::Nussbaum(d) => &d.program,
+            Design::Robot(d) => &d.program,
         }
     }
 }
 
 /// Design the scheme the model names. Hard check failures are errors at the construct's span.
 pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
+    let robot_scheme = robot::ROBOT_SCHEMES.contains(&m.scheme.name.as_str());
+    if m.robot().is_some() != robot_scheme && !m.scheme.name.is_empty() {
+        let msg = if robot_scheme {
+            format!(
+                "scheme `{}` designs for the robot form; declare the plant with `robot: {{ … }}` (or choose one of: {})",
+                m.scheme.name,
+                SCHEMES.join(", ")
+            )
+        } else if SCHEMES.contains(&m.scheme.name.as_str()) {
+            format!(
+                "scheme `{}` designs for a plant declared with `plant: {{ dot(x) = … }}`; the robot form takes one of: {}",
+                m.scheme.name,
+                robot::ROBOT_SCHEMES.join(", ")
+            )
+        } else {
+            format!(
+                "unknown robot scheme `{}`; expected one of: {}",
+                m.scheme.name,
+                robot::ROBOT_SCHEMES.join(", ")
+            )
+        };
+        diags.error(m.scheme.span, msg);
+        return None;
+    }
     let d = match m.scheme.name.as_str() {
+        _ if robot_scheme => robot::design_robot(m, diags).map(|d| Design::Robot(Box::new(d))),
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
         "integral" => integral::design_integral(m, diags).map(Design::Integral),
@@ -100,7 +140,11 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
                 c.lhs,
                 c.rhs,
                 c.margin,
-                remedy(&c.id)
+                if robot_scheme {
+                    robot::remedy(&c.id)
+                } else {
+                    remedy(&c.id)
+                }
             ),
         );
     }

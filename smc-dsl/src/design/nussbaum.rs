@@ -115,7 +115,8 @@ fn sampled_means(v: &dyn Fn(f64) -> Option<f64>, s_max: f64) -> (f64, f64, f64) 
 fn input_gain(m: &mut Model, diags: &mut Diagnostics) -> Option<(usize, f64)> {
     let n = m.states.len();
     let u = m.inputs.first()?.id;
-    let last = *m.plant.get(n.checked_sub(1)?)?;
+    let last = *m.rhs().get(n.checked_sub(1)?)?;
+    let rhs = m.rhs().to_vec();
     let a = &mut m.arena;
     let gain = a.diff(last, u).ok()?;
     let gain = a.simplify(gain).map(|r| r.0).unwrap_or(gain);
@@ -153,7 +154,7 @@ fn input_gain(m: &mut Model, diags: &mut Diagnostics) -> Option<(usize, f64)> {
     };
     // b must appear nowhere but in front of u
     let zero = a.num(0.0);
-    for (j, &r) in m.plant.iter().enumerate() {
+    for (j, &r) in rhs.iter().enumerate() {
         let Ok(rest) = a.substitute(r, &[(u, zero)]) else {
             return None;
         };
@@ -304,7 +305,7 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
             );
             return None;
         };
-        let deriv = m.arena.diff(m.plant[m.states.len() - 1], w.sym.id).ok()?;
+        let deriv = m.arena.diff(m.rhs()[m.states.len() - 1], w.sym.id).ok()?;
         if m.arena.depends_on(deriv, b.sym.id) {
             diags.error(
                 span,

@@ -3,7 +3,6 @@
 pub mod lower;
 pub mod model;
 pub mod names;
-pub mod robot;
 
 pub use lower::lower;
 pub use lower::lower_robot;

@@ -128,13 +128,16 @@ pub struct SchemeDecl {
     pub span: SpanRange,
 }
 
-/// A disturbance change at a given time (for the simulation truth).
+/// A change of the simulation truth at a given time: new disturbance signals and/or new true
+/// parameter values (thesis §2.5's disturbance surge, §7.5's link-2 deviation at 2.5 s).
 #[derive(Clone, Debug)]
 pub struct Surge {
     /// When it happens.
     pub at: f64,
     /// New disturbance signals, one per uncertainty (by index).
     pub disturbance: Vec<(usize, Id)>,
+    /// New true parameter values (parameter index, value), in force from `at` on.
+    pub params: Vec<(usize, f64)>,
 }
 
 /// The simulation truth: what `smc sim` and the examples integrate.
@@ -154,6 +157,34 @@ pub struct SimSpec {
     pub surges: Vec<Surge>,
     /// Precision band ε for the reaching-time metric.
     pub band: Option<f64>,
+}
+
+/// The plant, in the form it was declared: what a scheme designs for and what the simulation
+/// integrates.
+#[derive(Clone, Debug)]
+pub enum Plant {
+    /// ẋ_i = f_i(x, u, η, t), one right-hand side per state: a chain of integrators (2.1), the
+    /// control-affine form (4.1), the cascaded form (3.1) — schemes read the structure they need.
+    Ode(Vec<Id>),
+    /// M(q)q̈ + C(q, q̇)q̇ + g(q) = ψ(u) (7.1). The model's states are q then q̇.
+    Robot(RobotPlant),
+}
+
+/// The robot form (7.1): n joints, the matrices in q, q̇ and the physical parameters.
+#[derive(Clone, Debug, Default)]
+pub struct RobotPlant {
+    /// Number of joints n (the first n states are q, the next n q̇).
+    pub joints: usize,
+    /// Inertia matrix M(q), row-major n×n.
+    pub mass: Vec<Vec<Id>>,
+    /// Coriolis/centripetal matrix C(q, q̇), n×n.
+    pub coriolis: Vec<Vec<Id>>,
+    /// Gravity torques g(q).
+    pub gravity: Vec<Id>,
+    /// Actuator limits u*_i of ψ (infinite when not declared).
+    pub saturation: Vec<f64>,
+    /// Where `robot:` was written.
+    pub span: SpanRange,
 }
 
 /// A whole resolved controller description.
@@ -183,8 +214,8 @@ pub struct Model {
     pub params: Vec<Param>,
     /// Uncertainties.
     pub uncertainties: Vec<Uncertainty>,
-    /// Plant right-hand sides, one per state (index = state index).
-    pub plant: Vec<Id>,
+    /// The plant.
+    pub plant: Plant,
     /// Where the plant was declared.
     pub plant_span: SpanRange,
     /// Error symbols `e1…en`.
@@ -204,6 +235,57 @@ pub struct Model {
 }
 
 impl Model {
+    /// The right-hand sides ẋ_i = f_i of a plant declared as an ODE (`None` for the robot form).
+    pub fn ode(&self) -> Option<&[Id]> {
+        match &self.plant {
+            Plant::Ode(rhs) => Some(rhs),
+            Plant::Robot(_) => None,
+        }
+    }
+
+    /// [`ode`](Self::ode) for the schemes that only design for that form (the design
+    /// dispatcher refuses the other forms before they run): empty for the robot form.
+    pub fn rhs(&self) -> &[Id] {
+        self.ode().unwrap_or(&[])
+    }
+
+    /// The robot form, if the plant was declared as one.
+    pub fn robot(&self) -> Option<&RobotPlant> {
+        match &self.plant {
+            Plant::Robot(r) => Some(r),
+            Plant::Ode(_) => None,
+        }
+    }
+
+    /// A copy of the robot form of a model the robot schemes design for (the dispatcher only
+    /// hands them robot-form models; any other form reads as a robot with no joints).
+    pub fn robot_plant(&self) -> RobotPlant {
+        self.robot().cloned().unwrap_or_default()
+    }
+
+    /// The number of joints of a robot-form model (0 otherwise).
+    pub fn joints(&self) -> usize {
+        self.robot().map_or(0, |r| r.joints)
+    }
+
+    /// The reference signals (explicit in `t`, or the reference-model symbols); empty without a
+    /// reference. For the robot form: q_d(t) per joint.
+    pub fn reference_signals(&self) -> &[Id] {
+        self.reference.as_ref().map_or(&[][..], |r| &r.signals[..])
+    }
+
+    /// The joint positions q of a robot-form model (empty otherwise).
+    pub fn q(&self) -> &[Symbol] {
+        let n = self.robot().map_or(0, |r| r.joints);
+        self.states.get(..n).unwrap_or(&[])
+    }
+
+    /// The joint velocities q̇ of a robot-form model (empty otherwise).
+    pub fn dq(&self) -> &[Symbol] {
+        let n = self.robot().map_or(0, |r| r.joints);
+        self.states.get(n..2 * n).unwrap_or(&[])
+    }
+
     /// The nominal value of each parameter as a substitution environment.
     pub fn param_value(&self, id: Id) -> Option<f64> {
         self.params

@@ -104,9 +104,10 @@ pub fn extract(
         .iter()
         .map(|p| (p.sym.id, m.arena.num(p.nominal)))
         .collect();
+    let rhs = m.rhs().to_vec();
     let a = &mut m.arena;
     let mut rows = Vec::with_capacity(nx);
-    for &r in &m.plant {
+    for &r in &rhs {
         rows.push(a.substitute(r, &psub).ok()?);
     }
     let (mut x1, mut x2) = (Vec::new(), Vec::new());

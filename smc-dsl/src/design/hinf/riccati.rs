@@ -379,7 +379,7 @@ pub fn scheduled_p(
             }
         }
     }
-    if let Some(iv) = enclose(m, m.plant[si], &unc)
+    if let Some(iv) = enclose(m, m.rhs()[si], &unc)
         .ok()
         .filter(|iv| iv.is_finite())
     {

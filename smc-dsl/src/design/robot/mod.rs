@@ -13,7 +13,7 @@ pub mod regressor;
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
 use super::options::Options;
 use crate::diag::Diagnostics;
-use crate::ir::robot::RobotModel;
+use crate::ir::Model;
 use crate::ir::OptionValue;
 use crate::sym::Id;
 
@@ -132,8 +132,10 @@ fn list(
 }
 
 /// Design a robot-form controller. Hard failures are spanned errors.
-pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<RobotDesign> {
-    let n = m.n();
+pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesign> {
+    let rp = m.robot_plant();
+    let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
+    let n = m.joints();
     let scheme = m.scheme.name.clone();
     if !ROBOT_SCHEMES.contains(&scheme.as_str()) {
         diags.error(
@@ -205,11 +207,11 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
     let params: Vec<Id> = m.params.iter().map(|p| p.sym.id).collect();
     let mut tau = Vec::new();
     for i in 0..n {
-        let mut s = m.gravity[i];
+        let mut s = rp.gravity[i];
         for k in 0..n {
-            let t = a.mul(m.mass[i][k], qr[1][k]);
+            let t = a.mul(rp.mass[i][k], qr[1][k]);
             s = a.add(s, t);
-            let t = a.mul(m.coriolis[i][k], qr[0][k]);
+            let t = a.mul(rp.coriolis[i][k], qr[0][k]);
             s = a.add(s, t);
         }
         tau.push(s);
@@ -221,7 +223,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             Err(bad) => {
                 let text = a.display(bad);
                 diags.error(
-                    m.robot_span,
+                    m.plant_span,
                     format!("the robot model is not linear in its parameters: in row {} of M q̈ + C q̇ + g the subexpression `{text}` puts a parameter inside a function of the state, so no regressor E(q, q̇, q̇_r, q̈_r) separates it; write the model so that every parameter enters as a product factor (e.g. `m2*lc2*cos(q2)`, not `cos(lc2*q2)`)", i + 1),
                 );
                 return None;
@@ -295,8 +297,8 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             let mut d = a.num(0.0);
             for k in 0..n {
                 for (wrt, rate) in [
-                    (m.q[k].id, m.dq[k].id),
-                    (m.dq[k].id, qr[1][k]),
+                    (q_syms[k].id, dq_syms[k].id),
+                    (dq_syms[k].id, qr[1][k]),
                     (qr[0][k], qr[1][k]),
                     (qr[1][k], qr[2][k]),
                 ] {
@@ -332,7 +334,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let mut vals: Vec<(Id, f64)> = Vec::new();
-        for s in m.q.iter().chain(m.dq.iter()) {
+        for s in q_syms.iter().chain(dq_syms.iter()) {
             vals.push((s.id, rng.uniform(-3.0, 3.0)));
         }
         for s in qr.iter().flatten() {
@@ -360,7 +362,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             worst = worst.max(if err.is_nan() { f64::INFINITY } else { err });
         }
     }
-    let span = m.robot_span;
+    let span = m.plant_span;
     checks.push(Check::at_least(
         "regressor.identity",
         "(7.6)",
@@ -493,7 +495,7 @@ pub fn design_robot(m: &mut RobotModel, diags: &mut Diagnostics) -> Option<Robot
             Severity::Hard,
             sspan,
         ));
-        let (c, d) = recovery::theorem_7_3(t1, *alpha, rho, lambda_max, &m.saturation, sspan);
+        let (c, d) = recovery::theorem_7_3(t1, *alpha, rho, lambda_max, &rp.saturation, sspan);
         checks.extend(c);
         derived.extend(d);
     }

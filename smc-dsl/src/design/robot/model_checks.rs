@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::design::checks::{Check, CheckKind, Severity};
-use crate::ir::robot::RobotModel;
+use crate::ir::Model;
 use crate::sym::{Arena, Id};
 use solvers::interval::Interval;
 
@@ -35,11 +35,12 @@ impl Lcg {
 }
 
 /// Symbols that vary in the sound checks: q over [−π, π], parameters over their intervals.
-fn boxes(m: &RobotModel) -> Vec<(Id, Interval)> {
-    let mut v: Vec<(Id, Interval)> =
-        m.q.iter()
-            .map(|s| (s.id, Interval::new(Q_DOMAIN.0, Q_DOMAIN.1)))
-            .collect();
+fn boxes(m: &Model) -> Vec<(Id, Interval)> {
+    let mut v: Vec<(Id, Interval)> = m
+        .q()
+        .iter()
+        .map(|s| (s.id, Interval::new(Q_DOMAIN.0, Q_DOMAIN.1)))
+        .collect();
     v.extend(m.params.iter().map(|p| (p.sym.id, p.interval)));
     v
 }
@@ -302,15 +303,15 @@ fn simplified(a: &mut Arena, e: Id) -> Id {
 
 /// Evaluate at random points of q ∈ [−π, π], q̇ ∈ [−10, 10], parameters in their intervals;
 /// the largest |e| relative to `scale`.
-fn sampled_max(a: &Arena, m: &RobotModel, es: &[Id], scale: &[Id], n: usize) -> f64 {
+fn sampled_max(a: &Arena, m: &Model, es: &[Id], scale: &[Id], n: usize) -> f64 {
     let mut rng = Lcg::new(0x5eed_0007);
     let mut worst: f64 = 0.0;
     for _ in 0..n {
         let mut vals: Vec<(Id, f64)> = Vec::new();
-        for s in &m.q {
+        for s in m.q() {
             vals.push((s.id, rng.uniform(Q_DOMAIN.0, Q_DOMAIN.1)));
         }
-        for s in &m.dq {
+        for s in m.dq() {
             vals.push((s.id, rng.uniform(-DQ_SAMPLE, DQ_SAMPLE)));
         }
         for p in &m.params {
@@ -330,13 +331,15 @@ fn sampled_max(a: &Arena, m: &RobotModel, es: &[Id], scale: &[Id], n: usize) -> 
 }
 
 /// The model checks, and λ̄_max (an upper bound of the largest eigenvalue of M over the box).
-pub fn model_checks(m: &mut RobotModel) -> (Vec<Check>, f64) {
-    let n = m.n();
-    let span = m.robot_span;
+pub fn model_checks(m: &mut Model) -> (Vec<Check>, f64) {
+    let rp = m.robot_plant();
+    let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
+    let n = m.joints();
+    let span = m.plant_span;
     let mut checks = Vec::new();
     let mass: Vec<Vec<Id>> = {
         let a = &mut m.arena;
-        m.mass
+        rp.mass
             .iter()
             .map(|r| r.iter().map(|&e| simplified(a, e)).collect())
             .collect()
@@ -444,12 +447,12 @@ pub fn model_checks(m: &mut RobotModel) -> (Vec<Check>, f64) {
         for j in 0..n {
             let mut md = m.arena.num(0.0);
             for k in 0..n {
-                let d = m.arena.diff(m.mass[i][j], m.q[k].id).unwrap_or(md);
-                let t = m.arena.mul(d, m.dq[k].id);
+                let d = m.arena.diff(rp.mass[i][j], q_syms[k].id).unwrap_or(md);
+                let t = m.arena.mul(d, dq_syms[k].id);
                 md = m.arena.add(md, t);
             }
             let two = m.arena.num(2.0);
-            let two_c = m.arena.mul(two, m.coriolis[i][j]);
+            let two_c = m.arena.mul(two, rp.coriolis[i][j]);
             nmat[i][j] = m.arena.sub(md, two_c);
         }
     }

@@ -10,7 +10,7 @@
 
 use super::{RobotDesign, RobotLaw, Switching};
 use crate::design::common::program::all_finite;
-use crate::ir::robot::RobotModel;
+use crate::ir::Model;
 use crate::program::{
     Bin, Call, ConstValue, Elem, Expr, Init, Len, LocalId, Program, ProgramBuilder, Stmt, Ty,
 };
@@ -32,10 +32,10 @@ pub struct StepExprs {
 
 /// Build [`StepExprs`] in `a`: q_d and its derivatives by differentiation in t, q̇_r, q̈_r, q⃛_r
 /// substituted into E, E_d and u_c.
-pub fn step_exprs(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<StepExprs, String> {
-    let n = m.n();
+pub fn step_exprs(m: &Model, d: &RobotDesign, a: &mut Arena) -> Result<StepExprs, String> {
+    let n = m.joints();
     let mut qd = Vec::new();
-    for &r in &m.reference {
+    for &r in m.reference_signals() {
         let d1 = a.diff(r, m.t).map_err(|e| e.to_string())?;
         let d2 = a.diff(d1, m.t).map_err(|e| e.to_string())?;
         let d3 = a.diff(d2, m.t).map_err(|e| e.to_string())?;
@@ -45,8 +45,8 @@ pub fn step_exprs(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<Step
     let mut sigma = Vec::new();
     for k in 0..n {
         let lam = a.num(d.lambda[k]);
-        let e = a.sub(m.q[k].id, qd[k][0]);
-        let de = a.sub(m.dq[k].id, qd[k][1]);
+        let e = a.sub(m.q()[k].id, qd[k][0]);
+        let de = a.sub(m.dq()[k].id, qd[k][1]);
         let le = a.mul(lam, e);
         let lde = a.mul(lam, de);
         let dqr = a.sub(qd[k][1], le);
@@ -107,8 +107,8 @@ fn unpack(ls: &[LocalId]) -> Vec<Option<LocalId>> {
 
 /// The robot controller's program; the expressions are built in `a` (the model's arena, which
 /// the program's `Eval` ids then refer to).
-pub fn robot_program(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<Program, String> {
-    let n = m.n();
+pub fn robot_program(m: &Model, d: &RobotDesign, a: &mut Arena) -> Result<Program, String> {
+    let n = m.joints();
     let x = step_exprs(m, d, a)?;
     let gain_shaped = matches!(d.law, RobotLaw::GainShaped { .. });
     let mut b = ProgramBuilder::new(&m.name, m.sample_time);
@@ -127,8 +127,8 @@ pub fn robot_program(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<P
             .collect(),
     );
     b.inputs(m.inputs.iter().map(|u| u.name.clone()).collect());
-    let q: Vec<(String, Id)> = m.q.iter().map(|s| (s.name.clone(), s.id)).collect();
-    let dq: Vec<(String, Id)> = m.dq.iter().map(|s| (s.name.clone(), s.id)).collect();
+    let q: Vec<(String, Id)> = m.q().iter().map(|s| (s.name.clone(), s.id)).collect();
+    let dq: Vec<(String, Id)> = m.dq().iter().map(|s| (s.name.clone(), s.id)).collect();
     b.arg(
         "q",
         &q,
@@ -358,7 +358,7 @@ pub fn robot_program(m: &RobotModel, d: &RobotDesign, a: &mut Arena) -> Result<P
     }
     // ψ(u): the actuator limits of (7.1)
     for i in 0..n {
-        let lim = m.saturation[i];
+        let lim = m.robot_plant().saturation[i];
         let v = if lim.is_finite() {
             Expr::local(u[i])
                 .bin(Bin::Max, Expr::Real(-lim))

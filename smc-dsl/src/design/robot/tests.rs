@@ -3,7 +3,25 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::design::checks::CheckKind;
-use crate::{compile_robot_str, CodegenOptions};
+use crate::{compile_str, CodegenOptions};
+
+/// A compiled robot description: the model and the robot design.
+#[derive(Debug)]
+struct Robot {
+    model: crate::ir::Model,
+    design: super::RobotDesign,
+}
+
+fn compile_robot_str(src: &str, opts: CodegenOptions) -> syn::Result<Robot> {
+    let c = compile_str(src, opts)?;
+    match c.design {
+        crate::design::Design::Robot(d) => Ok(Robot {
+            model: c.model,
+            design: *d,
+        }),
+        _ => Err(c.model.span.error("not a robot design")),
+    }
+}
 
 /// The §7.5 arm with C derived from the Christoffel symbols (see `C_PRINTED` for the thesis'
 /// printed matrix).
@@ -127,16 +145,16 @@ fn planar_two_link_matches_the_explicit_model() {
     let pts = [(0.3, 1.1, 0.7, -0.4), (-2.0, 0.2, 1.5, 2.5)];
     for (q1, q2, d1, d2) in pts {
         for (ma, mb) in [(&a.model, &b.model)] {
-            let ev = |m: &crate::ir::robot::RobotModel, e: crate::sym::Id| {
+            let ev = |m: &crate::ir::Model, e: crate::sym::Id| {
                 let vals: Vec<(crate::sym::Id, f64)> = m
                     .params
                     .iter()
                     .map(|p| (p.sym.id, p.nominal))
                     .chain([
-                        (m.q[0].id, q1),
-                        (m.q[1].id, q2),
-                        (m.dq[0].id, d1),
-                        (m.dq[1].id, d2),
+                        (m.q()[0].id, q1),
+                        (m.q()[1].id, q2),
+                        (m.dq()[0].id, d1),
+                        (m.dq()[1].id, d2),
                     ])
                     .collect();
                 m.arena
@@ -145,13 +163,16 @@ fn planar_two_link_matches_the_explicit_model() {
             };
             for i in 0..2 {
                 for j in 0..2 {
-                    let (x, y) = (ev(ma, ma.mass[i][j]), ev(mb, mb.mass[i][j]));
+                    let (x, y) = (
+                        ev(ma, ma.robot_plant().mass[i][j]),
+                        ev(mb, mb.robot_plant().mass[i][j]),
+                    );
                     assert!((x - y).abs() < 1e-12, "M{i}{j}: {x} vs {y}");
                 }
-                let cq = |m: &crate::ir::robot::RobotModel| {
-                    ev(m, m.coriolis[i][0]) * d1
-                        + ev(m, m.coriolis[i][1]) * d2
-                        + ev(m, m.gravity[i])
+                let cq = |m: &crate::ir::Model| {
+                    ev(m, m.robot_plant().coriolis[i][0]) * d1
+                        + ev(m, m.robot_plant().coriolis[i][1]) * d2
+                        + ev(m, m.robot_plant().gravity[i])
                 };
                 assert!((cq(ma) - cq(mb)).abs() < 1e-12, "bias {i}");
             }

@@ -677,7 +677,11 @@ impl Cx {
             }
         }
         match at {
-            Some(at) => Some(Surge { at, disturbance }),
+            Some(at) => Some(Surge {
+                at,
+                disturbance,
+                params: Vec::new(),
+            }),
             None => {
                 if let Some(o) = opts.first() {
                     self.diags.error(o.span, "a surge needs `at: time`");

@@ -247,7 +247,7 @@ impl Cx {
             inputs,
             params,
             uncertainties,
-            plant,
+            plant: Plant::Ode(plant),
             plant_span,
             errors,
             reference,

@@ -1,12 +1,12 @@
 //! Lowering of a robot-form description (chapter 7): `robot: { q, dq, inputs, M, C, g }` or
 //! `robot: planar_revolute { links: n, … }`, the parameters with their intervals, the reference
-//! `q_d(t)` per joint and the scheme.
+//! `q_d(t)` per joint and the scheme, into the one [`Model`] (plant [`Plant::Robot`], states q
+//! then q̇).
 
 use super::*;
-use crate::ir::robot::RobotModel;
 
 /// Lower a description that has a `robot:` entry.
-pub fn lower_robot(desc: &ast::Description) -> syn::Result<RobotModel> {
+pub fn lower_robot(desc: &ast::Description) -> syn::Result<Model> {
     let mut cx = Cx {
         arena: Arena::with_limit(NODE_LIMIT),
         names: Names::default(),
@@ -35,7 +35,7 @@ const ROBOT_KEYS: &[&str] = &[
 ];
 
 impl Cx {
-    fn lower_robot_desc(&mut self, desc: &ast::Description) -> Option<Model2> {
+    fn lower_robot_desc(&mut self, desc: &ast::Description) -> Option<Model> {
         let mut name = None;
         let mut scalar = Scalar::F64;
         let mut sample = None;
@@ -141,44 +141,60 @@ impl Cx {
                 return None;
             }
         };
-        let simulate = simulate.map(|o| self.lower_robot_simulate(o, body.q.len(), &params));
-        Some(RobotModel {
+        let n = body.q.len();
+        let simulate = simulate.map(|o| self.lower_robot_simulate(o, n, &params));
+        let reference = Reference {
+            syms: Vec::new(),
+            signals: reference,
+            model: None,
+            span: robot_span,
+        };
+        let mut states = body.q;
+        states.extend(body.dq);
+        Some(Model {
             name: name.to_string(),
+            name_span: here,
+            docs: desc.docs.clone(),
             scalar,
             sample_time,
+            sample_time_span: here,
             arena: self.arena.clone(),
             t,
-            q: body.q,
-            dq: body.dq,
+            states,
             inputs: body.inputs,
             params,
-            mass: body.mass,
-            coriolis: body.coriolis,
-            gravity: body.gravity,
-            saturation: body.saturation,
-            reference,
-            lambda: Vec::new(),
+            uncertainties: Vec::new(),
+            plant: Plant::Robot(RobotPlant {
+                joints: n,
+                mass: body.mass,
+                coriolis: body.coriolis,
+                gravity: body.gravity,
+                saturation: body.saturation,
+                span: robot_span,
+            }),
+            plant_span: robot_span,
+            errors: Vec::new(),
+            reference: Some(reference),
+            surface: None,
             scheme,
+            domain: Vec::new(),
             simulate,
-            robot_span,
             span: desc.span,
         })
     }
 
-    /// `simulate:` of a robot description (see [`RobotSim`](crate::ir::robot::RobotSim)).
-    fn lower_robot_simulate(
-        &mut self,
-        opts: &[ast::Opt],
-        n: usize,
-        params: &[Param],
-    ) -> crate::ir::robot::RobotSim {
-        let mut spec = crate::ir::robot::RobotSim {
-            q0: vec![0.0; n],
-            dq0: vec![0.0; n],
+    /// `simulate: { q0: […], dq0: […], t_end, substeps, band, m2: 4.2, surge: { at: 2.5, m2: 3.75 } }`
+    /// of a robot description: the initial joint state (x0 = q0 then q̇0), the true physical
+    /// parameters (the nominal ones unless given) and parametric surges (thesis §7.5: the link-2
+    /// deviation changes at 2.5 s).
+    fn lower_robot_simulate(&mut self, opts: &[ast::Opt], n: usize, params: &[Param]) -> SimSpec {
+        let mut spec = SimSpec {
+            x0: vec![0.0; 2 * n],
             t_end: 5.0,
             substeps: 4,
             band: None,
             params: params.iter().map(|p| p.nominal).collect(),
+            disturbance: Vec::new(),
             surges: Vec::new(),
         };
         for o in opts {
@@ -194,10 +210,9 @@ impl Cx {
                             .iter()
                             .map(|it| self.constant(it, "an initial joint state").unwrap_or(0.0))
                             .collect();
-                        if key == "q0" {
-                            spec.q0 = v;
-                        } else {
-                            spec.dq0 = v;
+                        let off = if key == "q0" { 0 } else { n };
+                        for (slot, v) in spec.x0.iter_mut().skip(off).zip(v) {
+                            *slot = v;
                         }
                     }
                     _ => self.diags.error(
@@ -266,11 +281,7 @@ impl Cx {
         Some((i, v))
     }
 
-    fn lower_robot_surge(
-        &mut self,
-        opts: &[ast::Opt],
-        params: &[Param],
-    ) -> Option<crate::ir::robot::RobotSurge> {
+    fn lower_robot_surge(&mut self, opts: &[ast::Opt], params: &[Param]) -> Option<Surge> {
         let mut at = None;
         let mut changes = Vec::new();
         for o in opts {
@@ -291,8 +302,9 @@ impl Cx {
             }
         }
         match at {
-            Some(at) => Some(crate::ir::robot::RobotSurge {
+            Some(at) => Some(Surge {
                 at,
+                disturbance: Vec::new(),
                 params: changes,
             }),
             None => {
@@ -349,9 +361,6 @@ impl Cx {
         Some(res)
     }
 }
-
-/// `Model2` is the robot model (named so inside this module to keep `Model` the SISO one).
-type Model2 = RobotModel;
 
 /// What the `robot:` entry resolves to.
 pub(super) struct RobotBody {
