@@ -10,7 +10,9 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 TARGET=thumbv7em-none-eabihf
-ELF=target/$TARGET/release/smc-embedded-check
+# the CI shares one target directory between this crate and tests/qemu (same dependencies)
+TDIR="${CARGO_TARGET_DIR:-target}"
+ELF=$TDIR/$TARGET/release/smc-embedded-check
 
 echo "-- build (link = no-panic check)"
 cargo build --release --target "$TARGET"
@@ -35,7 +37,7 @@ if [ -n "$NM" ]; then
 else
   echo "(no nm: grepping the emitted assembly)"
   cargo rustc --release --target "$TARGET" -- --emit=asm >/dev/null
-  syms="$(cat target/$TARGET/release/deps/smc_embedded_check-*.s)"
+  syms="$(cat $TDIR/$TARGET/release/deps/smc_embedded_check-*.s)"
 fi
 if grep -Eq "$DOUBLE_RE" <<<"$syms"; then
   echo "FAIL: f32 controllers call software double routines:"

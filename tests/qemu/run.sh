@@ -7,7 +7,9 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 TARGET=thumbv7em-none-eabihf
-OUT=target/qemu-run
+# the CI shares one target directory between this crate and tests/embedded (same dependencies)
+TDIR="${CARGO_TARGET_DIR:-target}"
+OUT=$TDIR/qemu-run
 mkdir -p "$OUT"
 
 if ! command -v qemu-system-arm >/dev/null; then
@@ -32,9 +34,9 @@ echo "-- run on mps2-an386"
 timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
   -chardev file,id=semi,path="$OUT/qemu.out" \
   -semihosting-config enable=on,target=native,chardev=semi \
-  -kernel "target/$TARGET/release/firmware" \
+  -kernel "$TDIR/$TARGET/release/firmware" \
   -plugin "$OUT/libinsn_count.so,begin=0x20000000,end=0x20000004,group=0x20000008" \
   -d plugin -D "$OUT/plugin.log"
 
 echo "-- compare with the host, instructions per step"
-target/release/host compare "$OUT/qemu.out" "$OUT/plugin.log"
+"$TDIR/release/host" compare "$OUT/qemu.out" "$OUT/plugin.log"
