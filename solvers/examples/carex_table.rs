@@ -1,4 +1,4 @@
-//! Prints the CAREX table of `solvers/CAREX.md`: every case of the
+//! Prints the CAREX table of the README (section "Numerics"): every case of the
 //! collection (as scipy's test suite poses it), scipy's residual, smc's
 //! status, residual, method, distance to scipy's X and the solve time.
 //!
