@@ -213,10 +213,48 @@ impl Interval {
     /// `{xⁿ}` by binary powering with outward rounding (exact extremum at 0 for even `n`);
     /// `x⁰ = 1`; a negative `n` is the reciprocal of the positive power.
     pub fn powi(self, n: i32) -> Interval {
-        let m = n.unsigned_abs();
-        let p = if m == 0 {
+        self.pow_int(IntExp::from_u64(u64::from(n.unsigned_abs())), n < 0)
+    }
+
+    /// `{xᵖ}`. An integer-valued `p` of any size (`2³¹`, `1e300` …) is an integer power, defined
+    /// for negative `x` too, as `f64::powf` is, with the parity of `p` deciding the sign (every
+    /// f64 ≥ 2⁵³ is even); otherwise only the part `x ≥ 0` is used and a fully negative interval
+    /// gives [`Interval::ENTIRE`]. An infinite `p` uses `|x|` (`powf(-2, ∞) = ∞`); NaN `p` gives
+    /// [`Interval::ENTIRE`].
+    pub fn powf(self, p: f64) -> Interval {
+        if p.is_nan() {
+            return Interval::ENTIRE;
+        }
+        if p.is_infinite() {
+            return self.abs().powf_nonneg(p);
+        }
+        if p.fract() == 0.0 {
+            return self.pow_int(IntExp::from_f64(p.abs()), p < 0.0);
+        }
+        if self.hi < 0.0 {
+            return Interval::ENTIRE;
+        }
+        self.powf_nonneg(p)
+    }
+
+    /// `{xᵖ : x ≥ 0}` through libm on the two ends (monotone in `x` for a fixed `p`).
+    fn powf_nonneg(self, p: f64) -> Interval {
+        let lo = self.lo.max(0.0);
+        let (a, b) = if p > 0.0 {
+            (lo.powf(p), self.hi.powf(p))
+        } else {
+            (self.hi.powf(p), lo.powf(p))
+        };
+        let r = Interval::widen(a, b, TRANSCENDENTAL_ULPS);
+        Interval::raw(r.lo.max(0.0), r.hi)
+    }
+
+    /// `{xᵐ}` (`1/xᵐ` when `recip`) for the integer exponent `m`: even powers through `|x|`
+    /// (exact 0 at a base straddling 0), odd powers monotone.
+    fn pow_int(self, m: IntExp, recip: bool) -> Interval {
+        let p = if m.is_zero() {
             Interval::point(1.0)
-        } else if m & 1 == 0 {
+        } else if !m.is_odd() {
             pow_nonneg(Interval::raw(self.mig(), self.mag()), m)
         } else if self.lo >= 0.0 {
             pow_nonneg(self, m)
@@ -227,34 +265,11 @@ impl Interval {
             let h = pow_nonneg(Interval::raw(0.0, self.hi), m).hi;
             Interval::raw(-l, h)
         };
-        if n < 0 {
+        if recip {
             p.recip()
         } else {
             p
         }
-    }
-
-    /// `{xᵖ}`. An integer `p` (|p| < 2³¹) is [`Interval::powi`], defined for negative `x` too, as
-    /// `f64::powf` is; otherwise only the part `x ≥ 0` is used and a fully negative interval gives
-    /// [`Interval::ENTIRE`]. NaN `p` gives [`Interval::ENTIRE`].
-    pub fn powf(self, p: f64) -> Interval {
-        if p.is_nan() {
-            return Interval::ENTIRE;
-        }
-        if p.fract() == 0.0 && p.abs() < 2147483647.0 {
-            return self.powi(p as i32);
-        }
-        if self.hi < 0.0 {
-            return Interval::ENTIRE;
-        }
-        let lo = self.lo.max(0.0);
-        let (a, b) = if p > 0.0 {
-            (lo.powf(p), self.hi.powf(p))
-        } else {
-            (self.hi.powf(p), lo.powf(p))
-        };
-        let r = Interval::widen(a, b, TRANSCENDENTAL_ULPS);
-        Interval::raw(r.lo.max(0.0), r.hi)
     }
 
     /// `{eˣ}` (monotone), clamped at 0 below.
@@ -334,22 +349,91 @@ impl Interval {
     }
 }
 
-/// `xⁿ` for `x ⊆ [0, ∞)`, `n ≥ 1`, by binary powering; each product is monotone in both
-/// non-negative factors, so lower and upper bounds are powered separately with rounding.
-fn pow_nonneg(x: Interval, n: u32) -> Interval {
+/// A non-negative integer exponent `mant · 2^shift` (any integer-valued f64 fits: `mant < 2⁵³`).
+#[derive(Clone, Copy, Debug)]
+struct IntExp {
+    mant: u64,
+    shift: u32,
+}
+
+impl IntExp {
+    fn from_u64(n: u64) -> IntExp {
+        IntExp { mant: n, shift: 0 }
+    }
+
+    /// `p` must be a non-negative finite integer value.
+    fn from_f64(p: f64) -> IntExp {
+        let (mut mant, mut shift) = (p, 0u32);
+        while mant >= 9007199254740992.0 {
+            // ≥ 2⁵³: an even integer, exactly halved.
+            mant *= 0.5;
+            shift += 1;
+        }
+        IntExp {
+            mant: mant as u64,
+            shift,
+        }
+    }
+
+    fn is_zero(self) -> bool {
+        self.mant == 0
+    }
+
+    fn is_odd(self) -> bool {
+        self.shift == 0 && self.mant & 1 == 1
+    }
+}
+
+/// `a·b` for `a, b ≥ 0` rounded down (exact products, checked with an fma, are not moved).
+fn mul_down(a: f64, b: f64) -> f64 {
+    let p = emul(a, b);
+    if exact_product(a, b, p) {
+        p
+    } else if p.is_infinite() {
+        f64::MAX
+    } else {
+        next_down(p).max(0.0)
+    }
+}
+
+/// `a·b` for `a, b ≥ 0` rounded up.
+fn mul_up(a: f64, b: f64) -> f64 {
+    let p = emul(a, b);
+    if exact_product(a, b, p) {
+        p
+    } else {
+        next_up(p)
+    }
+}
+
+/// Whether the rounded product `p` of `a·b` is exact: a zero factor, or a normal finite `p` whose
+/// residual `a·b − p` (exact under fma for normal results) is 0. Keeps `[1, 1]ⁿ = [1, 1]` for
+/// huge `n` instead of letting one ulp per squaring grow into ∞.
+fn exact_product(a: f64, b: f64, p: f64) -> bool {
+    a == 0.0 || b == 0.0 || (p.is_normal() && a.mul_add(b, -p) == 0.0)
+}
+
+/// `xⁿ` for `x ⊆ [0, ∞)`, `n = mant·2^shift ≥ 1`: binary powering of the mantissa, then `shift`
+/// squarings; each product is monotone in both non-negative factors, so lower and upper bounds
+/// are powered separately with directed rounding.
+fn pow_nonneg(x: Interval, n: IntExp) -> Interval {
     let (mut lo, mut hi) = (1.0f64, 1.0f64);
     let (mut blo, mut bhi) = (x.lo.max(0.0), x.hi);
-    let mut e = n;
+    let mut e = n.mant;
     while e > 0 {
         if e & 1 == 1 {
-            lo = next_down(emul(lo, blo)).max(0.0);
-            hi = next_up(emul(hi, bhi));
+            lo = mul_down(lo, blo);
+            hi = mul_up(hi, bhi);
         }
         e >>= 1;
         if e > 0 {
-            blo = next_down(emul(blo, blo)).max(0.0);
-            bhi = next_up(emul(bhi, bhi));
+            blo = mul_down(blo, blo);
+            bhi = mul_up(bhi, bhi);
         }
+    }
+    for _ in 0..n.shift {
+        lo = mul_down(lo, lo);
+        hi = mul_up(hi, hi);
     }
     Interval::raw(lo, hi)
 }

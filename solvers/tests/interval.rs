@@ -173,3 +173,71 @@ fn rounding_is_outward_on_inexact_sum() {
     // the exact real 0.1+0.2 (of the binary values) lies within one ulp of the rounded sum
     assert!(s.width() < 1e-15);
 }
+
+/// Issue 13 item 5: an integer exponent ≥ 2³¹ skipped the integer-power path and used only the
+/// base's non-negative part, so `x^2147483648` over `[-1.0000000001, 0.5]` was bounded by 0.5^n
+/// ≈ 0 (the true maximum, at the left end, is ≈ 1.24).
+#[test]
+fn powf_integer_exponent_beyond_i32_straddling_zero() {
+    let x = Interval::new(-1.0000000001, 0.5);
+    let r = x.powf(2147483648.0);
+    let at_left = (-1.0000000001f64).powf(2147483648.0);
+    assert!(at_left > 1.2, "{at_left}");
+    assert!(r.contains(at_left), "[{:e}, {:e}]", r.lo, r.hi);
+    assert_eq!(r.lo, 0.0, "an even power of a base straddling 0 reaches 0");
+    // odd: 2³¹ + 1 keeps the sign of the base
+    let r = x.powf(2147483649.0);
+    assert!(r.contains((-1.0000000001f64).powf(2147483649.0)) && r.lo < -1.2);
+    // every f64 ≥ 2⁵³ is even; 1e300 too
+    for p in [9007199254740992.0, 1e20, 1e300] {
+        let r = Interval::new(-1.0, 0.5).powf(p);
+        assert!(r.contains(1.0), "{p}: [{:e}, {:e}]", r.lo, r.hi);
+        assert_eq!(r.lo, 0.0);
+    }
+    // [1, 1]^huge stays exactly 1 (exact products are not widened)
+    assert_eq!(Interval::point(1.0).powf(1e300), Interval::point(1.0));
+    assert_eq!(Interval::point(-1.0).powf(1e300), Interval::point(1.0));
+    // negative huge exponents: a reciprocal, unbounded where the base reaches 0
+    let r = Interval::new(-2.0, -1.5).powf(-2147483648.0);
+    assert!(r.contains((-1.5f64).powf(-2147483648.0)) && r.hi < 1e-300);
+    assert_eq!(x.powf(-2147483648.0).hi, f64::INFINITY);
+    assert_eq!(x.powf(-2147483649.0), Interval::ENTIRE);
+}
+
+/// The value libm gives may be one ulp off the exact power the enclosure brackets: compare with
+/// that slack.
+fn contains_libm(r: Interval, v: f64) -> bool {
+    let slack = 4.0 * f64::EPSILON * v.abs();
+    r.lo - slack <= v && v <= r.hi + slack
+        || (v.is_infinite() && r.contains(v))
+        || (v.is_infinite() && v > 0.0 && r.hi == f64::INFINITY)
+        || (v.is_infinite() && v < 0.0 && r.lo == f64::NEG_INFINITY)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Every integer-valued exponent of any size, both parities, both signs, against dense
+    /// sampling of bases straddling (or near) 0 and ±1.
+    #[test]
+    fn powf_integer_exponents_dense(
+        a in -1.2f64..1.2, b in -1.2f64..1.2,
+        k in prop_oneof![
+            Just(2147483647.0f64), Just(2147483648.0), Just(2147483649.0),
+            Just(4294967297.0), Just(9007199254740991.0), Just(9007199254740992.0),
+            Just(1e20), Just(3.0), Just(4.0), Just(31.0), Just(1e300), 1.0f64..1e6
+        ].prop_map(|p: f64| p.round()),
+        neg in any::<bool>(),
+    ) {
+        let p = if neg { -k } else { k };
+        let x = Interval::new(a, b);
+        let r = x.powf(p);
+        for i in 0..=256 {
+            let t = i as f64 / 256.0;
+            let v = (x.lo + t * (x.hi - x.lo)).clamp(x.lo, x.hi);
+            let y = v.powf(p);
+            if y.is_nan() { continue; }
+            prop_assert!(contains_libm(r, y), "{v}^{p} = {y:e} not in [{:e}, {:e}] over [{}, {}]", r.lo, r.hi, x.lo, x.hi);
+        }
+    }
+}
