@@ -14,7 +14,7 @@ use crate::design::Design;
 use crate::ir::{Model, Scalar};
 use crate::sym::emit;
 use proc_macro2::TokenStream;
-use quote::{format_ident, quote};
+use quote::quote;
 
 pub use stub::stub;
 
@@ -58,22 +58,34 @@ pub(crate) fn scalar_ty(s: Scalar) -> TokenStream {
     }
 }
 
-/// A typed numeric literal of the scalar type.
-pub(crate) fn lit(v: f64, s: Scalar) -> TokenStream {
-    if v.is_finite() && emit::looks_like_known_constant(v, emit_scalar(s)) {
+/// A typed numeric literal of the scalar type, or an error when `v` is not finite in that type
+/// (NaN, ±∞, or beyond `f32::MAX` for an `f32` controller): `proc_macro2::Literal` panics on
+/// those, and generated code must never carry them (SPEC §7).
+pub(crate) fn lit(v: f64, s: Scalar) -> Result<TokenStream, String> {
+    let in_type = match s {
+        Scalar::F32 => f64::from(v as f32),
+        Scalar::F64 => v,
+    };
+    if !in_type.is_finite() {
+        return Err(format!(
+            "a constant of the law is {v}, not a finite {} (check the option values and parameters it is computed from)",
+            s.rust_name()
+        ));
+    }
+    if emit::looks_like_known_constant(v, emit_scalar(s)) {
         if let Ok(t) = emit::literal(v, emit_scalar(s)) {
-            return t;
+            return Ok(t);
         }
     }
     let mag = match s {
         Scalar::F32 => proc_macro2::Literal::f32_suffixed(v.abs() as f32),
         Scalar::F64 => proc_macro2::Literal::f64_suffixed(v.abs()),
     };
-    if v.is_sign_negative() && v != 0.0 {
+    Ok(if v.is_sign_negative() && v != 0.0 {
         quote!(-#mag)
     } else {
         quote!(#mag)
-    }
+    })
 }
 
 /// `let [x1, x2, …] = *x;` (unused states bound to `_`) and the leaf mapping for the states and
@@ -85,7 +97,7 @@ pub(crate) fn state_bindings(
     let is_used = |s: crate::sym::Id| used.iter().any(|&e| m.arena.depends_on(e, s));
     let pats = m.states.iter().map(|s| {
         if is_used(s.id) {
-            let n = format_ident!("{}", s.name);
+            let n = crate::codegen::print::name_ident(&s.name);
             quote!(#n)
         } else {
             quote!(_)
@@ -95,7 +107,7 @@ pub(crate) fn state_bindings(
         .states
         .iter()
         .map(|s| {
-            let n = format_ident!("{}", s.name);
+            let n = crate::codegen::print::name_ident(&s.name);
             (s.id, quote!(#n))
         })
         .collect();

@@ -23,10 +23,20 @@ fn doc(text: &str) -> TokenStream {
     quote!(#[doc = #t])
 }
 
-/// A Rust identifier, or an error naming the string (never a panic on a bad name).
+/// A Rust identifier, or an error naming the string (never a panic on a bad name). A keyword
+/// the user declared as a raw identifier (`r#type`, stored unraw as `type`) prints raw again.
 pub(crate) fn ident(name: &str) -> Result<Ident, String> {
+    let name = crate::ir::names::unraw(name);
     syn::parse_str::<Ident>(name)
+        .or_else(|_| syn::parse_str::<Ident>(&format!("r#{name}")))
         .map_err(|_| format!("`{name}` is not usable as a Rust identifier in generated code"))
+}
+
+/// [`ident`] for names the parser already accepted as identifiers (states, inputs,
+/// parameters): never fails, a name that cannot be printed becomes `__unprintable` and the
+/// generated code fails to compile instead of the macro panicking.
+pub(crate) fn name_ident(name: &str) -> Ident {
+    ident(name).unwrap_or_else(|_| Ident::new("__unprintable", Span::call_site()))
 }
 
 struct Printer<'a> {
@@ -64,13 +74,7 @@ impl Printer<'_> {
     }
 
     fn lit(&self, v: f64) -> Result<TokenStream, String> {
-        if v.is_finite() {
-            Ok(lit(v, self.s))
-        } else {
-            Err(format!(
-                "a non-finite constant ({v}) reached the generated code"
-            ))
-        }
+        lit(v, self.s)
     }
 
     fn ty_tokens(&self, ty: Ty) -> Result<TokenStream, String> {

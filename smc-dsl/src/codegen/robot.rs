@@ -73,11 +73,11 @@ fn model_functions(m: &Model, n: usize) -> Result<TokenStream, String> {
     }
     let mut leaves: Vec<(Id, TokenStream)> = Vec::new();
     for s in m.q().iter().chain(m.dq().iter()) {
-        let id = format_ident!("{}", s.name);
+        let id = crate::codegen::print::name_ident(&s.name);
         leaves.push((s.id, quote!(#id)));
     }
     for p in &m.params {
-        let id = format_ident!("{}", p.sym.name);
+        let id = crate::codegen::print::name_ident(&p.sym.name);
         leaves.push((p.sym.id, quote!(#id)));
     }
     let mb = block(&a, &outs, Scalar::F64, &leaves)?;
@@ -86,7 +86,7 @@ fn model_functions(m: &Model, n: usize) -> Result<TokenStream, String> {
                syms: &mut dyn Iterator<Item = &crate::ir::Symbol>|
      -> Vec<TokenStream> {
         syms.map(|s| {
-            let id = format_ident!("{}", s.name);
+            let id = crate::codegen::print::name_ident(&s.name);
             if used.iter().any(|o| a.depends_on(o.1, s.id)) {
                 quote!(#id)
             } else {

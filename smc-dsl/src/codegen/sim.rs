@@ -85,7 +85,7 @@ fn disturbance_fn(
     let mut chain = block(m, &variants[0])?;
     for (sg, v) in surges.iter().zip(&variants[1..]) {
         let b = block(m, v)?;
-        let at = lit(sg.at, Scalar::F64);
+        let at = lit(sg.at, Scalar::F64)?;
         chain = quote!(if t >= #at #b else #chain);
     }
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
@@ -102,13 +102,13 @@ fn disturbance_fn(
 /// `SIM_X0`, `SIM_T_END`, `SIM_SUBSTEPS`, `sim_plant(t, x, u)`, `sim_disturbance(t, x)`.
 pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String> {
     let mut m = m.clone();
-    let name = format_ident!("{}", m.name);
+    let name = crate::codegen::print::name_ident(&m.name);
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
     let s = Scalar::F64;
     let input = m
         .inputs
         .first()
-        .map(|u| (u.id, format_ident!("{}", u.name)));
+        .map(|u| (u.id, crate::codegen::print::name_ident(&u.name)));
     let Some((u_id, u_name)) = input else {
         return Ok(TokenStream::new());
     };
@@ -117,7 +117,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
     let u_names: Vec<_> = m
         .inputs
         .iter()
-        .map(|u| format_ident!("{}", u.name))
+        .map(|u| crate::codegen::print::name_ident(&u.name))
         .collect();
     let u_ids: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
     let m_inputs = proc_macro2::Literal::usize_unsuffixed(m.inputs.len());
@@ -167,7 +167,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
             .map(|(i, &r)| (format!("__dx{i}"), r))
             .collect();
         let b = emit_block(&m, &outs, s, &leaves)?;
-        let at = lit(sg.at, s);
+        let at = lit(sg.at, s)?;
         chain = quote!(if t >= #at { #b [#(#dx),*] } else #chain);
     }
     let x0 = spec.x0.iter().map(|v| f64_tokens(*v));

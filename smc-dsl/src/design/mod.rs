@@ -67,6 +67,18 @@ impl Design {
         }
     }
 
+    /// The design report, to add the checks every scheme shares.
+    fn report_mut(&mut self) -> &mut DesignReport {
+        match self {
+            Design::Classic(d) => &mut d.report,
+            Design::Filtering(d) => &mut d.report,
+            Design::Integral(d) => &mut d.report,
+            Design::Hinf(d) => &mut d.report,
+            Design::Nussbaum(d) => &mut d.report,
+            Design::Robot(d) => &mut d.report,
+        }
+    }
+
     /// The controller program.
     pub fn program(&self) -> &crate::program::Program {
         match self {
@@ -106,7 +118,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         diags.error(m.scheme.span, msg);
         return None;
     }
-    let d = match m.scheme.name.as_str() {
+    let mut d = match m.scheme.name.as_str() {
         _ if robot_scheme => robot::design_robot(m, diags).map(|d| Design::Robot(Box::new(d))),
         "classic" => classic::design_classic(m, diags).map(Design::Classic),
         "closed_loop_filtering" => filtering::design_filtering(m, diags).map(Design::Filtering),
@@ -129,6 +141,9 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
         diags.error(m.span, format!("deriving the control law: {e}"));
         return None;
     }
+    // Shared by every scheme: the law the program evaluates is defined over the domain.
+    let defined = common::defined::check(m, d.program());
+    d.report_mut().checks.push(defined);
     for c in d.report().hard_failures() {
         diags.error(
             c.span,
@@ -140,7 +155,7 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
                 c.lhs,
                 c.rhs,
                 c.margin,
-                if robot_scheme {
+                if robot_scheme && c.id != common::defined::ID {
                     robot::remedy(&c.id)
                 } else {
                     remedy(&c.id)
@@ -157,6 +172,7 @@ fn remedy(id: &str) -> &'static str {
         "reaching.gain" | "sat.outside_gain" | "reaching.outside_alpha" => {
             "raise the switching gain `k` above the bound β (or give `eps: value` for k = β + ε)"
         }
+        common::defined::ID => "keep every divisor away from 0 and every sqrt/ln argument positive over the declared `domain` (declare or narrow `domain: { x1 in [lo, hi] }` to exclude the singular sub-box), or rewrite the plant/surface so the law has no singularity there",
         "surface.hurwitz" => "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)",
         "control.rho" => "the input must act on σ̇ everywhere in the domain: make the input gain nonzero over `domain`",
         "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {

@@ -4,6 +4,25 @@ use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{OptionValue, SchemeOption};
 use std::cell::RefCell;
 
+/// The range every positive design constant must lie in. Why: options enter the law as
+/// reciprocals and squares (1/φ, 1/φ², γ·k …), and a subnormal `5e-324` or a `1e300` makes those
+/// ±∞ in the generated code (issue 13); within this range 1/v² and v² stay finite in `f32` too.
+pub const POSITIVE_RANGE: (f64, f64) = (1e-12, 1e12);
+
+/// Why `v` is not an admissible positive constant named `what`, or `None` when it is.
+pub fn positive_range_error(what: &str, v: f64) -> Option<String> {
+    let (lo, hi) = POSITIVE_RANGE;
+    if !v.is_finite() || v <= 0.0 {
+        Some(format!("{what} must be positive, found {v}"))
+    } else if !(lo..=hi).contains(&v) {
+        Some(format!(
+            "{what} must lie in [{lo:e}, {hi:e}] (its reciprocal and square enter the law and must stay finite in f32 and f64), found {v:e}"
+        ))
+    } else {
+        None
+    }
+}
+
 /// A view of one option block that remembers which keys were read.
 pub struct Options<'a> {
     opts: &'a [SchemeOption],
@@ -42,7 +61,17 @@ impl<'a> Options<'a> {
     pub fn optional_num(&self, key: &str, diags: &mut Diagnostics) -> Option<f64> {
         let o = self.get(key)?;
         match &o.value {
-            OptionValue::Num(v) => Some(*v),
+            OptionValue::Num(v) if v.is_finite() => Some(*v),
+            OptionValue::Num(v) => {
+                diags.error(
+                    o.span,
+                    format!(
+                        "`{key}` of {} must be a finite number, found {v}",
+                        self.what
+                    ),
+                );
+                None
+            }
             _ => {
                 diags.error(
                     o.span,
@@ -56,14 +85,12 @@ impl<'a> Options<'a> {
     /// An optional number that must be > 0.
     pub fn optional_positive(&self, key: &str, diags: &mut Diagnostics) -> Option<f64> {
         let v = self.optional_num(key, diags)?;
-        if v > 0.0 {
-            Some(v)
-        } else {
-            diags.error(
-                self.span_of(key),
-                format!("`{key}` of {} must be positive, found {v}", self.what),
-            );
-            None
+        match positive_range_error(&format!("`{key}` of {}", self.what), v) {
+            None => Some(v),
+            Some(msg) => {
+                diags.error(self.span_of(key), msg);
+                None
+            }
         }
     }
 

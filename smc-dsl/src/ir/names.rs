@@ -1,4 +1,10 @@
 //! The name table: what each identifier of a description stands for.
+//!
+//! A raw identifier is the same name as its plain form: `r#x1` is `x1` (Rust's `r#` only lifts
+//! the keyword restriction), so `states: [r#x1, x1]` declares one name twice, and generated
+//! identifiers are built from the unraw name (`__in_r#q1` is no identifier). The parser hands
+//! the AST unraw identifiers ([`syn::ext::IdentExt::unraw`]); the table normalises its keys
+//! with [`unraw`] as well, for names that reach it as text.
 
 use crate::diag::SpanRange;
 use crate::sym::Id;
@@ -52,6 +58,11 @@ pub struct NameEntry {
     pub span: SpanRange,
 }
 
+/// The name `text` stands for: without a leading `r#`.
+pub fn unraw(text: &str) -> &str {
+    text.strip_prefix("r#").unwrap_or(text)
+}
+
 /// Names in declaration order, with lookup.
 #[derive(Default)]
 pub struct Names {
@@ -62,6 +73,7 @@ pub struct Names {
 impl Names {
     /// Declare a name; returns the earlier declaration when the name is taken.
     pub fn declare(&mut self, name: &str, entry: NameEntry) -> Result<(), NameEntry> {
+        let name = unraw(name);
         if let Some(prev) = self.map.get(name) {
             return Err(*prev);
         }
@@ -71,7 +83,7 @@ impl Names {
     }
     /// Look a name up.
     pub fn get(&self, name: &str) -> Option<&NameEntry> {
-        self.map.get(name)
+        self.map.get(unraw(name))
     }
     /// Names of the given kinds, in declaration order, for "did you mean" lists.
     pub fn list(&self, kinds: &[NameKind]) -> Vec<&str> {

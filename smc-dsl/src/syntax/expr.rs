@@ -211,7 +211,7 @@ fn parse_prefix(input: ParseStream, depth: usize, tol: bool) -> syn::Result<(Exp
         ));
     }
     if input.peek(Ident::peek_any) {
-        let name = Ident::parse_any(input)?;
+        let name = Ident::parse_any(input)?.unraw();
         if input.peek(syn::token::Paren) {
             let content;
             let paren = syn::parenthesized!(content in input);

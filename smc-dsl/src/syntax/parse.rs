@@ -149,7 +149,7 @@ fn split_top_level(tokens: TokenStream) -> Vec<TokenStream> {
 }
 
 fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
-    let key = Ident::parse_any(input)?;
+    let key = Ident::parse_any(input)?.unraw();
     if !input.peek(Token![:]) || input.peek(Token![::]) {
         return Err(syn::Error::new(
             key.span(),
@@ -160,7 +160,7 @@ fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
     let k = key.to_string();
     let item = match k.as_str() {
         "name" => Item::Name(input.parse()?),
-        "scalar" => Item::Scalar(Ident::parse_any(input)?),
+        "scalar" => Item::Scalar(Ident::parse_any(input)?.unraw()),
         "sample_time" => Item::SampleTime(parse_expr(input)?),
         "states" => Item::States(parse_ident_list(input)?),
         "input" | "inputs" => {
@@ -177,7 +177,7 @@ fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
         "uncertainty" => Item::Uncertainty(parse_braced(input, parse_bound)?),
         "surface" => Item::Surface(parse_surface(input)?),
         "scheme" => {
-            let name = Ident::parse_any(input)?;
+            let name = Ident::parse_any(input)?.unraw();
             let opts = if input.peek(syn::token::Brace) {
                 parse_braced(input, parse_opt)?
             } else {
@@ -203,7 +203,8 @@ fn parse_ident_list(input: ParseStream) -> syn::Result<Vec<Ident>> {
     let content;
     syn::bracketed!(content in input);
     let list = content.parse_terminated(Ident::parse, Token![,])?;
-    Ok(list.into_iter().collect())
+    // `r#x1` is the name `x1` (see `ir::names`): the AST keeps the unraw form only.
+    Ok(list.into_iter().map(|i| i.unraw()).collect())
 }
 
 /// Parse `{ item, item, … }` with `item` parsed by `f`.
@@ -225,11 +226,11 @@ fn parse_braced<T>(
 }
 
 fn parse_equation(input: ParseStream) -> syn::Result<Equation> {
-    let head = Ident::parse_any(input)?;
+    let head = Ident::parse_any(input)?.unraw();
     let (is_derivative, name) = if head == "dot" && input.peek(syn::token::Paren) {
         let content;
         syn::parenthesized!(content in input);
-        let n = Ident::parse_any(&content)?;
+        let n = Ident::parse_any(&content)?.unraw();
         expect_end(&content, "one name inside `dot(…)`")?;
         (true, n)
     } else {
@@ -265,7 +266,7 @@ fn parse_interval(input: ParseStream) -> syn::Result<(Expr, Expr)> {
 }
 
 fn parse_param(input: ParseStream) -> syn::Result<ParamDecl> {
-    let name = Ident::parse_any(input)?;
+    let name = Ident::parse_any(input)?.unraw();
     let mut nominal = None;
     let mut interval = None;
     let mut tolerance = None;
@@ -308,11 +309,11 @@ fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
             "a bound is written `|eta| <= value` or `|dot(eta)| <= value`",
         )
     })?;
-    let head = Ident::parse_any(input)?;
+    let head = Ident::parse_any(input)?.unraw();
     let (derivative, name) = if head == "dot" && input.peek(syn::token::Paren) {
         let content;
         syn::parenthesized!(content in input);
-        let n = Ident::parse_any(&content)?;
+        let n = Ident::parse_any(&content)?.unraw();
         expect_end(&content, "one name inside `dot(…)`")?;
         (true, n)
     } else {
@@ -345,7 +346,7 @@ fn parse_bound(input: ParseStream) -> syn::Result<BoundDecl> {
 }
 
 fn parse_surface(input: ParseStream) -> syn::Result<SurfaceDecl> {
-    let head = Ident::parse_any(input)?;
+    let head = Ident::parse_any(input)?.unraw();
     if head == "hurwitz" {
         let e = parse_expr(input)?;
         return match e.kind {
@@ -372,7 +373,7 @@ fn parse_reference(input: ParseStream) -> syn::Result<ReferenceDecl> {
             parse_equation,
         )?));
     }
-    let head = Ident::parse_any(input)?;
+    let head = Ident::parse_any(input)?.unraw();
     if head != "model" {
         return Err(syn::Error::new(
             head.span(),
@@ -382,7 +383,7 @@ fn parse_reference(input: ParseStream) -> syn::Result<ReferenceDecl> {
     let equations = parse_braced(input, parse_equation)?;
     let mut with = Vec::new();
     if input.peek(Ident::peek_any) {
-        let w = Ident::parse_any(input)?;
+        let w = Ident::parse_any(input)?.unraw();
         if w != "with" {
             return Err(syn::Error::new(
                 w.span(),
@@ -396,7 +397,7 @@ fn parse_reference(input: ParseStream) -> syn::Result<ReferenceDecl> {
 
 /// `name = value` or `x1d(0) = value` inside `with { … }`.
 fn parse_with_item(input: ParseStream) -> syn::Result<Equation> {
-    let name = Ident::parse_any(input)?;
+    let name = Ident::parse_any(input)?.unraw();
     let mut is_derivative = false;
     if input.peek(syn::token::Paren) {
         // initial value `x(0) = …`: recorded with is_derivative = true as "state initial value"
@@ -417,7 +418,7 @@ fn parse_with_item(input: ParseStream) -> syn::Result<Equation> {
 }
 
 fn parse_opt(input: ParseStream) -> syn::Result<Opt> {
-    let key = Ident::parse_any(input)?;
+    let key = Ident::parse_any(input)?.unraw();
     if !input.peek(Token![:]) {
         return Err(syn::Error::new(
             key.span(),
@@ -435,7 +436,7 @@ fn parse_opt_value(input: ParseStream) -> syn::Result<OptValue> {
     Ok(if input.peek(syn::token::Brace) {
         OptValue::Bare(parse_braced(input, parse_opt)?)
     } else if input.peek(Ident::peek_any) && input.peek2(syn::token::Brace) {
-        let name = Ident::parse_any(input)?;
+        let name = Ident::parse_any(input)?.unraw();
         OptValue::Block(name, parse_braced(input, parse_opt)?)
     } else {
         OptValue::Expr(parse_expr(input)?)

@@ -129,8 +129,27 @@ fn opt(v: Option<f64>) -> serde_json::Value {
     v.map_or(serde_json::Value::Null, serde_json::Value::from)
 }
 
+/// A metric with its unit; a missing or non-finite value is a word, never `NaN s`/`inf s`.
 fn show(v: Option<f64>, unit: &str) -> String {
-    v.map_or_else(|| "—".into(), |x| format!("{x:.6}{unit}"))
+    match v {
+        Some(x) if x.is_finite() => format!("{x:.6}{unit}"),
+        Some(x) if x.is_infinite() => "unbounded".into(),
+        _ => "—".into(),
+    }
+}
+
+/// Why a run that did not blow up is still a failure: no sample at all, or samples where the
+/// controller faulted (u = 0, the law was not computed). `None` for a clean run.
+fn unusable_run(samples: usize, faults: u64) -> Option<String> {
+    if samples == 0 {
+        Some("the run has 0 samples (t_end is shorter than one sample time); raise `t_end` (or `--t-end`)".into())
+    } else if faults > 0 {
+        Some(format!(
+            "the controller faulted on {faults} of {samples} samples (a non-finite measurement or law value: u = 0 there); start inside the domain (`x0`) or check the law's constants"
+        ))
+    } else {
+        None
+    }
 }
 
 /// The reaching and tracking-error lines of the state-space reports (the tracking error only
@@ -266,6 +285,9 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
         Err(msg) => return fail(err, msg),
     };
     let (status, blew_up) = match trace.status {
+        Status::Completed if unusable_run(trace.t.len(), trace.faults).is_some() => {
+            ("completed with faults".to_string(), false)
+        }
         Status::Completed => ("completed".to_string(), false),
         Status::NonFinite { t } => (format!("the state became non-finite at t = {t}"), true),
     };
@@ -299,6 +321,9 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
             r.name(),
             r.status
         );
+        1
+    } else if let Some(why) = unusable_run(r.trace.t.len(), r.trace.faults) {
+        let _ = writeln!(err, "error: simulating {}: {why}", r.name());
         1
     } else {
         0

@@ -11,7 +11,7 @@ pub mod recovery;
 pub mod regressor;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
-use super::options::Options;
+use super::options::{self, Options};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
 use crate::ir::OptionValue;
@@ -173,11 +173,11 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
             Some(OptionValue::Block(s, inner)) if s == "sat" => {
                 let io = Options::new(inner, opts.span_of("switching"), "`sat`");
                 let phi = list(&io, "phi", n, None, diags)?;
-                if let Some(p) = phi.iter().find(|p| p.is_nan() || **p <= 0.0) {
-                    diags.error(
-                        opts.span_of("switching"),
-                        format!("boundary layer φ must be positive, found {p}"),
-                    );
+                let bad = phi
+                    .iter()
+                    .find_map(|&p| options::positive_range_error("boundary layer φ", p));
+                if let Some(msg) = bad {
+                    diags.error(opts.span_of("switching"), msg);
                     return None;
                 }
                 Switching::Sat(phi)
