@@ -454,6 +454,7 @@ impl<'a> Walker<'a> {
     fn arena(&mut self, roots: &[Id], within: &str) -> Walk<Vec<Interval>> {
         let order = self.ar.reachable(roots);
         let mut val: HashMap<Id, Interval> = HashMap::with_capacity(order.len());
+        let mut nonneg: HashMap<Id, bool> = HashMap::with_capacity(order.len());
         for id in order {
             let node = *self.ar.node(id);
             let v = match node.op {
@@ -475,7 +476,19 @@ impl<'a> Walker<'a> {
                         op
                     };
                     let (a, b) = (arg(0), arg(1));
-                    let r = ops::eval_interval(op, a, b);
+                    let mut r = ops::eval_interval(op, a, b);
+                    let nn = |k: usize| {
+                        node.children()
+                            .get(k)
+                            .is_some_and(|c| nonneg.get(c).copied().unwrap_or(false))
+                    };
+                    let sign_free = structurally_nonneg(op, nn(0), nn(1), a);
+                    if sign_free {
+                        // A sum of squares is ≥ 0 in floating point too; the outward rounding
+                        // of `0 + 0` to −5e-324 must not make `sqrt` of it look undefined.
+                        r = Interval::new(r.lo.max(0.0), r.hi.max(0.0));
+                    }
+                    nonneg.insert(id, sign_free);
                     if let Some(why) = arena_partial(self.ar, op, node.children(), a, b, r) {
                         return Err(self.failure(self.ar.display(id), why, within));
                     }
@@ -664,6 +677,21 @@ fn decide(yes: bool, no: bool) -> Option<bool> {
         Some(false)
     } else {
         None
+    }
+}
+
+/// Whether the node's value is ≥ 0 by its form alone, in real and in round-to-nearest floating
+/// point alike (squares, |·|, exp, √, and sums and products of such), given whether its
+/// children are (`a`: the first child's enclosure, for constants).
+fn structurally_nonneg(op: Op, first: bool, second: bool, a: Interval) -> bool {
+    match op {
+        Op::Num(bits) => f64::from_bits(bits) >= 0.0,
+        Op::PowI(n) => n % 2 == 0 || first,
+        Op::Abs | Op::Exp | Op::Step => true,
+        Op::Add | Op::Mul | Op::Min => first && second,
+        Op::Max => first || second,
+        Op::Pow => first || a.lo >= 0.0,
+        _ => false,
     }
 }
 
