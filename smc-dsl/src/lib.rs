@@ -94,13 +94,45 @@ pub fn partial_report(src: &str) -> Option<DesignReport> {
 /// user's other code does not cascade into secondary errors.
 pub fn expand(tokens: TokenStream) -> TokenStream {
     match compile(tokens.clone(), CodegenOptions::default()) {
-        Ok(c) => c.code,
+        Ok(c) => {
+            let mut out = c.code;
+            out.extend(soft_findings(c.design.report()));
+            out
+        }
         Err(e) => {
             let mut out = e.to_compile_error();
             out.extend(codegen::stub(&tokens));
             out
         }
     }
+}
+
+/// Soft findings made visible to a macro user on stable Rust (a proc macro cannot emit
+/// warnings): per failed soft check a `#[deprecated(note = "smc: <id>: <message>")]` constant,
+/// spanned at the construct the check is about, that the expansion itself uses — rustc prints
+/// the note as a `deprecated` warning (an error under `#![deny(warnings)]`). `#[allow(deprecated)]`
+/// on the enclosing module silences them; `Name::REPORT` keeps listing them.
+fn soft_findings(report: &DesignReport) -> TokenStream {
+    let mut out = TokenStream::new();
+    for c in report
+        .checks
+        .iter()
+        .filter(|c| !c.pass && c.severity == design::Severity::Soft)
+    {
+        let note = format!(
+            "smc: {}: {} (lhs = {}, rhs = {}; {})",
+            c.id, c.statement, c.lhs, c.rhs, c.reference
+        );
+        let span = c.span.start;
+        out.extend(quote::quote_spanned! {span=>
+            const _: () = {
+                #[deprecated(note = #note)]
+                const SMC_SOFT_FINDING: () = ();
+                SMC_SOFT_FINDING
+            };
+        });
+    }
+    out
 }
 
 /// Format generated tokens as a Rust file (prettyplease).

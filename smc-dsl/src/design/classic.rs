@@ -4,6 +4,7 @@
 //! compensation u_c = −θ/ρ cancels the nominal part; u = u_c − k·s(σ) with a switching function s.
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::common::bounds::{self, BoxedDynamics};
 use super::hurwitz::routh;
 use super::options::Options;
 use super::smoothing::{parse_switching, smoothing_checks, Switching};
@@ -11,7 +12,6 @@ use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Arena, Id};
-use solvers::interval::Interval;
 
 /// The designed classic controller: expressions in states and `t` (parameters folded to their
 /// nominal values), the switching function and the report.
@@ -44,6 +44,8 @@ pub struct SurfaceDynamics {
     pub eta_gain: Vec<f64>,
     /// ∂σ/∂e_i for linear surfaces (None when σ is nonlinear in e).
     pub linear_coeffs: Option<Vec<f64>>,
+    /// θ, ρ, ∂σ̇/∂η with the interval parameters symbolic: what the checks bound over the box.
+    pub boxed: BoxedDynamics,
 }
 
 fn sym_err(diags: &mut Diagnostics, at: SpanRange, what: &str, e: impl std::fmt::Display) {
@@ -137,6 +139,13 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         subst.push((m.errors[i].id, e));
     }
     let sigma = a.substitute(surface.in_errors, &subst).ok()?;
+    // σ and a reference model are the controller's: their parameters at the nominal values
+    let psub: Vec<(Id, Id)> = m
+        .params
+        .iter()
+        .map(|p| (p.sym.id, a.num(p.nominal)))
+        .collect();
+    let sigma = a.substitute(sigma, &psub).ok()?;
     // σ̇ = Σ ∂σ/∂x_i · ẋ_i + ∂σ/∂t
     let mut sdot = match a.diff(sigma, m.t) {
         Ok(d) => d,
@@ -154,18 +163,21 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     if let Some(model) = &reference.model {
         for (sym, &psi) in reference.syms.iter().zip(&model.rhs) {
             let d = a.diff(sigma, sym.id).ok()?;
+            let psi = a.substitute(psi, &psub).ok()?;
             let term = a.mul(d, psi);
             sdot = a.add(sdot, term);
         }
     }
-    // parameters at their nominal values
-    let psub: Vec<(Id, Id)> = m
+    // the plant's truth: parameters with an interval stay symbolic, points are folded
+    let point: Vec<(Id, Id)> = m
         .params
         .iter()
+        .filter(|p| p.interval.lo >= p.interval.hi)
         .map(|p| (p.sym.id, a.num(p.nominal)))
         .collect();
+    let sdot_p = a.substitute(sdot, &point).ok()?;
+    // the law: parameters at their nominal values
     let sdot = a.substitute(sdot, &psub).ok()?;
-    let sigma = a.substitute(sigma, &psub).ok()?;
     let rho = a.diff(sdot, u).ok()?;
     if a.depends_on(rho, u) {
         diags.error(
@@ -208,31 +220,42 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     let theta = a.simplify(theta).map(|r| r.0).unwrap_or(theta);
     let rho = a.simplify(rho).map(|r| r.0).unwrap_or(rho);
     let sigma = a.simplify(sigma).map(|r| r.0).unwrap_or(sigma);
+    let boxed = boxed_dynamics(
+        a,
+        sdot_p,
+        u,
+        &zero_sub,
+        m.uncertainties.iter().map(|w| w.sym.id),
+    )?;
     Some(SurfaceDynamics {
         sigma,
         theta,
         rho,
         eta_gain,
         linear_coeffs,
+        boxed,
     })
 }
 
-/// |ρ|min and |ρ|max over the domain (exact for a constant ρ, interval arithmetic otherwise).
-pub fn rho_bounds(
-    m: &Model,
-    dynamics: &SurfaceDynamics,
-    diags: &mut Diagnostics,
-) -> Option<(f64, f64, CheckKind)> {
-    match m.arena.as_const(dynamics.rho) {
-        Some(r) => Some((r.abs(), r.abs(), CheckKind::Exact)),
-        None => match eval_over_domain(m, dynamics.rho) {
-            Ok(iv) => Some((iv.mig(), iv.mag(), CheckKind::Interval)),
-            Err(msg) => {
-                diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
-                None
-            }
-        },
+/// θ, ρ and ∂σ̇/∂η_j of σ̇ with the interval parameters still symbolic.
+fn boxed_dynamics(
+    a: &mut Arena,
+    sdot: Id,
+    u: Id,
+    zero_sub: &[(Id, Id)],
+    etas: impl Iterator<Item = Id>,
+) -> Option<BoxedDynamics> {
+    let simp = |a: &mut Arena, e: Id| a.simplify(e).map(|r| r.0).unwrap_or(e);
+    let rho = a.diff(sdot, u).ok()?;
+    let rho = simp(a, rho);
+    let theta = a.substitute(sdot, zero_sub).ok()?;
+    let theta = simp(a, theta);
+    let mut eta = Vec::new();
+    for w in etas {
+        let d = a.diff(sdot, w).ok()?;
+        eta.push(simp(a, d));
     }
+    Some(BoxedDynamics { theta, rho, eta })
 }
 
 /// The compensation control u_c = −θ/ρ (2.3), simplified.
@@ -253,66 +276,6 @@ fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f6
     Some(cs)
 }
 
-/// The bound β on the worst |c_j·η_j| summed, over the domain (interval arithmetic when the bounds
-/// depend on the state). Returns (β, kind).
-pub fn uncertainty_bound(
-    m: &Model,
-    dynamics: &SurfaceDynamics,
-    diags: &mut Diagnostics,
-) -> Option<(f64, CheckKind)> {
-    let mut beta = 0.0;
-    let mut kind = CheckKind::Exact;
-    for (w, c) in m.uncertainties.iter().zip(&dynamics.eta_gain) {
-        let Some((b, span)) = w.bound else {
-            diags.error(
-                w.sym.span,
-                format!(
-                    "uncertainty `{}` needs a bound `|{}| <= value`",
-                    w.sym.name, w.sym.name
-                ),
-            );
-            return None;
-        };
-        let value = match m.arena.as_const(b) {
-            Some(v) => v,
-            None => {
-                kind = CheckKind::Interval;
-                let iv = match eval_over_domain(m, b) {
-                    Ok(iv) => iv,
-                    Err(msg) => {
-                        diags.error(span, msg);
-                        return None;
-                    }
-                };
-                iv.hi
-            }
-        };
-        beta += c.abs() * value;
-    }
-    Some((beta, kind))
-}
-
-/// Interval enclosure of an expression over the declared domain and parameter intervals.
-pub fn eval_over_domain(m: &Model, e: Id) -> Result<Interval, String> {
-    let env = |s: Id| -> Option<Interval> {
-        if let Some((_, iv)) = m.domain.iter().find(|(d, _)| *d == s) {
-            return Some(*iv);
-        }
-        m.params.iter().find(|p| p.sym.id == s).map(|p| p.interval)
-    };
-    match m.arena.eval_interval(e, &env) {
-        Ok(iv) if iv.is_finite() => Ok(iv),
-        Ok(_) => Err(format!(
-            "`{}` is unbounded over the declared domain; declare `domain: {{ x1 in [lo, hi], … }}` bounding every state it uses",
-            m.arena.display(e)
-        )),
-        Err(err) => Err(format!(
-            "`{}` depends on names without a domain ({err}); declare `domain: {{ x1 in [lo, hi], … }}`",
-            m.arena.display(e)
-        )),
-    }
-}
-
 /// Design the classic scheme: `scheme: classic { k: …, switching: … }` or `eps: …` for k = β + ε.
 pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicDesign> {
     let scheme = m.scheme.clone();
@@ -323,7 +286,37 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
     opts.finish(diags);
     let dynamics = surface_dynamics(m, diags)?;
     let (switching, sw_span) = switching?;
-    let (beta, beta_kind) = uncertainty_bound(m, &dynamics, diags)?;
+    let u_c = compensation(m, &dynamics);
+    let rho = match bounds::rho_range(m, &dynamics.boxed) {
+        Ok(r) => r,
+        Err(msg) => {
+            diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
+            return None;
+        }
+    };
+    if rho.lo <= 0.0 {
+        let c = rho_check(&rho, m.plant_span);
+        diags.error(
+            c.span,
+            format!(
+                "design condition `control.rho` ({}) violated: {} — lhs = {}, rhs = 0; {}",
+                c.reference,
+                c.statement,
+                c.lhs,
+                super::remedy("control.rho")
+            ),
+        );
+        return None;
+    }
+    let etas = bounds::declared_bounds(m, false, "Assumption 6.1", diags)?;
+    let eff = match bounds::effective_bound(m, &dynamics.boxed, u_c, &etas) {
+        Ok(e) => e,
+        Err(msg) => {
+            diags.error(m.plant_span, format!("bounding the uncertainty σ̇ sees over the domain × parameter box (β of `reaching.gain`): {msg}"));
+            return None;
+        }
+    };
+    let (beta, beta_kind) = (eff.beta.upper, eff.beta.kind);
     let k = match (k_given, eps_given) {
         (Some(k), None) => k,
         (None, Some(eps)) => beta + eps,
@@ -340,6 +333,9 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         }
     };
     let mut checks = Vec::new();
+    if let Some(c) = super::common::reference::scheme_check(m) {
+        checks.push(c);
+    }
     let mut derived = Vec::new();
     let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
     match &dynamics.linear_coeffs {
@@ -371,27 +367,20 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
             span: surface_span,
         }),
     }
-    // ρ ≠ 0
-    let (rho_min, rho_max, rho_kind) = rho_bounds(m, &dynamics, diags)?;
-    checks.push(Check::greater(
-        "control.rho",
-        "(2.3): ρ = (D_en σ)·b ≠ 0",
-        "|ρ|_min > 0: the input acts on σ̇ everywhere in the domain",
-        rho_min,
-        0.0,
-        rho_kind,
-        Severity::Hard,
-        m.plant_span,
-    ));
+    checks.push(rho_check(&rho, m.plant_span));
     checks.push(Check::greater(
         "reaching.gain",
         "(6.2), Assumption 6.1: k = β + ε, ε > 0",
-        "switching gain k exceeds the uncertainty bound β (σσ̇ ≤ −ε|σ|·|ρ| outside the boundary layer)",
+        &reaching_statement(m, &eff),
         k,
         beta,
         beta_kind,
         Severity::Hard,
-        if k_given.is_some() { opts.span_of("k") } else { opts.span_of("eps") },
+        if k_given.is_some() {
+            opts.span_of("k")
+        } else {
+            opts.span_of("eps")
+        },
     ));
     derived.push(Derived {
         name: "k".into(),
@@ -410,31 +399,10 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
     });
     smoothing_checks(&switching, k, beta, sw_span, &mut checks, &mut derived);
     if let Some(c) =
-        super::smoothing::sampling_check(&switching, k, rho_max, m.sample_time, sw_span)
+        super::smoothing::sampling_check(&switching, k, rho.max_abs(), m.sample_time, sw_span)
     {
         checks.push(c);
     }
-    for p in &m.params {
-        let in_plant = m.rhs().iter().any(|&r| m.arena.depends_on(r, p.sym.id));
-        if p.interval.lo < p.interval.hi && in_plant {
-            checks.push(Check {
-                id: format!("params.{}", p.sym.name),
-                reference: "(6.2): u_c from the nominal model".into(),
-                statement: format!(
-                    "`{}` ∈ [{}, {}] is folded to its nominal {}; the classic scheme's checks do not cover the interval",
-                    p.sym.name, p.interval.lo, p.interval.hi, p.nominal
-                ),
-                lhs: p.interval.hi - p.interval.lo,
-                rhs: 0.0,
-                margin: f64::NAN,
-                pass: false,
-                kind: CheckKind::Exact,
-                severity: Severity::Soft,
-                span: p.sym.span,
-            });
-        }
-    }
-    let u_c = compensation(m, &dynamics);
     let gain = m.arena.num(k);
     let laws = vec![
         ("sigma".to_string(), m.arena.display(dynamics.sigma)),
@@ -469,6 +437,50 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         report,
         program,
     })
+}
+
+/// `control.rho`: u = u_c − k·s(σ) drives σ to 0 only where ρ(p) > 0, for every p in the box.
+fn rho_check(rho: &bounds::RhoRange, span: SpanRange) -> Check {
+    let statement = if rho.lo > 0.0 {
+        "ρ = ∂σ̇/∂u > 0 over the domain × parameter box: the input acts on σ̇ with one sign everywhere".to_string()
+    } else if rho.hi >= 0.0 {
+        format!("ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box: the input gain may vanish or change sign, which `classic` cannot handle — use `scheme: nussbaum` (unknown control direction, chapter 5) or narrow the interval so that ρ > 0", rho.lo, rho.hi)
+    } else {
+        format!("ρ = ∂σ̇/∂u ∈ [{}, {}] < 0: u = u_c − k·s(σ) pushes σ away from 0; write σ with the opposite sign", rho.lo, rho.hi)
+    };
+    Check::greater(
+        "control.rho",
+        "(2.3): ρ = (D_en σ)·b > 0",
+        &statement,
+        rho.lo,
+        0.0,
+        rho.kind,
+        Severity::Hard,
+        span,
+    )
+}
+
+/// What `reaching.gain` bounds: with u_c at the nominal p̂, σ̇ = ρ(p)(−k·s(σ) + η_eff)
+/// ([`bounds`]), so k > sup |η_eff| over the domain × box × t makes σσ̇ < 0 outside the layer.
+fn reaching_statement(m: &Model, eff: &bounds::Effective) -> String {
+    let mut s = "switching gain k exceeds β = sup |Σ c_j(p)·η_j".to_string();
+    if eff.mismatch.is_some() {
+        s.push_str(" + u_c(p̂) − u_c(p)");
+    }
+    s.push_str(
+        "| over the domain × parameter box × t (σσ̇ ≤ −(k − β)|σ|·ρ(p) outside the boundary layer)",
+    );
+    if eff.beta.kind == CheckKind::Interval {
+        s.push_str(&format!(
+            "; branch and bound, largest value found {:.6}",
+            eff.beta.found
+        ));
+        let w = eff.beta.witness(&m.arena);
+        if !w.is_empty() {
+            s.push_str(&format!(" at {w}"));
+        }
+    }
+    s
 }
 
 /// u = u_c − k·s(σ): σ and u_c from one block, the switching call, the fault test.

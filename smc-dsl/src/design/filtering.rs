@@ -6,7 +6,8 @@
 //! (2.34)–(2.36) as functions of k(t1), and Remark 2.4 (τ ≥ 10 T_s).
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
-use super::classic::{compensation, eval_over_domain, rho_bounds, surface_dynamics};
+use super::classic::{compensation, surface_dynamics};
+use super::common::bounds;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
@@ -144,54 +145,42 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
     };
     let dynamics = surface_dynamics(m, diags)?;
     let (tau1, beta_k, reaching) = (tau1?, beta_k?, reaching?);
-    // β0 and βd (Assumption 2.1): constants, or bounded over the domain
-    let Some(w) = m.uncertainties.first().cloned() else {
+    // β0 and βd (Assumption 2.1) of the effective disturbance η_eff of [`bounds`]: every
+    // uncertainty with its coefficient, and the compensation error of the nominal u_c
+    if m.uncertainties.is_empty() {
         diags.error(m.span, "closed-loop filtering needs a bounded uncertainty: `uncertainty: { |eta| <= β0, |dot(eta)| <= βd }`");
         return None;
-    };
-    let bound_of = |m: &Model,
-                    id: Option<(Id, SpanRange)>,
-                    what: &str,
-                    diags: &mut Diagnostics|
-     -> Option<(f64, CheckKind)> {
-        let Some((b, span)) = id else {
-            diags.error(
-                w.sym.span,
-                format!(
-                    "closed-loop filtering needs `{what}` for `{}` (Assumption 2.1)",
-                    w.sym.name
-                ),
-            );
+    }
+    let etas = bounds::declared_bounds(m, false, "Assumption 2.1: |η| ≤ β0", diags)?;
+    let rates = bounds::declared_bounds(m, true, "Assumption 2.1: |η̇| ≤ βd", diags)?;
+    let u_c = compensation(m, &dynamics);
+    let rho = match bounds::rho_range(m, &dynamics.boxed) {
+        Ok(r) => r,
+        Err(msg) => {
+            diags.error(m.plant_span, format!("cannot bound ρ = ∂σ̇/∂u: {msg}"));
             return None;
-        };
-        match m.arena.as_const(b) {
-            Some(v) => Some((v, CheckKind::Exact)),
-            None => match eval_over_domain(m, b) {
-                Ok(iv) => Some((iv.hi, CheckKind::Interval)),
-                Err(msg) => {
-                    diags.error(span, msg);
-                    None
-                }
-            },
         }
     };
-    let (beta0, k0_kind) = bound_of(m, w.bound, &format!("|{}| <= β0", w.sym.name), diags)?;
-    let (beta_d, kd_kind) = bound_of(
-        m,
-        w.rate_bound,
-        &format!("|dot({})| <= βd", w.sym.name),
-        diags,
-    )?;
-    let (rho_min, rho_max, rho_kind) = rho_bounds(m, &dynamics, diags)?;
-    let bound_kind = if k0_kind == CheckKind::Exact && kd_kind == CheckKind::Exact {
-        CheckKind::Exact
-    } else {
-        CheckKind::Interval
+    let (rho_min, rho_max, rho_kind) = (rho.min_abs(), rho.max_abs(), rho.kind);
+    if rho_min <= 0.0 {
+        diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::remedy("control.rho")));
+        return None;
+    }
+    let (beta0, beta_d, bound_kind) = match effective_bounds(m, &dynamics.boxed, u_c, &etas, &rates)
+    {
+        Ok(b) => b,
+        Err(msg) => {
+            diags.error(m.plant_span, format!("bounding the disturbance σ̇ sees over the domain × parameter box (β0, βd of Assumption 2.1): {msg}"));
+            return None;
+        }
     };
     let gamma1_min = 2.0 * (2.0 * beta0 + beta_d * tau1);
     let gamma1 = gamma1_given.unwrap_or(gamma1_min);
     let k0 = beta0 + beta_k;
     let mut checks = Vec::new();
+    if let Some(c) = super::common::reference::scheme_check(m) {
+        checks.push(c);
+    }
     let mut derived = Vec::new();
     checks.push(Check::greater(
         "control.rho",
@@ -385,7 +374,6 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         value: t32,
         reference: "(2.34): t3 − t2 ≤ (σ(t2) + τ1(β0 + k(t1) + γ1))/((γ1 − β0)|ρ|min)".into(),
     });
-    let u_c = compensation(m, &dynamics);
     let laws = vec![
         ("sigma".to_string(), m.arena.display(dynamics.sigma)),
         ("theta".to_string(), m.arena.display(dynamics.theta)),
@@ -433,6 +421,43 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         }
     }
     Some(d)
+}
+
+/// (β0, βd, kind) of η_eff = u_c(p̂) − u_c(p) + Σ c_j(p)η_j: β0 = sup |η_eff|, βd = sup
+/// |η̇_eff| ≤ sup |d/dt(u_c(p̂) − u_c(p))| + Σ sup |c_j|·βd_j (c_j constant in time: it may
+/// depend on the parameters only).
+fn effective_bounds(
+    m: &mut Model,
+    d: &bounds::BoxedDynamics,
+    u_c: Id,
+    etas: &[Id],
+    rates: &[Id],
+) -> Result<(f64, f64, CheckKind), String> {
+    let eff = bounds::effective_bound(m, d, u_c, etas)?;
+    let moving: Vec<Id> = m.states.iter().map(|s| s.id).chain([m.t]).collect();
+    let a = &mut m.arena;
+    let mut rate = a.num(0.0);
+    for (&c, &r) in eff.coef.iter().zip(rates) {
+        if moving.iter().any(|&x| a.depends_on(c, x)) {
+            return Err(format!("the coefficient {} of an uncertainty in σ̇/ρ depends on the state or t: its rate is not bounded by βd", a.display(c)));
+        }
+        let ca = a.abs(c);
+        let t = a.mul(ca, r);
+        rate = a.add(rate, t);
+    }
+    let rate = a.simplify(rate).map(|r| r.0).unwrap_or(rate);
+    let mut beta_d = bounds::maximise(&m.arena, rate, &bounds::DesignBox::of(m))?;
+    if let Some(x) = eff.mismatch {
+        let r = bounds::mismatch_rate(m, x)?;
+        beta_d.upper += r.upper;
+        beta_d.kind = CheckKind::Interval;
+    }
+    let kind = if eff.beta.kind == CheckKind::Exact && beta_d.kind == CheckKind::Exact {
+        CheckKind::Exact
+    } else {
+        CheckKind::Interval
+    };
+    Ok((eff.beta.upper, beta_d.upper, kind))
 }
 
 /// `(a, b)` of the exact ZOH discretisation of τẏ + y = γ·input: y ← a·y + b·input.

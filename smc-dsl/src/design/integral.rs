@@ -24,7 +24,7 @@
 //! named component per input (`matched: [eta1, eta2]`).
 
 use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
-use super::classic::eval_over_domain;
+use super::common::bounds::eval_over_domain;
 use super::integral_bounds;
 use super::integral_delta_b;
 use super::integral_hb;

@@ -55,7 +55,7 @@ pub(super) fn b_hull(m: &Model, b: &[Vec<Id>]) -> Result<BHull, String> {
             match m.arena.as_const(e) {
                 Some(c) => b0[(i, k)] = c,
                 None => {
-                    let iv = super::classic::eval_over_domain(m, e)?;
+                    let iv = super::common::bounds::eval_over_domain(m, e)?;
                     b0[(i, k)] = iv.mid();
                     // the radius about the rounded midpoint, padded for its rounding
                     let rad = (iv.hi - b0[(i, k)]).max(b0[(i, k)] - iv.lo) * (1.0 + 1e-12)

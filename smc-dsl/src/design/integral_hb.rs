@@ -11,7 +11,7 @@
 //! evaluated per sample.
 
 use super::checks::{Check, CheckKind, Severity};
-use super::classic::eval_over_domain;
+use super::common::bounds::eval_over_domain;
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::{Arena, Id};

@@ -9,7 +9,7 @@
 //! convex, so the worst case over the interval matrix sits at one of its vertices: a P that
 //! certifies the inequality at every vertex certifies it along every such segment.
 
-use super::classic::eval_over_domain;
+use super::common::bounds::eval_over_domain;
 use crate::ir::Model;
 use crate::sym::Id;
 use nalgebra::DMatrix;

@@ -158,7 +158,7 @@ fn remedy(id: &str) -> &'static str {
             "raise the switching gain `k` above the bound β (or give `eps: value` for k = β + ε)"
         }
         "surface.hurwitz" => "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)",
-        "control.rho" => "the input must act on σ̇ everywhere in the domain: make the input gain nonzero over `domain`",
+        "control.rho" => "the input must act on σ̇ with one sign over the whole domain × parameter box: an input gain whose interval contains 0 or both signs needs `scheme: nussbaum` (unknown control direction, chapter 5); for `classic` a ρ < 0 everywhere needs σ written with the opposite sign",
         "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {
             "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
         }
@@ -172,6 +172,7 @@ fn remedy(id: &str) -> &'static str {
         "phi.invertible" => "choose a φ that is strictly monotone over the domain of x2 (φ'(x2) ≠ 0 there, e.g. `phi: x2 + x2^3/3`), or narrow the domain of x2 to where it is",
         "ass3.3.gamma" => "Γ = (D_x2φ)B2 must be invertible over the whole domain (Assumption 3.3): make B2 and φ' nonzero there, or narrow `domain` to where they are",
         "ass3.4.reference_in_domain" => "widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
+        "reference.in_domain" => "widen `domain` of the named state until it contains its reference (and the reference's derivatives for the higher states) over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
         "thm5.1.eps" => "give `eps` a positive value (ε > 0 in (5.3); any small ε works, the thesis uses 0.5)",
         "remark5.1.alpha" => "make the surface contain the highest error e_n with a nonzero constant coefficient ((5.8): ∂σ/∂e_n ≠ 0)",
         "ass5.b.unknown_sign" => "the `nussbaum` scheme is for an input gain of unknown sign: declare it by an interval containing both signs (`b in [-2, 2]`); for a known sign use `classic`",

@@ -337,6 +337,9 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
     let z_c = a.simplify(z_c).map(|r| r.0).unwrap_or(z_c);
 
     let mut checks = Vec::new();
+    if let Some(c) = super::common::reference::scheme_check(m) {
+        checks.push(c);
+    }
     let mut derived = Vec::new();
     checks.push(Check::greater(
         "thm5.1.eps",

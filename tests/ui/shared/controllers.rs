@@ -22,6 +22,7 @@ smc_macros::controller! {
     plant: { dot(x1) = x2, dot(x2) = -c*x1 + b*(u + eta) },
     reference: { x1 = sin(t) },
     uncertainty: { |eta| <= 5 },
+    domain: { x1 in [-2, 2], x2 in [-2, 2] },
     surface: sigma = e2 + 3*e1,
     scheme: classic { eps: 0.5, switching: sat { alpha: 0.1 } },
     simulate: { x0: [0.5, 0], eta: 5*sin(10*t), b: 2.1, t_end: 1, band: 0.1 },

@@ -20,6 +20,7 @@ use super::cascade::Cascade;
 use super::domain_of;
 use super::riccati::{w_bar, Data};
 use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::common::reference::{self, horizon};
 use crate::design::jacobian_hull::{self, Hull, HullError, MAX_VARYING};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, Reference};
@@ -31,12 +32,6 @@ use solvers::lmi::riccati::{
     RiccatiLmiOptions, RiccatiPoint,
 };
 use solvers::riccati::thesis::scalar_bound;
-
-/// Horizon of the reference check when neither `domain` has a `t` box nor `simulate` a `t_end`.
-const DEFAULT_HORIZON: f64 = 1000.0;
-
-/// Sub-intervals of the horizon for the interval enclosure of an explicit x1d(t).
-const PIECES: usize = 4096;
 
 /// The interval hull of ∂f1/∂x1 over the domain, or a spanned error saying what to change.
 pub fn g1_hull(m: &mut Model, diags: &mut Diagnostics, c: &Cascade) -> Option<Hull> {
@@ -54,22 +49,6 @@ pub fn g1_hull(m: &mut Model, diags: &mut Diagnostics, c: &Cascade) -> Option<Hu
             );
             None
         }
-    }
-}
-
-/// The time range the reference check covers: the `t` box of `domain`, else `[0, t_end]`.
-fn horizon(m: &Model) -> (Interval, &'static str) {
-    if let Some(iv) = domain_of(m, m.t).filter(|iv| iv.is_finite()) {
-        return (iv, "the domain's t box");
-    }
-    match &m.simulate {
-        Some(s) if s.t_end.is_finite() && s.t_end > 0.0 => {
-            (Interval::new(0.0, s.t_end), "the simulated time range")
-        }
-        _ => (
-            Interval::new(0.0, DEFAULT_HORIZON),
-            "t ∈ [0, 1000] (no t box, no simulate)",
-        ),
     }
 }
 
@@ -91,83 +70,8 @@ pub fn reference_in_domain(
         })
         .collect();
     let (h, what) = horizon(m);
-    // (lowest, highest) reached per used state
-    let mut reach: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); used.len()];
-    let kind = match &reference.model {
-        None => {
-            let t = m.t;
-            // parameters of an explicit reference at their nominal values (as the controller uses)
-            let params: Vec<(Id, Interval)> = m
-                .params
-                .iter()
-                .map(|p| (p.sym.id, Interval::new(p.nominal, p.nominal)))
-                .collect();
-            for k in 0..PIECES {
-                let lo = h.lo + h.width() * k as f64 / PIECES as f64;
-                let hi = if k + 1 == PIECES {
-                    h.hi
-                } else {
-                    h.lo + h.width() * (k + 1) as f64 / PIECES as f64
-                };
-                let iv = Interval::new(lo, hi);
-                for (slot, &q) in used.iter().enumerate() {
-                    let e = reference.signals[x1[q]];
-                    let v = m
-                        .arena
-                        .eval_interval(e, &|s| {
-                            if s == t {
-                                Some(iv)
-                            } else {
-                                params.iter().find(|p| p.0 == s).map(|p| p.1)
-                            }
-                        })
-                        .unwrap_or(Interval::new(f64::NEG_INFINITY, f64::INFINITY));
-                    reach[slot].0 = reach[slot].0.min(v.lo);
-                    reach[slot].1 = reach[slot].1.max(v.hi);
-                }
-            }
-            CheckKind::Interval
-        }
-        Some(rm) => {
-            let syms: Vec<Id> = reference.syms.iter().map(|s| s.id).collect();
-            let mut x = rm.init.clone();
-            // at most 20 000 RK4 steps: the design runs inside the proc macro
-            let dt = m.sample_time.max(h.width() / 20_000.0);
-            let steps = (h.width() / dt).ceil() as usize;
-            let f = |m: &Model, t: f64, x: &[f64]| -> Vec<f64> {
-                let env = |s: Id| {
-                    if s == m.t {
-                        return Some(t);
-                    }
-                    syms.iter().position(|&y| y == s).map(|i| x[i])
-                };
-                rm.rhs
-                    .iter()
-                    .map(|&e| m.arena.eval(e, &env).unwrap_or(f64::NAN))
-                    .collect()
-            };
-            for k in 0..=steps {
-                let t = h.lo + k as f64 * dt;
-                for (slot, &q) in used.iter().enumerate() {
-                    let v = x[x1[q]];
-                    let v = if v.is_finite() { v } else { f64::INFINITY };
-                    reach[slot].0 = reach[slot].0.min(v);
-                    reach[slot].1 = reach[slot].1.max(v);
-                }
-                let k1 = f(m, t, &x);
-                let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
-                    a.iter().zip(b).map(|(p, q)| p + s * q).collect()
-                };
-                let k2 = f(m, t + dt / 2.0, &add(&x, &k1, dt / 2.0));
-                let k3 = f(m, t + dt / 2.0, &add(&x, &k2, dt / 2.0));
-                let k4 = f(m, t + dt, &add(&x, &k3, dt));
-                for i in 0..x.len() {
-                    x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-            }
-            CheckKind::Sampled
-        }
-    };
+    let states: Vec<usize> = used.iter().map(|&q| x1[q]).collect();
+    let (reach, kind) = reference::reach(m, reference, &states, h);
     let mut margin = f64::INFINITY;
     let mut names = Vec::new();
     for (slot, &q) in used.iter().enumerate() {

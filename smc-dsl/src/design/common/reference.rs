@@ -1,0 +1,195 @@
+//! The reference against the domain: every bound a scheme proves over `domain` holds along the
+//! closed loop only while the states stay there, and in sliding they follow the reference, so the
+//! reference (each state's x_id, the given ones and the derivatives derived from them) must stay
+//! inside the box of every state that has one. Explicit x_d(t): interval arithmetic on pieces of
+//! the time range ("Interval"); a reference model: RK4 samples ("Sampled").
+
+use crate::design::checks::{Check, CheckKind, Severity};
+use crate::ir::{Model, Reference};
+use crate::sym::Id;
+use solvers::interval::Interval;
+
+/// Horizon of the check when neither `domain` has a `t` box nor `simulate` a `t_end`.
+pub const DEFAULT_HORIZON: f64 = 1000.0;
+
+/// Sub-intervals of the horizon for the interval enclosure of an explicit x_d(t).
+const PIECES: usize = 4096;
+
+/// The time range the check covers: the `t` box of `domain`, else `[0, t_end]`, else
+/// `[0, DEFAULT_HORIZON]`; with a word saying which.
+pub fn horizon(m: &Model) -> (Interval, &'static str) {
+    let t_box = m.domain.iter().find(|d| d.0 == m.t).map(|d| d.1);
+    if let Some(iv) = t_box.filter(|iv| iv.is_finite()) {
+        return (iv, "the domain's t box");
+    }
+    match &m.simulate {
+        Some(s) if s.t_end.is_finite() && s.t_end > 0.0 => {
+            (Interval::new(0.0, s.t_end), "the simulated time range")
+        }
+        _ => (
+            Interval::new(0.0, DEFAULT_HORIZON),
+            "t ∈ [0, 1000] (no t box, no simulate)",
+        ),
+    }
+}
+
+/// (lowest, highest) value the reference of each state in `states` (indices) takes over the
+/// horizon, and how that was established.
+pub fn reach(
+    m: &Model,
+    r: &Reference,
+    states: &[usize],
+    h: Interval,
+) -> (Vec<(f64, f64)>, CheckKind) {
+    let mut out = vec![(f64::INFINITY, f64::NEG_INFINITY); states.len()];
+    match &r.model {
+        None => {
+            // parameters of an explicit reference at their nominal values (as the controller uses)
+            let params: Vec<(Id, Interval)> = m
+                .params
+                .iter()
+                .map(|p| (p.sym.id, Interval::point(p.nominal)))
+                .collect();
+            for k in 0..PIECES {
+                let at = |k: usize| h.lo + h.width() * k as f64 / PIECES as f64;
+                let iv = Interval::new(at(k), if k + 1 == PIECES { h.hi } else { at(k + 1) });
+                let env = |s: Id| {
+                    if s == m.t {
+                        Some(iv)
+                    } else {
+                        params.iter().find(|p| p.0 == s).map(|p| p.1)
+                    }
+                };
+                for (slot, &q) in states.iter().enumerate() {
+                    let v = r
+                        .signals
+                        .get(q)
+                        .map_or(Ok(Interval::ENTIRE), |&e| m.arena.eval_interval(e, &env));
+                    let v = v.unwrap_or(Interval::ENTIRE);
+                    out[slot] = (out[slot].0.min(v.lo), out[slot].1.max(v.hi));
+                }
+            }
+            (out, CheckKind::Interval)
+        }
+        Some(rm) => {
+            let syms: Vec<Id> = r.syms.iter().map(|s| s.id).collect();
+            let mut x = rm.init.clone();
+            // at most 20 000 RK4 steps: the design runs inside the proc macro
+            let dt = m.sample_time.max(h.width() / 20_000.0);
+            let steps = (h.width() / dt).ceil() as usize;
+            let f = |t: f64, x: &[f64]| -> Vec<f64> {
+                let env = |s: Id| {
+                    if s == m.t {
+                        Some(t)
+                    } else {
+                        syms.iter().position(|&y| y == s).map(|i| x[i])
+                    }
+                };
+                rm.rhs
+                    .iter()
+                    .map(|&e| m.arena.eval(e, &env).unwrap_or(f64::NAN))
+                    .collect()
+            };
+            let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
+                a.iter().zip(b).map(|(p, q)| p + s * q).collect()
+            };
+            for k in 0..=steps {
+                let t = h.lo + k as f64 * dt;
+                for (slot, &q) in states.iter().enumerate() {
+                    let v = x.get(q).copied().unwrap_or(f64::NAN);
+                    let (lo, hi) = if v.is_finite() {
+                        (v, v)
+                    } else {
+                        (f64::NEG_INFINITY, f64::INFINITY)
+                    };
+                    out[slot] = (out[slot].0.min(lo), out[slot].1.max(hi));
+                }
+                let k1 = f(t, &x);
+                let k2 = f(t + dt / 2.0, &add(&x, &k1, dt / 2.0));
+                let k3 = f(t + dt / 2.0, &add(&x, &k2, dt / 2.0));
+                let k4 = f(t + dt, &add(&x, &k3, dt));
+                for i in 0..x.len() {
+                    x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+            (out, CheckKind::Sampled)
+        }
+    }
+}
+
+/// The check `id` that the reference of each state in `states` stays inside that state's
+/// `domain` box over the horizon: lhs = the smallest distance to a box edge (negative: outside,
+/// by that much). Nothing when no listed state has a box.
+pub fn in_domain_check(
+    m: &Model,
+    r: &Reference,
+    states: &[usize],
+    id: &str,
+    theorem: &str,
+) -> Option<Check> {
+    let boxed: Vec<(usize, Interval)> = states
+        .iter()
+        .filter_map(|&q| {
+            m.domain
+                .iter()
+                .find(|d| d.0 == m.states[q].id)
+                .map(|d| (q, d.1))
+        })
+        .collect();
+    if boxed.is_empty() {
+        return None;
+    }
+    let (h, what) = horizon(m);
+    let idx: Vec<usize> = boxed.iter().map(|b| b.0).collect();
+    let (reached, kind) = reach(m, r, &idx, h);
+    let mut margin = f64::INFINITY;
+    let mut worst = String::new();
+    let mut names = Vec::new();
+    for ((q, dom), (lo, hi)) in boxed.iter().zip(&reached) {
+        let name = &m.states[*q].name;
+        names.push(name.clone());
+        let mg = (lo - dom.lo).min(dom.hi - hi);
+        let mg = if mg.is_nan() { f64::NEG_INFINITY } else { mg };
+        if mg < margin {
+            margin = mg;
+            worst = format!(
+                "{name}d ∈ [{lo:.6}, {hi:.6}] against {name} ∈ [{}, {}]",
+                dom.lo, dom.hi
+            );
+        }
+    }
+    let how = if kind == CheckKind::Sampled {
+        "RK4 samples (step max(T_s, range/20000))"
+    } else {
+        "interval arithmetic on 4096 pieces"
+    };
+    Some(Check::at_least(
+        id,
+        theorem,
+        &format!(
+            "the reference of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0, {how}); closest: {worst}",
+            names.join(", "),
+            h.lo,
+            h.hi
+        ),
+        margin,
+        0.0,
+        kind,
+        Severity::Hard,
+        r.span,
+    ))
+}
+
+/// `reference.in_domain` for a scheme over a state-space model: the reference of every state
+/// with a `domain` box (nothing without a reference or a box).
+pub fn scheme_check(m: &Model) -> Option<Check> {
+    let r = m.reference.as_ref()?;
+    let all: Vec<usize> = (0..m.states.len().min(r.signals.len())).collect();
+    in_domain_check(
+        m,
+        r,
+        &all,
+        "reference.in_domain",
+        "§2.2: the design bounds hold on `domain`",
+    )
+}
