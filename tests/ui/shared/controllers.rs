@@ -1,6 +1,8 @@
 // Controllers covering every switching function, both scalar types, the `hurwitz` surface,
 // parameters with intervals, a state-dependent bound over a domain and `simulate:`. Included by the
 // lint tests (the trybuild pass case and the clippy-checked expansion) so both lint the same code.
+// None has a soft finding: each would expand to a `deprecated` use (a warning, an error under the
+// lint tests' `deny(warnings)`), which `smc-dsl`'s `soft_findings_expand_to_deprecated_uses` tests.
 
 smc_macros::controller! {
     /// Sign switching, f64, with the simulation truth.
@@ -24,7 +26,7 @@ smc_macros::controller! {
     uncertainty: { |eta| <= 5 },
     domain: { x1 in [-2, 2], x2 in [-2, 2] },
     surface: sigma = e2 + 3*e1,
-    scheme: classic { eps: 0.5, switching: sat { alpha: 0.1 } },
+    scheme: classic { eps: 0.5, switching: sat { alpha: 0.2 } },
     simulate: { x0: [0.5, 0], eta: 5*sin(10*t), b: 2.1, t_end: 1, band: 0.1 },
 }
 
@@ -37,12 +39,12 @@ smc_macros::controller! {
     uncertainty: { |eta| <= 5 + 5*abs(x2) },
     domain: { x1 in [-5, 5], x2 in [-2, 2] },
     surface: sigma = e2 + 5*e1,
-    scheme: classic { k: 16, switching: zinober { delta: 0.2, alpha: 0.5 } },
+    scheme: classic { k: 16, switching: zinober { delta: 0.2, alpha: 4 } },
 }
 
 smc_macros::controller! {
     /// The new fractional interpolation, f32, with a disturbance surge.
-    name: LintNewF32, scalar: f32, sample_time: 0.02,
+    name: LintNewF32, scalar: f32, sample_time: 0.005,
     states: [x1, x2], input: u,
     plant: { dot(x1) = x2, dot(x2) = u + eta },
     reference: { x1 = 1 - sin(t) },
