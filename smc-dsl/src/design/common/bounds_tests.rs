@@ -138,7 +138,7 @@ fn classic_covers_the_parameter_box() {
     assert!(r
         .checks
         .iter()
-        .all(|c| c.kind == CheckKind::Exact || c.id == "reference.in_domain"));
+        .all(|c| c.kind == CheckKind::Exact || c.id == "reference.in_domain" || c.id == "program.defined"));
 }
 
 /// Issue 13 item 4: an input gain of unfixed sign passed `control.rho` from the nominal b = 1.

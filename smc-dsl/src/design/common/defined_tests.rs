@@ -8,7 +8,7 @@ fn classic(f: &str, domain: &str) -> String {
     format!(
         "name: T, sample_time: 0.001, states: [x1, x2], input: u,
          plant: {{ dot(x1) = x2, dot(x2) = {f} + u + eta }},
-         reference: {{ x1 = 1 + 0.5*sin(t) }},
+         reference: {{ x1 = 0.75 + 0.25*sin(t) }},
          uncertainty: {{ |eta| <= 1 }}, surface: sigma = e2 + 2*e1,
          domain: {{ {domain} }},
          scheme: classic {{ k: 2, switching: sat {{ alpha: 0.05 }} }},"
