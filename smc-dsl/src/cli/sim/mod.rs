@@ -352,3 +352,70 @@ fn write_svg_and_json(
     }
     Ok(true)
 }
+
+#[cfg(test)]
+mod tests {
+    /// Thesis §4.4 case 1 with a `simulate:` entry of our choosing.
+    fn ismc(simulate: &str) -> String {
+        format!(
+            "name: Ismc, scalar: f64, sample_time: 1e-3, states: [x1, x2], input: u,
+             plant: {{ dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2,
+                      dot(x2) = -2*x1 - 4*x2 + (1 + db)*u + eta + sin(x1)*w1 + cos(x1)*w2 }},
+             uncertainty: {{ |db| <= 0.2, |eta| <= 1, |w1| <= 1, |w2| <= 1 }},
+             domain: {{ x1 in [-2, 2], x2 in [-2, 2] }},
+             scheme: integral {{ H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta,
+                                input_uncertainty: db, boundary_layer: 0.02 }},
+             simulate: {{ {simulate}, substeps: 4, db: 0.2*cos(x2), eta: sin(pi*t), w1: 0, w2: 0 }},"
+        )
+    }
+
+    fn sim(src: &str, name: &str) -> (i32, String, String) {
+        let dir = std::env::temp_dir().join(format!("smc-sim-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let f = dir.join(name);
+        std::fs::write(&f, src).expect("write");
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        let code = crate::cli::run(
+            ["smc", "sim", f.to_str().expect("utf-8 path")],
+            &mut out,
+            &mut err,
+        );
+        let s = |v: Vec<u8>| String::from_utf8_lossy(&v).into_owned();
+        (code, s(out), s(err))
+    }
+
+    /// Issue 13: a controller that faulted on every sample was "completed", exit 0. (The
+    /// issue's reproduction, x0 = 1e154 with the fractional interpolation, no longer faults on
+    /// main: the runtime's form is overflow-free; the rule is tested on the counts.)
+    #[test]
+    fn a_run_that_faults_is_unusable_with_the_fault_count() {
+        let why = super::unusable_run(20, 20).expect("a faulting run is a failure");
+        assert!(why.contains("faulted on 20 of 20 samples"), "{why}");
+        assert!(super::unusable_run(20, 1).is_some());
+        assert!(super::unusable_run(0, 0).is_some_and(|w| w.contains("0 samples")));
+        assert!(super::unusable_run(20, 0).is_none());
+    }
+
+    /// Issue 13: a run of 0 samples was "completed", exit 0.
+    #[test]
+    fn an_empty_run_exits_1() {
+        let (code, out, err) = sim(&ismc("x0: [0.5, 0.5], t_end: 0.0001"), "empty.smc");
+        assert_eq!(code, 1, "{out}\n{err}");
+        assert!(err.contains("0 samples"), "{err}");
+    }
+
+    /// The clean run still exits 0.
+    #[test]
+    fn a_clean_run_exits_0() {
+        let (code, out, err) = sim(&ismc("x0: [0.5, 0.5], t_end: 0.05"), "clean.smc");
+        assert_eq!(code, 0, "{out}\n{err}");
+    }
+
+    /// No `NaN s` / `inf s` in a report.
+    #[test]
+    fn non_finite_metrics_print_as_words() {
+        assert_eq!(super::show(Some(f64::NAN), " s"), "—");
+        assert_eq!(super::show(Some(f64::INFINITY), " s"), "unbounded");
+        assert_eq!(super::show(Some(1.5), " s"), "1.500000 s");
+    }
+}

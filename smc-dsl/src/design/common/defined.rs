@@ -163,7 +163,7 @@ fn pass(m: &Model, partials: usize, bisected: bool) -> Check {
         ID,
         "SPEC §7 (the generated law is defined)",
         &format!(
-            "every division, sqrt, ln, power and tan of step() is defined and bounded over the domain × time range{how}: {partials} partial operations proven (proven ≥ present)"
+            "every division, sqrt, ln, power and tan step() evaluates is defined and bounded over the domain × time range{how}: {partials} checked, all proven"
         ),
         partials as f64,
         partials as f64,
