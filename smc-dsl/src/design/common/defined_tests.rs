@@ -90,14 +90,12 @@ fn over_approximation_is_refined_by_bisection() {
 /// passed `reaching.gain` against a true bound of ≈ 2.24.
 #[test]
 fn huge_integer_power_in_a_bound_is_not_under_estimated() {
-    let src = format!(
-        "name: T, sample_time: 0.001, states: [x1, x2], input: u,
-         plant: {{ dot(x1) = x2, dot(x2) = u + eta }},
-         reference: {{ x1 = 0.1*sin(t) }},
-         uncertainty: {{ |eta| <= 1 + x1^2147483648 }}, surface: sigma = e2 + 2*e1,
-         domain: {{ x1 in [-1.0000000001, 0.5], x2 in [-1, 1] }},
-         scheme: classic {{ k: 1.5, switching: sat {{ alpha: 0.05 }} }},"
-    );
-    let e = error_of(&src);
+    let src = "name: T, sample_time: 0.001, states: [x1, x2], input: u,
+         plant: { dot(x1) = x2, dot(x2) = u + eta },
+         reference: { x1 = 0.1*sin(t) },
+         uncertainty: { |eta| <= 1 + x1^2147483648 }, surface: sigma = e2 + 2*e1,
+         domain: { x1 in [-1.0000000001, 0.5], x2 in [-1, 1] },
+         scheme: classic { k: 1.5, switching: sat { alpha: 0.05 } },";
+    let e = error_of(src);
     assert!(e.contains("reaching.gain"), "{e}");
 }
