@@ -116,7 +116,14 @@ fn extreme(a: &Arena, e: Id, bx: &DesignBox, sign: f64) -> Result<Sup, String> {
         Ok(if h.is_nan() { f64::INFINITY } else { h })
     };
     let at_centre = |cell: &[Interval]| -> Option<(f64, Vec<(Id, f64)>)> {
-        let pt: Vec<(Id, f64)> = vars.iter().zip(cell).map(|(v, c)| (v.0, c.mid())).collect();
+        // an unbounded range (t ∈ [0, ∞)) is sampled at its finite end, not at ±f64::MAX
+        let at = |c: &Interval| match (c.is_finite(), c.lo.is_finite(), c.hi.is_finite()) {
+            (true, _, _) => c.mid(),
+            (false, true, _) => c.lo,
+            (false, false, true) => c.hi,
+            _ => 0.0,
+        };
+        let pt: Vec<(Id, f64)> = vars.iter().zip(cell).map(|(v, c)| (v.0, at(c))).collect();
         let env = |s: Id| pt.iter().find(|p| p.0 == s).map(|p| p.1);
         let v = sign * a.eval(e, &env).ok()?;
         v.is_finite().then_some((v, pt))
