@@ -30,7 +30,12 @@ fn check_prints_the_report_for_both_files() {
         "{}",
         r.out
     );
-    assert!(r.out.contains("[warn] params.b"), "{}", r.out);
+    // b ∈ [1.5, 2.5] enters β over the box (issue 13 item 3): an interval check, not a warning
+    assert!(
+        r.out.contains("[pass] reaching.gain") && r.out.contains("parameter box"),
+        "{}",
+        r.out
+    );
 }
 
 #[test]
@@ -45,13 +50,15 @@ fn check_json_is_the_report() {
         .iter()
         .find(|c| c["id"] == "reaching.gain")
         .expect("reaching.gain");
+    // β = 33.59 over the domain × b ∈ [1.5, 2.5] (3 from |w| alone at the nominal b), k = β + ε
+    let (lhs, rhs) = (gain["lhs"].as_f64().unwrap(), gain["rhs"].as_f64().unwrap());
+    assert!(
+        (rhs - 33.5887).abs() < 1e-3 && (lhs - rhs - 0.5).abs() < 1e-9,
+        "{gain}"
+    );
     assert_eq!(
-        (
-            gain["lhs"].as_f64(),
-            gain["rhs"].as_f64(),
-            gain["pass"].as_bool()
-        ),
-        (Some(3.5), Some(3.0), Some(true))
+        (gain["pass"].as_bool(), gain["kind"].as_str()),
+        (Some(true), Some("interval"))
     );
 }
 
@@ -66,11 +73,12 @@ fn a_failing_hard_condition_exits_1_with_the_table_and_the_numbers() {
     assert_eq!(r.code, 1);
     assert!(r.out.contains("[FAIL] reaching.gain"), "{}", r.out);
     assert!(
-        r.err.contains("design condition `reaching.gain`") && r.err.contains("lhs = 2.5, rhs = 3"),
+        r.err.contains("design condition `reaching.gain`")
+            && r.err.contains("lhs = 2.5, rhs = 33.58"),
         "{}",
         r.err
     );
-    assert!(r.err.contains(&format!(" --> {f}:11:")), "{}", r.err);
+    assert!(r.err.contains(&format!(" --> {f}:12:")), "{}", r.err);
     let j = smc(&["check", &f, "--json"]);
     assert_eq!(j.code, 1);
     let v: serde_json::Value = serde_json::from_str(&j.out).expect("JSON");
@@ -78,7 +86,7 @@ fn a_failing_hard_condition_exits_1_with_the_table_and_the_numbers() {
         (v["ok"].as_bool(), v["hard_checks_pass"].as_bool()),
         (Some(false), Some(false))
     );
-    assert_eq!(v["diagnostics"][0]["line"], 11);
+    assert_eq!(v["diagnostics"][0]["line"], 12);
 }
 
 #[test]

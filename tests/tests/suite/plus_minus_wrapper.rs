@@ -53,7 +53,7 @@ fn every_spacing_of_the_tolerance_parses_the_same() {
         format!(
             "name: X, sample_time: 0.01, states: [x1, x2], input: u, params: {{ {decl} }}, \
              plant: {{ dot(x1) = x2, dot(x2) = -x1 + -2*x2 + b*(u + w) }}, uncertainty: {{ |w| <= 1 }}, reference: {{ x1 = sin(t) }}, \
-             surface: sigma = e1 + e2, scheme: classic {{ eps: 0.5, switching: sign }}"
+             domain: {{ x1 in [-2, 2], x2 in [-2, 2] }}, surface: sigma = e1 + e2, scheme: classic {{ eps: 0.5, switching: sign }}"
         )
     };
     let compile = |src: &str| {

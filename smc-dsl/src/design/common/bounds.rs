@@ -189,7 +189,7 @@ fn extreme(a: &Arena, e: Id, bx: &DesignBox, sign: f64) -> Result<Sup, String> {
     })
 }
 
-/// sup e over the box (see [`extreme`]).
+/// sup e over the box, by best-first branch and bound (the upper bound is sound).
 pub fn maximise(a: &Arena, e: Id, bx: &DesignBox) -> Result<Sup, String> {
     extreme(a, e, bx, 1.0)
 }

@@ -135,10 +135,9 @@ fn classic_covers_the_parameter_box() {
     // without the interval the old number stands, exactly
     let r = report(&pendulum(1.05, "g0 = 9.81, l = 0.5"));
     assert_eq!(derived(&r, "beta"), 1.0);
-    assert!(r
-        .checks
-        .iter()
-        .all(|c| c.kind == CheckKind::Exact || c.id == "reference.in_domain" || c.id == "program.defined"));
+    assert!(r.checks.iter().all(|c| c.kind == CheckKind::Exact
+        || c.id == "reference.in_domain"
+        || c.id == "program.defined"));
 }
 
 /// Issue 13 item 4: an input gain of unfixed sign passed `control.rho` from the nominal b = 1.
