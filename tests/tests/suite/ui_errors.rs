@@ -195,3 +195,22 @@ fn every_compile_fail_case_reports_its_committed_errors() {
         failures.join("\n")
     );
 }
+
+/// The controllers of the `no_std` consumer (`tests/embedded`, also run on QEMU) are only compiled
+/// by those separate crates late in CI; expanding them here makes a design that stops compiling
+/// (a check made stricter) fail `cargo test` instead.
+#[test]
+fn the_embedded_controllers_expand_without_errors() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("embedded/src/controllers.rs");
+    let src = std::fs::read_to_string(&path).expect("tests/embedded/src/controllers.rs");
+    let file: syn::File = syn::parse_str(&src).expect("parses");
+    let mut inv = Invocations::default();
+    inv.visit_file(&file);
+    assert!(inv.0.len() >= 5, "found {} controllers", inv.0.len());
+    for tokens in inv.0 {
+        let name = declared_name(&tokens);
+        let mut errors = Vec::new();
+        compile_errors(smc_dsl::expand(tokens), &mut errors);
+        assert!(errors.is_empty(), "{name:?}: {errors:#?}");
+    }
+}
