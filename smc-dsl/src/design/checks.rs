@@ -26,6 +26,11 @@ pub enum Severity {
 }
 
 /// One checked condition.
+///
+/// Built by a constructor that fixes the numbers and the verdict ([`Check::at_least`],
+/// [`Check::greater`], [`Check::equal`], [`Check::decided`]) followed by setters for the
+/// words around them, so a call site names every part instead of passing nine positional
+/// arguments.
 #[derive(Clone, Debug, Serialize)]
 pub struct Check {
     /// Stable identifier, e.g. `prop6.1.P1`.
@@ -49,84 +54,98 @@ pub struct Check {
     /// The construct the check is about.
     #[serde(skip)]
     pub span: SpanRange,
+    /// What would satisfy the condition: the end of the compile error when a hard check fails.
+    /// Set where the check is built, so the condition and its fix stay together.
+    #[serde(skip)]
+    pub remedy: &'static str,
 }
 
 /// Relative rounding slack for conditions that hold with equality in exact arithmetic.
 pub const ROUNDING_SLACK: f64 = 1e-12;
 
+/// The remedy of a check that names no specific one.
+pub const DEFAULT_REMEDY: &str = "change the design constants the condition depends on";
+
 impl Check {
-    /// A `lhs ≥ rhs` condition (pass when the margin is non-negative up to rounding slack).
-    #[allow(clippy::too_many_arguments)]
-    pub fn at_least(
-        id: &str,
-        reference: &str,
-        statement: &str,
-        lhs: f64,
-        rhs: f64,
-        kind: CheckKind,
-        severity: Severity,
-        span: SpanRange,
-    ) -> Check {
-        let margin = lhs - rhs;
-        let slack = ROUNDING_SLACK * lhs.abs().max(rhs.abs()).max(1.0);
-        let pass = margin.is_finite() && margin >= -slack;
+    /// A check with the given numbers and verdict, the words still empty (exact, hard, at the
+    /// call site's span, the default remedy) until the setters fill them in.
+    pub fn decided(lhs: f64, rhs: f64, margin: f64, pass: bool) -> Check {
         Check {
-            id: id.into(),
-            reference: reference.into(),
-            statement: statement.into(),
+            id: String::new(),
+            reference: String::new(),
+            statement: String::new(),
             lhs,
             rhs,
             margin,
             pass,
-            kind,
-            severity,
-            span,
+            kind: CheckKind::Exact,
+            severity: Severity::Hard,
+            span: SpanRange::default(),
+            remedy: DEFAULT_REMEDY,
         }
     }
+    /// A `lhs ≥ rhs` condition (pass when the margin is non-negative up to rounding slack).
+    pub fn at_least(lhs: f64, rhs: f64) -> Check {
+        let margin = lhs - rhs;
+        let slack = ROUNDING_SLACK * lhs.abs().max(rhs.abs()).max(1.0);
+        let pass = margin.is_finite() && margin >= -slack;
+        Check::decided(lhs, rhs, margin, pass)
+    }
     /// A strict `lhs > rhs` condition.
-    #[allow(clippy::too_many_arguments)]
-    pub fn greater(
-        id: &str,
-        reference: &str,
-        statement: &str,
-        lhs: f64,
-        rhs: f64,
-        kind: CheckKind,
-        severity: Severity,
-        span: SpanRange,
-    ) -> Check {
-        let mut c = Check::at_least(id, reference, statement, lhs, rhs, kind, severity, span);
+    pub fn greater(lhs: f64, rhs: f64) -> Check {
+        let mut c = Check::at_least(lhs, rhs);
         c.pass = c.margin.is_finite() && c.margin > 0.0;
         c
     }
     /// An equality `lhs = rhs` up to a relative tolerance; the margin is `−|lhs − rhs|`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn equal(
-        id: &str,
-        reference: &str,
-        statement: &str,
-        lhs: f64,
-        rhs: f64,
-        rel_tol: f64,
-        kind: CheckKind,
-        severity: Severity,
-        span: SpanRange,
-    ) -> Check {
+    pub fn equal(lhs: f64, rhs: f64, rel_tol: f64) -> Check {
         let diff = (lhs - rhs).abs();
         let pass =
             diff.is_finite() && diff <= rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
-        Check {
-            id: id.into(),
-            reference: reference.into(),
-            statement: statement.into(),
-            lhs,
-            rhs,
-            margin: -diff,
-            pass,
-            kind,
-            severity,
-            span,
-        }
+        Check::decided(lhs, rhs, -diff, pass)
+    }
+    /// The stable identifier.
+    pub fn id(mut self, id: &str) -> Check {
+        self.id = id.into();
+        self
+    }
+    /// Where in the thesis.
+    pub fn reference(mut self, reference: &str) -> Check {
+        self.reference = reference.into();
+        self
+    }
+    /// The condition in words.
+    pub fn statement(mut self, statement: &str) -> Check {
+        self.statement = statement.into();
+        self
+    }
+    /// How the check was established.
+    pub fn kind(mut self, kind: CheckKind) -> Check {
+        self.kind = kind;
+        self
+    }
+    /// Whether a failure stops compilation.
+    pub fn severity(mut self, severity: Severity) -> Check {
+        self.severity = severity;
+        self
+    }
+    /// A theorem hypothesis: a failure is a compile error.
+    pub fn hard(self) -> Check {
+        self.severity(Severity::Hard)
+    }
+    /// A recommendation: a failure is a warning.
+    pub fn soft(self) -> Check {
+        self.severity(Severity::Soft)
+    }
+    /// The construct the check is about.
+    pub fn span(mut self, span: SpanRange) -> Check {
+        self.span = span;
+        self
+    }
+    /// What would satisfy the condition when it fails.
+    pub fn remedy(mut self, remedy: &'static str) -> Check {
+        self.remedy = remedy;
+        self
     }
     /// The verdict as a word.
     pub fn verdict(&self) -> &'static str {

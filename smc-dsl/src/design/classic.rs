@@ -3,7 +3,7 @@
 //! σ̇ is derived symbolically along the plant, split as σ̇ = θ + ρ(u + c·η) (2.3), and the
 //! compensation u_c = −θ/ρ cancels the nominal part; u = u_c − k·s(σ) with a switching function s.
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::{self, BoxedDynamics};
 use super::hurwitz::routh;
 use super::options::Options;
@@ -12,6 +12,12 @@ use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Arena, Id};
+
+/// The remedy of a surface that is not Hurwitz.
+const HURWITZ_REMEDY: &str =
+    "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)";
+/// The remedy of an input that does not act on σ̇ with one sign (`control.rho`, shared with closed-loop filtering).
+pub(crate) const RHO_REMEDY: &str = "the input must act on σ̇ with one sign over the whole domain × parameter box: an input gain whose interval contains 0 or both signs needs `scheme: nussbaum` (unknown control direction, chapter 5); for `classic` a ρ < 0 everywhere needs σ written with the opposite sign";
 
 /// The designed classic controller: expressions in states and `t` (parameters folded to their
 /// nominal values), the switching function and the report.
@@ -300,10 +306,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
             c.span,
             format!(
                 "design condition `control.rho` ({}) violated: {} — lhs = {}, rhs = 0; {}",
-                c.reference,
-                c.statement,
-                c.lhs,
-                super::remedy("control.rho")
+                c.reference, c.statement, c.lhs, c.remedy
             ),
         );
         return None;
@@ -343,45 +346,39 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
             let cn = cs[cs.len() - 1];
             let poly: Vec<f64> = cs[..cs.len() - 1].iter().map(|c| c / cn).collect();
             let r = routh(&poly);
-            checks.push(Check::greater(
-                "surface.hurwitz",
-                "§6.2.1 / (2.1): Hurwitz surface",
-                "λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)",
-                r.min_first_column,
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                surface_span,
-            ));
+            checks.push(Check::greater(r.min_first_column, 0.0)
+                .id("surface.hurwitz")
+                .remedy(HURWITZ_REMEDY)
+                .reference("§6.2.1 / (2.1): Hurwitz surface")
+                .statement("λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(surface_span));
         }
-        None => checks.push(Check {
-            id: "surface.hurwitz".into(),
-            reference: "§6.2.1".into(),
-            statement: "σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit".into(),
-            lhs: f64::NAN,
-            rhs: 0.0,
-            margin: f64::NAN,
-            pass: false,
-            kind: CheckKind::Sampled,
-            severity: Severity::Soft,
-            span: surface_span,
-        }),
+        None => checks.push(Check::decided(f64::NAN, 0.0, f64::NAN, false)
+            .id("surface.hurwitz")
+            .remedy(HURWITZ_REMEDY)
+            .reference("§6.2.1")
+            .statement("σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit")
+            .kind(CheckKind::Sampled)
+            .soft()
+            .span(surface_span)),
     }
     checks.push(rho_check(&rho, m.plant_span));
-    checks.push(Check::greater(
-        "reaching.gain",
-        "(6.2), Assumption 6.1: k = β + ε, ε > 0",
-        &reaching_statement(m, &eff),
-        k,
-        beta,
-        beta_kind,
-        Severity::Hard,
-        if k_given.is_some() {
-            opts.span_of("k")
-        } else {
-            opts.span_of("eps")
-        },
-    ));
+    checks.push(
+        Check::greater(k, beta)
+            .id("reaching.gain")
+            .remedy(super::smoothing::GAIN_REMEDY)
+            .reference("(6.2), Assumption 6.1: k = β + ε, ε > 0")
+            .statement(&reaching_statement(m, &eff))
+            .kind(beta_kind)
+            .hard()
+            .span(if k_given.is_some() {
+                opts.span_of("k")
+            } else {
+                opts.span_of("eps")
+            }),
+    );
     derived.push(Derived {
         name: "k".into(),
         value: k,
@@ -448,16 +445,14 @@ fn rho_check(rho: &bounds::RhoRange, span: SpanRange) -> Check {
     } else {
         format!("ρ = ∂σ̇/∂u ∈ [{}, {}] < 0: u = u_c − k·s(σ) pushes σ away from 0; write σ with the opposite sign", rho.lo, rho.hi)
     };
-    Check::greater(
-        "control.rho",
-        "(2.3): ρ = (D_en σ)·b > 0",
-        &statement,
-        rho.lo,
-        0.0,
-        rho.kind,
-        Severity::Hard,
-        span,
-    )
+    Check::greater(rho.lo, 0.0)
+        .id("control.rho")
+        .remedy(RHO_REMEDY)
+        .reference("(2.3): ρ = (D_en σ)·b > 0")
+        .statement(&statement)
+        .kind(rho.kind)
+        .hard()
+        .span(span)
 }
 
 /// What `reaching.gain` bounds: with u_c at the nominal p̂, σ̇ = ρ(p)(−k·s(σ) + η_eff)

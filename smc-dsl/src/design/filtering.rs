@@ -5,7 +5,7 @@
 //! Checks: Theorem 2.1 (2.10), the reaching-time bound, Theorem 2.2's recovery quantities
 //! (2.34)–(2.36) as functions of k(t1), and Remark 2.4 (τ ≥ 10 T_s).
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::{compensation, surface_dynamics};
 use super::common::bounds;
 use super::options::Options;
@@ -163,7 +163,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
     };
     let (rho_min, rho_max, rho_kind) = (rho.min_abs(), rho.max_abs(), rho.kind);
     if rho_min <= 0.0 {
-        diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::remedy("control.rho")));
+        diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::classic::RHO_REMEDY));
         return None;
     }
     let (beta0, beta_d, bound_kind) = match effective_bounds(m, &dynamics.boxed, u_c, &etas, &rates)
@@ -182,105 +182,97 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         checks.push(c);
     }
     let mut derived = Vec::new();
-    checks.push(Check::greater(
-        "control.rho",
-        "(2.3): ρ = (D_en σ)·b ≠ 0",
-        "|ρ|_min > 0",
-        rho_min,
-        0.0,
-        rho_kind,
-        Severity::Hard,
-        m.plant_span,
-    ));
+    checks.push(
+        Check::greater(rho_min, 0.0)
+            .id("control.rho")
+            .remedy(super::classic::RHO_REMEDY)
+            .reference("(2.3): ρ = (D_en σ)·b ≠ 0")
+            .statement("|ρ|_min > 0")
+            .kind(rho_kind)
+            .hard()
+            .span(m.plant_span),
+    );
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least(
-            "thm2.1.tau",
-            "Theorem 2.1 (2.10)",
-            "τ2 ≥ τ1",
-            g.tau,
-            tau1,
-            CheckKind::Exact,
-            Severity::Hard,
-            *span,
-        ));
+        checks.push(
+            Check::at_least(g.tau, tau1)
+                .id("thm2.1.tau")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("τ2 ≥ τ1")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(*span),
+        );
     }
     let g1_span = l1_span_of(lpf1, "gamma", lpf1_span);
-    checks.push(Check::at_least(
-        "thm2.1.gamma1",
-        "Theorem 2.1 (2.10)",
-        "γ1 ≥ 2(2β0 + βd·τ1)",
-        gamma1,
-        gamma1_min,
-        bound_kind,
-        Severity::Hard,
-        g1_span,
-    ));
+    checks.push(
+        Check::at_least(gamma1, gamma1_min)
+            .id("thm2.1.gamma1")
+            .reference("Theorem 2.1 (2.10)")
+            .statement("γ1 ≥ 2(2β0 + βd·τ1)")
+            .kind(bound_kind)
+            .hard()
+            .span(g1_span),
+    );
     let alpha_max = beta_k / beta0;
     let alpha = alpha_given.unwrap_or(alpha_max);
-    checks.push(Check::greater(
-        "thm2.1.alpha",
-        "Theorem 2.1 (2.10)",
-        "βk ≥ αβ0 with α > 1: the largest admissible α = βk/β0 exceeds 1",
-        alpha_max,
-        1.0,
-        bound_kind,
-        Severity::Hard,
-        o.span_of("beta_k"),
-    ));
+    checks.push(
+        Check::greater(alpha_max, 1.0)
+            .id("thm2.1.alpha")
+            .reference("Theorem 2.1 (2.10)")
+            .statement("βk ≥ αβ0 with α > 1: the largest admissible α = βk/β0 exceeds 1")
+            .kind(bound_kind)
+            .hard()
+            .span(o.span_of("beta_k")),
+    );
     if alpha_given.is_some() {
-        checks.push(Check::at_least(
-            "thm2.1.beta_k",
-            "Theorem 2.1 (2.10)",
-            "βk ≥ αβ0 for the given α",
-            beta_k,
-            alpha * beta0,
-            bound_kind,
-            Severity::Hard,
-            o.span_of("beta_k"),
-        ));
-        checks.push(Check::greater(
-            "thm2.1.alpha_gt_1",
-            "Theorem 2.1 (2.10)",
-            "α > 1",
-            alpha,
-            1.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            o.span_of("alpha"),
-        ));
+        checks.push(
+            Check::at_least(beta_k, alpha * beta0)
+                .id("thm2.1.beta_k")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("βk ≥ αβ0 for the given α")
+                .kind(bound_kind)
+                .hard()
+                .span(o.span_of("beta_k")),
+        );
+        checks.push(
+            Check::greater(alpha, 1.0)
+                .id("thm2.1.alpha_gt_1")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("α > 1")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(o.span_of("alpha")),
+        );
     }
-    checks.push(Check::greater(
-        "thm2.2.gamma1_gt_beta0",
-        "Theorem 2.2 (2.33)",
-        "γ1 > β0: after a surge, V̇ ≤ −(γ1 − β0)|σρ| eventually (recovery)",
-        gamma1,
-        beta0,
-        bound_kind,
-        Severity::Hard,
-        g1_span,
-    ));
+    checks.push(
+        Check::greater(gamma1, beta0)
+            .id("thm2.2.gamma1_gt_beta0")
+            .reference("Theorem 2.2 (2.33)")
+            .statement("γ1 > β0: after a surge, V̇ ≤ −(γ1 − β0)|σρ| eventually (recovery)")
+            .kind(bound_kind)
+            .hard()
+            .span(g1_span),
+    );
     let ts = m.sample_time;
-    checks.push(Check::at_least(
-        "remark2.4.tau1",
-        "Remark 2.4",
-        "τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)",
-        tau1,
-        10.0 * ts,
-        CheckKind::Exact,
-        Severity::Soft,
-        lpf1_span,
-    ));
+    checks.push(
+        Check::at_least(tau1, 10.0 * ts)
+            .id("remark2.4.tau1")
+            .reference("Remark 2.4")
+            .statement("τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)")
+            .kind(CheckKind::Exact)
+            .soft()
+            .span(lpf1_span),
+    );
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least(
-            "remark2.4.tau2",
-            "Remark 2.4",
-            "τ2 ≥ 10·T_s",
-            g.tau,
-            10.0 * ts,
-            CheckKind::Exact,
-            Severity::Soft,
-            *span,
-        ));
+        checks.push(
+            Check::at_least(g.tau, 10.0 * ts)
+                .id("remark2.4.tau2")
+                .reference("Remark 2.4")
+                .statement("τ2 ≥ 10·T_s")
+                .kind(CheckKind::Exact)
+                .soft()
+                .span(*span),
+        );
     }
     if gamma1_given.is_none() {
         derived.push(Derived {

@@ -23,7 +23,7 @@
 //! −β·sign(HB)·sat(σ/φ). ΔB = δ·I_m for one scalar `input_uncertainty` δ (‖ΔB‖ = |δ|); η_m has one
 //! named component per input (`matched: [eta1, eta2]`).
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::eval_over_domain;
 use super::integral_bounds;
 use super::integral_delta_b;
@@ -234,16 +234,16 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 Err(msg) => return err(diags, ps, msg),
             },
         };
-        checks.push(Check::greater(
-            "hb.invertible",
-            "(4.4)/(4.5): HB uniformly invertible",
-            "min |HB| over the domain > 0",
-            hb_mig,
-            0.0,
-            hb_kind,
-            Severity::Hard,
-            scheme.span,
-        ));
+        checks.push(
+            Check::greater(hb_mig, 0.0)
+                .id("hb.invertible")
+                .remedy(super::integral_hb::HB_REMEDY)
+                .reference("(4.4)/(4.5): HB uniformly invertible")
+                .statement("min |HB| over the domain > 0")
+                .kind(hb_kind)
+                .hard()
+                .span(scheme.span),
+        );
         (vec![hb], None, hb_mig)
     } else {
         match integral_hb::hb_parts(m, &h, &b, mi, scheme.span) {
@@ -327,16 +327,15 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             ),
         );
     }
-    checks.push(Check::greater(
-        "assumption4.1.beta_b",
-        "Assumption 4.1: ‖ΔB‖ ≤ β_b < 1",
-        "1 > max β_b",
-        1.0,
-        bb_hi.0,
-        bb_hi.1,
-        Severity::Hard,
-        scheme.span,
-    ));
+    checks.push(
+        Check::greater(1.0, bb_hi.0)
+            .id("assumption4.1.beta_b")
+            .reference("Assumption 4.1: ‖ΔB‖ ≤ β_b < 1")
+            .statement("1 > max β_b")
+            .kind(bb_hi.1)
+            .hard()
+            .span(scheme.span),
+    );
     // κ, P
     let mut derived: Vec<Derived> = Vec::new();
     let mut p_out = None;

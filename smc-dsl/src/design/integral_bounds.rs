@@ -21,7 +21,7 @@
 //!   unbounded states (so the domain does not enter), β̄_u < ∞ gives
 //!   (γ3 + γ4)/β_a ≥ q‖e‖/(‖P(I − B(HB)⁻¹H)‖·β̄_u) → ∞. The checked number is that slope.
 
-use super::checks::{Check, CheckKind, Derived, Severity};
+use super::checks::{Check, CheckKind, Derived};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -266,16 +266,13 @@ pub fn bound_checks(
     let eta1 = eta1.min(eta2);
     if want.c {
         let allowed = eta2 * (lmin / lmax).sqrt();
-        checks.push(Check::greater(
-            "bound.c",
-            "(4.8)(c): locally uniformly ultimately bounded",
-            "γ3 + γ4 > β_a on η1 < ‖e‖ < η2 (interval, refined boxes) with γ1(η2) > γ2(η1): η2·√(λ_min(P)/λ_max(P)) > η1",
-            allowed,
-            eta1,
-            CheckKind::Interval,
-            Severity::Soft,
-            span,
-        ));
+        checks.push(Check::greater(allowed, eta1)
+            .id("bound.c")
+            .reference("(4.8)(c): locally uniformly ultimately bounded")
+            .statement("γ3 + γ4 > β_a on η1 < ‖e‖ < η2 (interval, refined boxes) with γ1(η2) > γ2(η1): η2·√(λ_min(P)/λ_max(P)) > η1")
+            .kind(CheckKind::Interval)
+            .soft()
+            .span(span));
         derived.push(Derived {
             name: "bound_c_eta1".into(),
             value: eta1,
@@ -317,16 +314,15 @@ pub fn bound_checks(
                 "γ3 + γ4 − β_a > 0 for all e ≠ 0: not certified near e = 0 (interval boxes cannot, L(0) = 0)",
             )
         };
-        checks.push(Check::greater(
-            "bound.a",
-            "(4.8)(a): globally asymptotically stable sliding manifold",
-            statement,
-            lhs,
-            0.0,
-            kind,
-            Severity::Soft,
-            span,
-        ));
+        checks.push(
+            Check::greater(lhs, 0.0)
+                .id("bound.a")
+                .reference("(4.8)(a): globally asymptotically stable sliding manifold")
+                .statement(statement)
+                .kind(kind)
+                .soft()
+                .span(span),
+        );
         if worst_pt.0 < 0.0 {
             derived.push(Derived {
                 name: "bound_a_counterexample_norm".into(),
@@ -354,16 +350,13 @@ pub fn bound_checks(
         } else {
             0.0
         };
-        checks.push(Check::greater(
-            "bound.b",
-            "(4.8)(b): globally uniformly ultimately bounded (lim inf form)",
-            "β_u bounded on Rⁿ (interval over unbounded states), so (γ3 + γ4)/β_a ≥ s·‖e‖ → ∞ with s = q/(‖P(I − B(HB)⁻¹H)‖·sup β_u) > 0",
-            slope,
-            0.0,
-            CheckKind::Interval,
-            Severity::Soft,
-            span,
-        ));
+        checks.push(Check::greater(slope, 0.0)
+            .id("bound.b")
+            .reference("(4.8)(b): globally uniformly ultimately bounded (lim inf form)")
+            .statement("β_u bounded on Rⁿ (interval over unbounded states), so (γ3 + γ4)/β_a ≥ s·‖e‖ → ∞ with s = q/(‖P(I − B(HB)⁻¹H)‖·sup β_u) > 0")
+            .kind(CheckKind::Interval)
+            .soft()
+            .span(span));
         if slope > 0.0 && slope < f64::MAX {
             derived.push(Derived {
                 name: "bound_b_radius".into(),

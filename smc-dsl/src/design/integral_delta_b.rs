@@ -128,7 +128,8 @@ pub(super) fn full_delta_b(
         "∂ė/∂u − B = B·ΔB(e, δ) with ΔB = B⁺(∂ė/∂u − B), and ė at u = 0 is free of δ",
         ok,
         span,
-    );
+    )
+    .remedy(super::integral_plant::DELTA_B_REMEDY);
     // β_b = ‖[Σ_l |∂ΔB_jk/∂δ_l|·β_l]‖_F, ΔB linear in δ
     let mut entry_bounds: Vec<Id> = Vec::new();
     for (jk, &e) in entries.iter().enumerate() {

@@ -10,12 +10,15 @@
 //! invertibility the thesis assumes), and g is the Frobenius norm ‖(HB)⁻¹H‖_F ≥ ‖(HB)⁻¹H‖,
 //! evaluated per sample.
 
-use super::checks::{Check, CheckKind, Severity};
+use super::checks::{Check, CheckKind};
 use super::common::bounds::eval_over_domain;
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
+
+/// The remedy of an HB that is not uniformly invertible.
+pub(super) const HB_REMEDY: &str = "choose H so that H·B is invertible over the whole domain (or shrink the domain where HB(e) vanishes)";
 
 /// HB, its inverse and the β gain.
 #[derive(Clone, Debug)]
@@ -133,16 +136,14 @@ pub fn hb_parts(
             inv: inv_ids,
             gain,
             constant: Some(c),
-            check: Check::greater(
-                "hb.invertible",
-                "(4.4)/(4.5): HB uniformly invertible",
-                "σ_min(HB) > 0 (HB constant)",
-                smin,
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ),
+            check: Check::greater(smin, 0.0)
+                .id("hb.invertible")
+                .remedy(HB_REMEDY)
+                .reference("(4.4)/(4.5): HB uniformly invertible")
+                .statement("σ_min(HB) > 0 (HB constant)")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(span),
             margin: smin,
         });
     }
@@ -179,16 +180,14 @@ pub fn hb_parts(
         inv,
         gain,
         constant: None,
-        check: Check::greater(
-            "hb.invertible",
-            "(4.4)/(4.5): HB(e) uniformly invertible",
-            "min |det HB(e)| over the domain > 0",
-            mig,
-            0.0,
-            CheckKind::Interval,
-            Severity::Hard,
-            span,
-        ),
+        check: Check::greater(mig, 0.0)
+            .id("hb.invertible")
+            .remedy(HB_REMEDY)
+            .reference("(4.4)/(4.5): HB(e) uniformly invertible")
+            .statement("min |det HB(e)| over the domain > 0")
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(span),
         margin: mig,
     })
 }

@@ -3,7 +3,7 @@
 //! checks of P, the thesis' NNᵀ = I reading for comparison, κ = −(1/r)BᵀPe and, when asked, the
 //! bound conditions (a)–(c) after (4.8).
 
-use super::checks::{Check, CheckKind, Derived, Severity};
+use super::checks::{Check, CheckKind, Derived};
 use super::integral_b_state;
 use super::integral_bounds;
 use super::integral_nn::nn_bound;
@@ -296,16 +296,15 @@ pub(super) fn design_lmi(
     }
     let p = sol.p.clone()? * q;
     let lmin = p.clone().symmetric_eigen().eigenvalues.min();
-    checks.push(Check::greater(
-        "p.positive_definite",
-        "Remark 4.4: P ≻ 0",
-        "λ_min(P) > 0",
-        lmin,
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        scheme_span,
-    ));
+    checks.push(
+        Check::greater(lmin, 0.0)
+            .id("p.positive_definite")
+            .reference("Remark 4.4: P ≻ 0")
+            .statement("λ_min(P) > 0")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(scheme_span),
+    );
     let pt = RiccatiPoint {
         g: fm.clone(),
         b: b_eff.clone(),
@@ -338,21 +337,18 @@ pub(super) fn design_lmi(
             format!("the {n} vertices")
         }
     };
-    checks.push(Check::greater(
-        "eq4.15",
-        "(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0",
-        &match (&fv.time, fv.vertices.len() > 1) {
+    checks.push(Check::greater(-lmax, 0.0)
+        .id("eq4.15")
+        .reference("(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0")
+        .statement(&match (&fv.time, fv.vertices.len() > 1) {
             _ if b_state => format!("−max_v λ_max(R(P)) > 0 over {} of F's interval hull{}, BBᵀ replaced by its Loewner lower bound (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I ⪯ B(e)B(e)ᵀ and W̄ ⪰ N(e)N(e)ᵀ on the domain", vertices(fv.vertices.len()), fv.time.as_ref().map_or(String::new(), |tt| format!(" on the domain × {tt}"))),
             (Some(tt), _) => format!("−max_v λ_max(R(P)) > 0 over the {} vertices of F(e, t)'s interval hull on the domain × {tt}, W̄ ⪰ N(e)N(e)ᵀ on the domain", fv.vertices.len()),
             (None, true) => format!("−max_v λ_max(R(P)) > 0 over the {} vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain", fv.vertices.len()),
             (None, false) => "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),
-        },
-        -lmax,
-        0.0,
-        w_kind,
-        Severity::Hard,
-        rho_span,
-    ));
+        })
+            .kind(w_kind)
+            .hard()
+            .span(rho_span));
     for (nm, v) in [
         ("P11", p[(0, 0)]),
         ("P12", p[(0, n - 1)]),

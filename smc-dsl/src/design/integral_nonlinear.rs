@@ -20,7 +20,7 @@
 //!
 //! A state-dependent B(e) is handled in `integral_b_state` (a Loewner lower bound of B(e)B(e)ᵀ).
 
-use super::checks::{Check, CheckKind, Severity};
+use super::checks::{Check, CheckKind};
 use super::jacobian_hull::{self, HullError, MAX_VARYING};
 use crate::diag::SpanRange;
 use crate::ir::Model;
@@ -142,29 +142,23 @@ pub fn f_vertices(m: &mut Model, f: &[Id], span: SpanRange) -> Result<FVertices,
     }
     let (centre, vertices) = (h.centre, h.vertices);
     let checks = vec![if depends_t {
-        Check::at_least(
-            "remark4.4.f_zero",
-            "Remark 4.4: f = F(e, t)e",
-            &format!(
+        Check::at_least(0.0, f0)
+            .id("remark4.4.f_zero")
+            .reference("Remark 4.4: f = F(e, t)e")
+            .statement(&format!(
                 "0 ≥ max |f_i(0, t)| for {t_text} (e = 0 is an equilibrium of the nominal plant)"
-            ),
-            0.0,
-            f0,
-            f0_kind,
-            Severity::Hard,
-            span,
-        )
+            ))
+            .kind(f0_kind)
+            .hard()
+            .span(span)
     } else {
-        Check::at_least(
-            "remark4.4.f_zero",
-            "Remark 4.4: f = F(e)e",
-            "0 ≥ max |f_i(0)| (e = 0 is an equilibrium of the nominal plant)",
-            0.0,
-            f0,
-            CheckKind::Exact,
-            Severity::Hard,
-            span,
-        )
+        Check::at_least(0.0, f0)
+            .id("remark4.4.f_zero")
+            .reference("Remark 4.4: f = F(e)e")
+            .statement("0 ≥ max |f_i(0)| (e = 0 is an equilibrium of the nominal plant)")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(span)
     }];
     Ok(FVertices {
         centre,

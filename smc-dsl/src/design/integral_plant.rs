@@ -8,6 +8,13 @@ use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
 
+/// The remedy of a matched uncertainty that does not enter through B.
+const MATCHED_REMEDY: &str = "write each matched uncertainty as entering through its input's column of B (`… + b*(u + eta)`), or leave it out of `matched` so it becomes a component of w in η_u = E(e)w";
+/// The remedy of an unmatched uncertainty that is not E(e)w.
+const UNMATCHED_REMEDY: &str = "each unmatched uncertainty w_j must enter linearly, multiplied by a function of the states only (η_u = E(e)w)";
+/// The remedy of an input uncertainty that does not enter as B·ΔB·u (shared with the full ΔB).
+pub(super) const DELTA_B_REMEDY: &str = "write the input uncertainty as `(1 + db)*u` wherever u enters (ΔB = δ·I), or leave it out of `input_uncertainty`";
+
 /// What the design needs from the plant.
 pub(super) struct PlantParts {
     /// The symbol 0.
@@ -87,13 +94,16 @@ pub(super) fn plant_parts(
             affine = (affine.0 && z.0, worse(affine.1, z.1));
         }
     }
-    checks.push(flag(
-        "plant.affine",
-        "(4.1): ė = f(e) + B(e)u + …",
-        "∂²ė/∂u² = 0",
-        affine,
-        ps,
-    ));
+    checks.push(
+        flag(
+            "plant.affine",
+            "(4.1): ė = f(e) + B(e)u + …",
+            "∂²ė/∂u² = 0",
+            affine,
+            ps,
+        )
+        .remedy("the plant must be affine in the inputs (ė = f + B(e)u + …)"),
+    );
     // roles of the uncertainties
     let (mut db_idx, mut eta_idx): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
     if let Some((idx, _, true)) = &input_unc {
@@ -123,13 +133,16 @@ pub(super) fn plant_parts(
             let z = is_zero(m, diff);
             ok = (ok.0 && z.0, worse(ok.1, z.1));
         }
-        checks.push(flag(
-            "plant.delta_b",
-            "(4.1): ΔB enters as B·ΔB·u",
-            "∂ė/∂ΔB = B·u",
-            ok,
-            span,
-        ));
+        checks.push(
+            flag(
+                "plant.delta_b",
+                "(4.1): ΔB enters as B·ΔB·u",
+                "∂ė/∂ΔB = B·u",
+                ok,
+                span,
+            )
+            .remedy(DELTA_B_REMEDY),
+        );
     }
     if let Some((idx, span)) = matched {
         if idx.len() != mi {
@@ -152,13 +165,16 @@ pub(super) fn plant_parts(
                 ok = (ok.0 && z.0, worse(ok.1, z.1));
             }
         }
-        checks.push(flag(
-            "plant.matched",
-            "(4.1): η_m enters as B·η_m",
-            "∂ė/∂η_m = B",
-            ok,
-            span,
-        ));
+        checks.push(
+            flag(
+                "plant.matched",
+                "(4.1): η_m enters as B·η_m",
+                "∂ė/∂η_m = B",
+                ok,
+                span,
+            )
+            .remedy(MATCHED_REMEDY),
+        );
     }
     let w_idx: Vec<usize> = (0..unc.len())
         .filter(|i| !db_idx.contains(i) && !eta_idx.contains(i))
@@ -181,13 +197,16 @@ pub(super) fn plant_parts(
         }
         e_cols.push(col);
     }
-    checks.push(flag(
-        "plant.unmatched",
-        "§4.3: η_u = E(e)w",
-        "∂ė/∂w_j depends on e only",
-        lin_w,
-        ps,
-    ));
+    checks.push(
+        flag(
+            "plant.unmatched",
+            "§4.3: η_u = E(e)w",
+            "∂ė/∂w_j depends on e only",
+            lin_w,
+            ps,
+        )
+        .remedy(UNMATCHED_REMEDY),
+    );
     Some(PlantParts {
         zero,
         plant,

@@ -2,7 +2,7 @@
 //! claim is an expression that must vanish, checked symbolically where it folds to a constant and
 //! otherwise at a grid of the domain (reported `Sampled`).
 
-use super::checks::{Check, CheckKind, Severity};
+use super::checks::{Check, CheckKind};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -75,14 +75,11 @@ pub(super) fn flag(
     (ok, kind): (bool, CheckKind),
     span: SpanRange,
 ) -> Check {
-    Check::at_least(
-        id,
-        reference,
-        statement,
-        if ok { 1.0 } else { 0.0 },
-        1.0,
-        kind,
-        Severity::Hard,
-        span,
-    )
+    Check::at_least(if ok { 1.0 } else { 0.0 }, 1.0)
+        .id(id)
+        .reference(reference)
+        .statement(statement)
+        .kind(kind)
+        .hard()
+        .span(span)
 }

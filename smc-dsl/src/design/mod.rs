@@ -155,47 +155,10 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Design> {
                 c.lhs,
                 c.rhs,
                 c.margin,
-                if robot_scheme && c.id != common::defined::ID {
-                    robot::remedy(&c.id)
-                } else {
-                    remedy(&c.id)
-                }
+                c.remedy
             ),
         );
     }
     Some(d)
 }
 
-/// What would satisfy a failed hard check, for its error message.
-fn remedy(id: &str) -> &'static str {
-    match id {
-        "reaching.gain" | "sat.outside_gain" | "reaching.outside_alpha" => {
-            "raise the switching gain `k` above the bound β (or give `eps: value` for k = β + ε)"
-        }
-        common::defined::ID => "keep every divisor away from 0 and every sqrt/ln argument positive over the declared `domain` (declare or narrow `domain: { x1 in [lo, hi] }` to exclude the singular sub-box), or rewrite the plant/surface so the law has no singularity there",
-        "surface.hurwitz" => "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)",
-        "control.rho" => "the input must act on σ̇ with one sign over the whole domain × parameter box: an input gain whose interval contains 0 or both signs needs `scheme: nussbaum` (unknown control direction, chapter 5); for `classic` a ρ < 0 everywhere needs σ written with the opposite sign",
-        "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "eq6.9" => {
-            "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`"
-        }
-        "thm3.2.rho0" => "raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)",
-        "plant.matched" => "write each matched uncertainty as entering through its input's column of B (`… + b*(u + eta)`), or leave it out of `matched` so it becomes a component of w in η_u = E(e)w",
-        "plant.delta_b" => "write the input uncertainty as `(1 + db)*u` wherever u enters (ΔB = δ·I), or leave it out of `input_uncertainty`",
-        "plant.unmatched" => "each unmatched uncertainty w_j must enter linearly, multiplied by a function of the states only (η_u = E(e)w)",
-        "plant.affine" => "the plant must be affine in the inputs (ė = f + B(e)u + …)",
-        "hb.invertible" => "choose H so that H·B is invertible over the whole domain (or shrink the domain where HB(e) vanishes)",
-        "ass3.4.zeta" => "make the reference compatible with the x1 equations: ẋ1d − f1(x1d, t) (= ẋ1d − f1(0) − G1·x1d for an f1 linear in x1) must lie in the range of B1 (for a reference model, its x1 rows without x2 must equal the plant's, e.g. `dot(x11d) = x12d` for `dot(x11) = x12 + …`)",
-        "phi.invertible" => "choose a φ that is strictly monotone over the domain of x2 (φ'(x2) ≠ 0 there, e.g. `phi: x2 + x2^3/3`), or narrow the domain of x2 to where it is",
-        "ass3.3.gamma" => "Γ = (D_x2φ)B2 must be invertible over the whole domain (Assumption 3.3): make B2 and φ' nonzero there, or narrow `domain` to where they are",
-        "ass3.4.reference_in_domain" => "widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
-        "reference.in_domain" => "widen `domain` of the named state until it contains its reference (and the reference's derivatives for the higher states) over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box",
-        "thm5.1.eps" => "give `eps` a positive value (ε > 0 in (5.3); any small ε works, the thesis uses 0.5)",
-        "remark5.1.alpha" => "make the surface contain the highest error e_n with a nonzero constant coefficient ((5.8): ∂σ/∂e_n ≠ 0)",
-        "ass5.b.unknown_sign" => "the `nussbaum` scheme is for an input gain of unknown sign: declare it by an interval containing both signs (`b in [-2, 2]`); for a known sign use `classic`",
-        "sim.b_nonzero" => "simulate with a nonzero true `b` ((5.1) needs b ≠ 0)",
-        "def5.1.even" => "choose an even Nussbaum function, v(−k) = v(k), e.g. `v: k^2*cos(k)` (Definition 5.1)",
-        "def5.1.smooth" => "build `v` from smooth functions only (Definition 5.1), e.g. `v: k^2*cos(k)`",
-        "def5.1.limsup" | "def5.1.liminf" => "choose a Nussbaum function whose running mean (1/s)∫₀ˢv swings to ±∞, e.g. `v: k^2*cos(k)` or `v: exp(k^2)*cos(pi*k/2)` (Definition 5.1)",
-        _ => "change the design constants the condition depends on",
-    }
-}

@@ -45,13 +45,19 @@
 //! rule (k for the next sample uses only what was measured), and the one the applied u was
 //! computed with, so k and u stay consistent sample by sample.
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::surface_dynamics;
 use super::options::Options;
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
 use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Func, Id};
+
+/// The remedy of a Nussbaum function that is not even.
+const EVEN_REMEDY: &str =
+    "choose an even Nussbaum function, v(−k) = v(k), e.g. `v: k^2*cos(k)` (Definition 5.1)";
+/// The remedy of a Nussbaum function whose running mean does not swing to ±∞.
+const LIMIT_REMEDY: &str = "choose a Nussbaum function whose running mean (1/s)∫₀ˢv swings to ±∞, e.g. `v: k^2*cos(k)` or `v: exp(k^2)*cos(pi*k/2)` (Definition 5.1)";
 
 /// The name of the adaptive gain inside the `v` option.
 pub const GAIN: &str = "k";
@@ -341,54 +347,52 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         checks.push(c);
     }
     let mut derived = Vec::new();
-    checks.push(Check::greater(
-        "thm5.1.eps",
-        "(5.3), Theorem 5.1",
-        "ε > 0",
-        eps,
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        eps_span,
-    ));
-    checks.push(Check::greater(
-        "remark5.1.alpha",
-        "(5.8), Remark 5.1",
-        "|α| = |∂σ/∂e_n| > 0 (a constant; a = c·α multiplies b·u in σ̇)",
-        alpha.abs(),
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        surface_span,
-    ));
+    checks.push(
+        Check::greater(eps, 0.0)
+            .id("thm5.1.eps")
+            .remedy("give `eps` a positive value (ε > 0 in (5.3); any small ε works, the thesis uses 0.5)")
+            .reference("(5.3), Theorem 5.1")
+            .statement("ε > 0")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(eps_span),
+    );
+    checks.push(
+        Check::greater(alpha.abs(), 0.0)
+            .id("remark5.1.alpha")
+            .remedy("make the surface contain the highest error e_n with a nonzero constant coefficient ((5.8): ∂σ/∂e_n ≠ 0)")
+            .reference("(5.8), Remark 5.1")
+            .statement("|α| = |∂σ/∂e_n| > 0 (a constant; a = c·α multiplies b·u in σ̇)")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(surface_span),
+    );
     // unknown sign: the interval must contain both signs (b = 0 itself is excluded by (5.1))
     // the smaller extent of the interval on either side of 0: positive iff it has both signs
     let extent = (-b.interval.lo).min(b.interval.hi);
-    checks.push(Check::greater(
-        "ass5.b.unknown_sign",
-        "(5.1): b ≠ 0, sign unknown",
-        &format!(
+    checks.push(Check::greater(extent, 0.0)
+        .id("ass5.b.unknown_sign")
+        .remedy("the `nussbaum` scheme is for an input gain of unknown sign: declare it by an interval containing both signs (`b in [-2, 2]`); for a known sign use `classic`")
+        .reference("(5.1): b ≠ 0, sign unknown")
+        .statement(&format!(
             "`{}` ∈ [{}, {}] contains both signs: min(−lo, hi) > 0 (b = 0 is excluded by (5.1); the controller never uses b's value)",
             b.sym.name, b.interval.lo, b.interval.hi
-        ),
-        extent,
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        b.sym.span,
-    ));
+        ))
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(b.sym.span));
     if let Some(sim) = &m.simulate {
         if let Some(&bt) = sim.params.get(bi) {
-            checks.push(Check::greater(
-                "sim.b_nonzero",
-                "(5.1): b ≠ 0",
-                "the simulated true |b| > 0 (no control authority otherwise)",
-                bt.abs(),
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                b.sym.span,
-            ));
+            checks.push(
+                Check::greater(bt.abs(), 0.0)
+                    .id("sim.b_nonzero")
+                    .remedy("simulate with a nonzero true `b` ((5.1) needs b ≠ 0)")
+                    .reference("(5.1): b ≠ 0")
+                    .statement("the simulated true |b| > 0 (no control authority otherwise)")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(b.sym.span),
+            );
         }
     }
     // v even: v(−k) − v(k) ≡ 0, symbolically; else sampled
@@ -407,17 +411,14 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
             .filter(|y| y.is_finite())
     };
     let even_check = if sym_zero {
-        Check::equal(
-            "def5.1.even",
-            "Definition 5.1",
-            "v(−k) − v(k) ≡ 0 (symbolically)",
-            0.0,
-            0.0,
-            0.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            v_span,
-        )
+        Check::equal(0.0, 0.0, 0.0)
+            .id("def5.1.even")
+            .remedy(EVEN_REMEDY)
+            .reference("Definition 5.1")
+            .statement("v(−k) − v(k) ≡ 0 (symbolically)")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(v_span)
     } else {
         let mut worst: f64 = 0.0;
         let mut scale: f64 = 0.0;
@@ -428,16 +429,16 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
                 scale = scale.max(p.abs());
             }
         }
-        let mut c = Check::at_least(
-            "def5.1.even",
-            "Definition 5.1",
-            "v(−k) = v(k): max |v(−k) − v(k)| over k ∈ (0, 20] (step 0.01) ≤ 1e-9·max|v|",
-            1e-9 * scale.max(1.0),
-            worst,
-            CheckKind::Sampled,
-            Severity::Hard,
-            v_span,
-        );
+        let mut c = Check::at_least(1e-9 * scale.max(1.0), worst)
+            .id("def5.1.even")
+            .remedy(EVEN_REMEDY)
+            .reference("Definition 5.1")
+            .statement(
+                "v(−k) = v(k): max |v(−k) − v(k)| over k ∈ (0, 20] (step 0.01) ≤ 1e-9·max|v|",
+            )
+            .kind(CheckKind::Sampled)
+            .hard()
+            .span(v_span);
         c.statement = format!(
             "v(−k) = v(k) (not proven symbolically): max |v(−k) − v(k)| over k ∈ (0, 20] (step 0.01) is {worst:e}"
         );
@@ -449,50 +450,51 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         .into_iter()
         .filter(|f| text.contains(f))
         .collect();
-    checks.push(Check {
-        id: "def5.1.smooth".into(),
-        reference: "Definition 5.1".into(),
-        statement: if rough.is_empty() {
+    checks.push(
+        Check::decided(
+            rough.len() as f64,
+            0.0,
+            -(rough.len() as f64),
+            rough.is_empty(),
+        )
+        .id("def5.1.smooth")
+        .remedy("build `v` from smooth functions only (Definition 5.1), e.g. `v: k^2*cos(k)`")
+        .reference("Definition 5.1")
+        .statement(&if rough.is_empty() {
             "v is built from smooth functions only (no abs, sign, min, max, sqrt)".into()
         } else {
             format!("v uses non-smooth {}", rough.join(", "))
-        },
-        lhs: rough.len() as f64,
-        rhs: 0.0,
-        margin: -(rough.len() as f64),
-        pass: rough.is_empty(),
-        kind: CheckKind::Exact,
-        severity: Severity::Hard,
-        span: v_span,
-    });
+        })
+        .kind(CheckKind::Exact)
+        .hard()
+        .span(v_span),
+    );
     // Definition 5.1: lim sup (1/s)∫₀ˢ v = +∞, lim inf = −∞
     if v_default {
         let s_hi = std::f64::consts::PI * (0.5 + 2.0 * 10.0);
         let s_lo = std::f64::consts::PI * (1.5 + 2.0 * 10.0);
         let (hi, lo) = (mean_k2cos(s_hi), mean_k2cos(s_lo));
-        let mut up = Check::greater(
-            "def5.1.limsup",
-            "Definition 5.1 (proof in the design's doc comment)",
-            "v = k²cos k: (1/s)∫₀ˢ v = s − 2/s at s = π/2 + 2πm → +∞ (shown at m = 10)",
-            hi,
-            0.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            v_span,
-        );
+        let mut up = Check::greater(hi, 0.0)
+            .id("def5.1.limsup")
+            .remedy(LIMIT_REMEDY)
+            .reference("Definition 5.1 (proof in the design's doc comment)")
+            .statement("v = k²cos k: (1/s)∫₀ˢ v = s − 2/s at s = π/2 + 2πm → +∞ (shown at m = 10)")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(v_span);
         up.rhs = s_hi - 2.0 / s_hi;
         up.margin = hi - up.rhs;
         up.pass = (hi - up.rhs).abs() < 1e-9 * hi.abs();
-        let mut down = Check::greater(
-            "def5.1.liminf",
-            "Definition 5.1 (proof in the design's doc comment)",
-            "v = k²cos k: (1/s)∫₀ˢ v = −s + 2/s at s = 3π/2 + 2πm → −∞ (shown at m = 10)",
-            lo,
-            0.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            v_span,
-        );
+        let mut down = Check::greater(lo, 0.0)
+            .id("def5.1.liminf")
+            .remedy(LIMIT_REMEDY)
+            .reference("Definition 5.1 (proof in the design's doc comment)")
+            .statement(
+                "v = k²cos k: (1/s)∫₀ˢ v = −s + 2/s at s = 3π/2 + 2πm → −∞ (shown at m = 10)",
+            )
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(v_span);
         down.rhs = -s_lo + 2.0 / s_lo;
         down.margin = down.rhs - lo;
         down.pass = (lo - down.rhs).abs() < 1e-9 * lo.abs();
@@ -502,26 +504,22 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
         let level = 100.0;
         let f = |x: f64| eval_v(a, v, x);
         let (hi, lo, reached) = sampled_means(&f, 200.0);
-        checks.push(Check::greater(
-            "def5.1.limsup",
-            "Definition 5.1",
-            &format!("Sampled: max over s ∈ (0, {reached:.1}] of (1/s)∫₀ˢ v exceeds +{level} (a proxy for lim sup = +∞, not a proof)"),
-            hi,
-            level,
-            CheckKind::Sampled,
-            Severity::Hard,
-            v_span,
-        ));
-        checks.push(Check::greater(
-            "def5.1.liminf",
-            "Definition 5.1",
-            &format!("Sampled: −min over s ∈ (0, {reached:.1}] of (1/s)∫₀ˢ v exceeds {level} (a proxy for lim inf = −∞, not a proof)"),
-            -lo,
-            level,
-            CheckKind::Sampled,
-            Severity::Hard,
-            v_span,
-        ));
+        checks.push(Check::greater(hi, level)
+            .id("def5.1.limsup")
+            .remedy(LIMIT_REMEDY)
+            .reference("Definition 5.1")
+            .statement(&format!("Sampled: max over s ∈ (0, {reached:.1}] of (1/s)∫₀ˢ v exceeds +{level} (a proxy for lim sup = +∞, not a proof)"))
+            .kind(CheckKind::Sampled)
+            .hard()
+            .span(v_span));
+        checks.push(Check::greater(-lo, level)
+            .id("def5.1.liminf")
+            .remedy(LIMIT_REMEDY)
+            .reference("Definition 5.1")
+            .statement(&format!("Sampled: −min over s ∈ (0, {reached:.1}] of (1/s)∫₀ˢ v exceeds {level} (a proxy for lim inf = −∞, not a proof)"))
+            .kind(CheckKind::Sampled)
+            .hard()
+            .span(v_span));
     }
     derived.push(Derived {
         name: "alpha".into(),

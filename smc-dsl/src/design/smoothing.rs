@@ -4,10 +4,17 @@
 //! interpolation (6.7) with δ1 from (6.9). Proposition 6.1's properties P1–P3 are checked for the
 //! new one; for Zinober's the precision bound βδ/ε of §6.4 case 1 is reported.
 
-use super::checks::{Check, CheckKind, Derived, Severity};
+use super::checks::{Check, CheckKind, Derived};
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{OptionValue, SchemeOption};
+
+/// The remedy of a failed gain condition of the switching (`reaching.gain`, `sat.outside_gain`, `reaching.outside_alpha`).
+pub(crate) const GAIN_REMEDY: &str =
+    "raise the switching gain `k` above the bound β (or give `eps: value` for k = β + ε)";
+/// The remedy of a failed condition on the boundary layer δ1 of Proposition 6.1 / (6.9).
+const DELTA1_REMEDY: &str =
+    "remove `delta1` to have it derived from (6.9), or change `delta`/`alpha`";
 
 /// A switching function with its constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -190,16 +197,13 @@ pub fn sampling_check(
     span: SpanRange,
 ) -> Option<Check> {
     let slope = max_slope(sw)?;
-    Some(Check::at_least(
-        "sampling.boundary_layer",
-        "Remark 2.4 (sampled-data limit of the smoothing)",
-        "2 ≥ T_s·|ρ|max·k·|s′(0)|: the smoothed law does not chatter at this sample time (linearised at σ = 0)",
-        2.0,
-        ts * rho_max * k * slope,
-        CheckKind::Exact,
-        Severity::Soft,
-        span,
-    ))
+    Some(Check::at_least(2.0, ts * rho_max * k * slope)
+        .id("sampling.boundary_layer")
+        .reference("Remark 2.4 (sampled-data limit of the smoothing)")
+        .statement("2 ≥ T_s·|ρ|max·k·|s′(0)|: the smoothed law does not chatter at this sample time (linearised at σ = 0)")
+        .kind(CheckKind::Exact)
+        .soft()
+        .span(span))
 }
 
 /// Checks and derived quantities of a switching function with gain `k` against a bound `beta`.
@@ -214,16 +218,14 @@ pub fn smoothing_checks(
     match *sw {
         Switching::Sign => {}
         Switching::Sat { alpha } => {
-            checks.push(Check::at_least(
-                "sat.outside_gain",
-                "(6.6)",
-                "the equivalent gain of k·sat(σ, α) outside |σ| ≥ α equals k ≥ β: |σ| ≤ α is reached",
-                k,
-                beta,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ));
+            checks.push(Check::at_least(k, beta)
+                .id("sat.outside_gain")
+                .remedy(GAIN_REMEDY)
+                .reference("(6.6)")
+                .statement("the equivalent gain of k·sat(σ, α) outside |σ| ≥ α equals k ≥ β: |σ| ≤ α is reached")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(span));
             derived.push(Derived {
                 name: "precision_bound".into(),
                 value: alpha,
@@ -243,16 +245,17 @@ pub fn smoothing_checks(
                 reference: "§6.4 case 1: |σ| → βδ/ε".into(),
             });
             if let Some(alpha) = alpha {
-                checks.push(Check::at_least(
-                    "zinober.precision",
-                    "§6.4 case 1, (6.5)",
-                    "Zinober's precision bound βδ/ε is within the target α (α ≥ βδ/ε)",
-                    alpha,
-                    bound,
-                    CheckKind::Exact,
-                    Severity::Soft,
-                    span,
-                ));
+                checks.push(
+                    Check::at_least(alpha, bound)
+                        .id("zinober.precision")
+                        .reference("§6.4 case 1, (6.5)")
+                        .statement(
+                            "Zinober's precision bound βδ/ε is within the target α (α ≥ βδ/ε)",
+                        )
+                        .kind(CheckKind::Exact)
+                        .soft()
+                        .span(span),
+                );
             }
         }
         Switching::NewFractional {
@@ -260,74 +263,67 @@ pub fn smoothing_checks(
             delta1,
             alpha,
         } => {
-            checks.push(Check::at_least(
-                "prop6.1.P1",
-                "Proposition 6.1 P1",
-                "k3 = k·g(σ) ≥ k for |σ| ≥ α, equivalently α(δ1 − 2δ) ≥ δ²",
-                alpha * (delta1 - 2.0 * delta),
-                delta * delta,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ));
+            checks.push(
+                Check::at_least(alpha * (delta1 - 2.0 * delta), delta * delta)
+                    .id("prop6.1.P1")
+                    .remedy(DELTA1_REMEDY)
+                    .reference("Proposition 6.1 P1")
+                    .statement("k3 = k·g(σ) ≥ k for |σ| ≥ α, equivalently α(δ1 − 2δ) ≥ δ²")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(span),
+            );
             let (left, right) = one_sided_slopes(sw, k);
             let expected = -k * delta1 / (delta * delta);
-            checks.push(Check::equal(
-                "prop6.1.P2",
-                "Proposition 6.1 P2 (6.11)–(6.13)",
-                "u_s is C¹ at σ = 0: left slope = right slope = −kδ1/δ² (one-sided difference quotients at ±1e-7·δ)",
-                left,
-                right,
-                1e-5,
-                CheckKind::Sampled,
-                Severity::Hard,
-                span,
-            ));
-            checks.push(Check::equal(
-                "prop6.1.P2.slope",
-                "Proposition 6.1 (6.13)",
-                "the slope at σ = 0 equals −kδ1/δ²",
-                0.5 * (left + right),
-                expected,
-                1e-5,
-                CheckKind::Sampled,
-                Severity::Hard,
-                span,
-            ));
+            checks.push(Check::equal(left, right, 1e-5)
+                .id("prop6.1.P2")
+                .remedy(DELTA1_REMEDY)
+                .reference("Proposition 6.1 P2 (6.11)–(6.13)")
+                .statement("u_s is C¹ at σ = 0: left slope = right slope = −kδ1/δ² (one-sided difference quotients at ±1e-7·δ)")
+                .kind(CheckKind::Sampled)
+                .hard()
+                .span(span));
+            checks.push(
+                Check::equal(0.5 * (left + right), expected, 1e-5)
+                    .id("prop6.1.P2.slope")
+                    .remedy(DELTA1_REMEDY)
+                    .reference("Proposition 6.1 (6.13)")
+                    .statement("the slope at σ = 0 equals −kδ1/δ²")
+                    .kind(CheckKind::Sampled)
+                    .hard()
+                    .span(span),
+            );
             // P3: g(σ) = (σ² + δ1σ)/(σ² + 2δσ + δ²) for σ > 0: numerator and denominator are monic
             // quadratics, so lim g = 1 whatever δ, δ1 — the ratio of leading coefficients.
-            checks.push(Check::equal(
-                "prop6.1.P3",
-                "Proposition 6.1 P3",
-                "k3 → k as |σ| → ∞ (leading-coefficient ratio of g(σ) = 1)",
-                1.0,
-                1.0,
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ));
-            checks.push(Check::equal(
-                "eq6.9",
-                "(6.9)",
-                "δ1 = 2δ + δ²/α",
-                delta1,
-                2.0 * delta + delta * delta / alpha,
-                1e-9,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ));
-            checks.push(Check::at_least(
-                "reaching.outside_alpha",
-                "Proposition 6.1 P1, Assumption 6.1",
-                "outside |σ| ≥ α the equivalent gain k3 ≥ k ≥ β: |σ| ≤ α is reached",
-                k,
-                beta,
-                CheckKind::Exact,
-                Severity::Hard,
-                span,
-            ));
+            checks.push(
+                Check::equal(1.0, 1.0, 0.0)
+                    .id("prop6.1.P3")
+                    .reference("Proposition 6.1 P3")
+                    .statement("k3 → k as |σ| → ∞ (leading-coefficient ratio of g(σ) = 1)")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(span),
+            );
+            checks.push(
+                Check::equal(delta1, 2.0 * delta + delta * delta / alpha, 1e-9)
+                    .id("eq6.9")
+                    .remedy(DELTA1_REMEDY)
+                    .reference("(6.9)")
+                    .statement("δ1 = 2δ + δ²/α")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(span),
+            );
+            checks.push(
+                Check::at_least(k, beta)
+                    .id("reaching.outside_alpha")
+                    .remedy(GAIN_REMEDY)
+                    .reference("Proposition 6.1 P1, Assumption 6.1")
+                    .statement("outside |σ| ≥ α the equivalent gain k3 ≥ k ≥ β: |σ| ≤ α is reached")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(span),
+            );
             derived.push(Derived {
                 name: "delta1".into(),
                 value: delta1,

@@ -25,12 +25,15 @@
 //! over-approximation (every sub-box proven: pass) from a true singularity (a small sub-box that
 //! still fails: the error names the expression and that sub-box).
 
-use crate::design::checks::{Check, CheckKind, Severity};
+use crate::design::checks::{Check, CheckKind};
 use crate::ir::Model;
 use crate::program::{Bin, Binding, Call, ConstValue, Elem, Expr, Len, Program, Stmt, Ty, Un, Var};
 use crate::sym::{ops, Arena, Id, Op};
 use solvers::interval::Interval;
 use std::collections::HashMap;
+
+/// The remedy of a law that is not defined over the domain.
+pub const REMEDY: &str = "keep every divisor away from 0 and every sqrt/ln argument positive over the declared `domain` (declare or narrow `domain: { x1 in [lo, hi] }` to exclude the singular sub-box), or rewrite the plant/surface so the law has no singularity there";
 
 /// The check's identifier.
 pub const ID: &str = "program.defined";
@@ -159,18 +162,16 @@ fn pass(m: &Model, partials: usize, bisected: bool) -> Check {
     } else {
         ""
     };
-    let mut c = Check::at_least(
-        ID,
-        "SPEC §7 (the generated law is defined)",
-        &format!(
+    let mut c = Check::at_least(partials as f64, partials as f64)
+        .id(ID)
+        .remedy(REMEDY)
+        .reference("SPEC §7 (the generated law is defined)")
+        .statement(&format!(
             "every division, sqrt, ln, power and tan step() evaluates is defined and bounded over the domain × time range{how}: {partials} checked, all proven"
-        ),
-        partials as f64,
-        partials as f64,
-        CheckKind::Interval,
-        Severity::Hard,
-        m.plant_span,
-    );
+        ))
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(m.plant_span);
     c.pass = true;
     c
 }
@@ -186,19 +187,17 @@ fn fail(m: &Model, dims: &[Dim], f: Failure) -> Check {
     } else {
         region.join(", ")
     };
-    let mut c = Check::at_least(
-        ID,
-        "SPEC §7 (the generated law is defined)",
-        &format!(
+    let mut c = Check::at_least(0.0, 1.0)
+        .id(ID)
+        .remedy(REMEDY)
+        .reference("SPEC §7 (the generated law is defined)")
+        .statement(&format!(
             "`{}` in `{}` is not proven defined: {} on the sub-box {region}",
             f.what, f.within, f.why
-        ),
-        0.0,
-        1.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        m.plant_span,
-    );
+        ))
+        .kind(CheckKind::Interval)
+        .hard()
+        .span(m.plant_span);
     c.pass = false;
     c
 }

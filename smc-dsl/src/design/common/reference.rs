@@ -4,10 +4,13 @@
 //! inside the box of every state that has one. Explicit x_d(t): interval arithmetic on pieces of
 //! the time range ("Interval"); a reference model: RK4 samples ("Sampled").
 
-use crate::design::checks::{Check, CheckKind, Severity};
+use crate::design::checks::{Check, CheckKind};
 use crate::ir::{Model, Reference};
 use crate::sym::Id;
 use solvers::interval::Interval;
+
+/// The remedy of a reference that leaves the declared domain.
+const REMEDY: &str = "widen `domain` of the named state until it contains its reference (and the reference's derivatives for the higher states) over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box";
 
 /// Horizon of the check when neither `domain` has a `t` box nor `simulate` a `t_end`.
 pub const DEFAULT_HORIZON: f64 = 1000.0;
@@ -163,21 +166,20 @@ pub fn in_domain_check(
     } else {
         "interval arithmetic on 4096 pieces"
     };
-    Some(Check::at_least(
-        id,
-        theorem,
-        &format!(
-            "the reference of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0, {how}); closest: {worst}",
-            names.join(", "),
-            h.lo,
-            h.hi
-        ),
-        margin,
-        0.0,
-        kind,
-        Severity::Hard,
-        r.span,
-    ))
+    Some(
+        Check::at_least(margin, 0.0)
+            .id(id)
+            .reference(theorem)
+            .statement(&format!(
+                "the reference of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0, {how}); closest: {worst}",
+                names.join(", "),
+                h.lo,
+                h.hi
+            ))
+            .kind(kind)
+            .hard()
+            .span(r.span),
+    )
 }
 
 /// `reference.in_domain` for a scheme over a state-space model: the reference of every state
@@ -192,4 +194,5 @@ pub fn scheme_check(m: &Model) -> Option<Check> {
         "reference.in_domain",
         "§2.2: the design bounds hold on `domain`",
     )
+    .map(|c| c.remedy(REMEDY))
 }

@@ -20,7 +20,7 @@
 
 use super::cascade::Cascade;
 use super::enclose;
-use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use nalgebra::DMatrix;
@@ -86,16 +86,13 @@ pub fn bound(
         btb = a.add(btb, sq);
     }
     let lo = enclose(m, btb, &[]).map_or(0.0, |iv| iv.lo);
-    checks.push(Check::greater(
-        "ass3.4.b1_rank",
-        "Assumption 3.4, B1(x1)",
-        "min B1(x1)ᵀB1(x1) over the domain > 0 (interval): ζ = B1⁺(f1(x1d, t) − ẋ1d) is defined",
-        lo,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(Check::greater(lo, 0.0)
+        .id("ass3.4.b1_rank")
+        .reference("Assumption 3.4, B1(x1)")
+        .statement("min B1(x1)ᵀB1(x1) over the domain > 0 (interval): ζ = B1⁺(f1(x1d, t) − ẋ1d) is defined")
+        .kind(CheckKind::Interval)
+        .hard()
+        .span(span));
     derived.push(Derived {
         name: "b1_beta".into(),
         value: beta,

@@ -31,7 +31,7 @@ pub mod program;
 pub mod riccati;
 pub mod schedule;
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::jacobian_hull;
 use super::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
@@ -369,16 +369,16 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         (R1::Expr(_), None) => return None,
     };
     let solver_seconds = solver_start.elapsed().as_secs_f64();
-    checks.push(Check::greater(
-        "thm3.2.rho0",
-        "Theorem 3.2",
-        "ρ0 > ρ1",
-        rho0,
-        rho1,
-        CheckKind::Exact,
-        Severity::Hard,
-        o.span_of("rho0"),
-    ));
+    checks.push(
+        Check::greater(rho0, rho1)
+            .id("thm3.2.rho0")
+            .remedy("raise `rho0` above `rho1` (Theorem 3.2 needs ρm = √(ρ0² − ρ1²) > 0)")
+            .reference("Theorem 3.2")
+            .statement("ρ0 > ρ1")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(o.span_of("rho0")),
+    );
     let rho_m = (rho0 * rho0 - rho1 * rho1).max(0.0).sqrt();
     derived.push(Derived {
         name: "rho_m".into(),
@@ -437,16 +437,17 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let eb2_bound = (n1 * ninf).sqrt();
     let eps_b2 = match eps_b2_user {
         Some(v) => {
-            checks.push(Check::at_least(
-                "ass3.1.eps_b2",
-                "Assumption 3.1",
-                "ε_b2 ≥ ‖ΔB2‖ over the domain (√(‖ΔB2‖₁‖ΔB2‖∞) with interval entries)",
-                v,
-                eb2_bound,
-                CheckKind::Interval,
-                Severity::Hard,
-                o.span_of("eps_b2"),
-            ));
+            checks.push(
+                Check::at_least(v, eb2_bound)
+                    .id("ass3.1.eps_b2")
+                    .reference("Assumption 3.1")
+                    .statement(
+                        "ε_b2 ≥ ‖ΔB2‖ over the domain (√(‖ΔB2‖₁‖ΔB2‖∞) with interval entries)",
+                    )
+                    .kind(CheckKind::Interval)
+                    .hard()
+                    .span(o.span_of("eps_b2")),
+            );
             v
         }
         None => eb2_bound,
@@ -456,16 +457,15 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         value: eps_b2,
         reference: "Assumption 3.1".into(),
     });
-    checks.push(Check::greater(
-        "ass3.1.lt1",
-        "Assumption 3.1",
-        "1 > ε_b2",
-        1.0,
-        eps_b2,
-        CheckKind::Interval,
-        Severity::Hard,
-        m.plant_span,
-    ));
+    checks.push(
+        Check::greater(1.0, eps_b2)
+            .id("ass3.1.lt1")
+            .reference("Assumption 3.1")
+            .statement("1 > ε_b2")
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(m.plant_span),
+    );
     let mut phi2_sq = 0.0;
     for &k in c.eta2.iter().flatten() {
         let b = unc_boxes
@@ -477,16 +477,15 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     let phi2_bound = phi2_sq.sqrt();
     let phi2 = match phi2_user {
         Some(v) => {
-            checks.push(Check::at_least(
-                "ass3.2.phi2",
-                "Assumption 3.2",
-                "φ2 ≥ ‖η2‖ (√Σ bound²)",
-                v,
-                phi2_bound,
-                CheckKind::Interval,
-                Severity::Hard,
-                o.span_of("phi2"),
-            ));
+            checks.push(
+                Check::at_least(v, phi2_bound)
+                    .id("ass3.2.phi2")
+                    .reference("Assumption 3.2")
+                    .statement("φ2 ≥ ‖η2‖ (√Σ bound²)")
+                    .kind(CheckKind::Interval)
+                    .hard()
+                    .span(o.span_of("phi2")),
+            );
             v
         }
         None => phi2_bound,
@@ -520,16 +519,16 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             return None;
         }
     };
-    checks.push(Check::greater(
-        "ass3.3.gamma",
-        "Assumption 3.3",
-        "min |det Γ| over the domain > 0, Γ = (D_x2 φ)B2",
-        det_iv.mig(),
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        m.plant_span,
-    ));
+    checks.push(
+        Check::greater(det_iv.mig(), 0.0)
+            .id("ass3.3.gamma")
+            .remedy("Γ = (D_x2φ)B2 must be invertible over the whole domain (Assumption 3.3): make B2 and φ' nonzero there, or narrow `domain` to where they are")
+            .reference("Assumption 3.3")
+            .statement("min |det Γ| over the domain > 0, Γ = (D_x2 φ)B2")
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(m.plant_span),
+    );
 
     // --- σ1 = B1ᵀPe1/r1 + ζ, ζ = (B1ᵀB1)⁻¹B1ᵀ(f1(0) + G1x1d − ẋ1d)
     let a = &mut m.arena;
@@ -627,20 +626,18 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     } else {
         CheckKind::Sampled
     };
-    checks.push(Check::at_least(
-        "ass3.4.zeta",
-        "Assumption 3.4",
-        if hull.is_some() {
+    checks.push(Check::at_least(if residual_ok { 0.0 } else { -1.0 }, 0.0)
+        .id("ass3.4.zeta")
+        .remedy("make the reference compatible with the x1 equations: ẋ1d − f1(x1d, t) (= ẋ1d − f1(0) − G1·x1d for an f1 linear in x1) must lie in the range of B1 (for a reference model, its x1 rows without x2 must equal the plant's, e.g. `dot(x11d) = x12d` for `dot(x11) = x12 + …`)")
+        .reference("Assumption 3.4")
+        .statement(if hull.is_some() {
             "f1(x1d, t) − ẋ1d lies in the range of B1 (residual (I − B1B1⁺)(f1(x1d, t) − ẋ1d) = 0; g1 = f1(x1) − f1(x1d) = Ḡe1)"
         } else {
             "f1 − f̄ − G1e1 lies in the range of B1 (residual (I − B1B1⁺)(f1 − ẋ1d − G1e1) = 0)"
-        },
-        if residual_ok { 0.0 } else { -1.0 },
-        0.0,
-        kind,
-        Severity::Hard,
-        reference.span,
-    ));
+        })
+            .kind(kind)
+            .hard()
+            .span(reference.span));
     let e1: Vec<Id> =
         c.x1.iter()
             .zip(&x1d)
@@ -892,7 +889,13 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
     }
     let _ = (c.symbolic, SpanRange::single);
     if !c.symbolic {
-        checks.push(Check::at_least("cascade.form", "(3.1)", "the plant equals f1 + B1x2 + C1η1 and f2 + B2(I+ΔB2)(u + η2) (verified at 64 sample points, not symbolically)", 0.0, 0.0, CheckKind::Sampled, Severity::Soft, m.plant_span));
+        checks.push(Check::at_least(0.0, 0.0)
+            .id("cascade.form")
+            .reference("(3.1)")
+            .statement("the plant equals f1 + B1x2 + C1η1 and f2 + B2(I+ΔB2)(u + η2) (verified at 64 sample points, not symbolically)")
+            .kind(CheckKind::Sampled)
+            .soft()
+            .span(m.plant_span));
     }
     let report = DesignReport {
         name: m.name.clone(),

@@ -19,7 +19,7 @@ use super::b1_state::{Loewner, THETAS};
 use super::cascade::Cascade;
 use super::domain_of;
 use super::riccati::{w_bar, Data};
-use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::design::common::reference::{self, horizon};
 use crate::design::jacobian_hull::{self, Hull, HullError, MAX_VARYING};
 use crate::diag::Diagnostics;
@@ -84,22 +84,20 @@ pub fn reference_in_domain(
     if used.is_empty() {
         return;
     }
-    checks.push(Check::at_least(
-        "ass3.4.reference_in_domain",
-        "Assumption 3.4 (g1 = Ḡe1)",
-        &format!(
+    checks.push(Check::at_least(margin, 0.0)
+        .id("ass3.4.reference_in_domain")
+        .remedy("widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box")
+        .reference("Assumption 3.4 (g1 = Ḡe1)")
+        .statement(&format!(
             "x1d of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0{})",
             names.join(", "),
             h.lo,
             h.hi,
             if kind == CheckKind::Sampled { ", RK4 samples (step max(T_s, range/20000))" } else { ", interval arithmetic on 4096 pieces" }
-        ),
-        margin,
-        0.0,
-        kind,
-        Severity::Hard,
-        reference.span,
-    ));
+        ))
+            .kind(kind)
+            .hard()
+            .span(reference.span));
 }
 
 /// "the 2 vertices", or "the single vertex" (f1 linear in x1 with a state-dependent B1).
@@ -200,16 +198,15 @@ pub fn vertex_p(
         }
     };
     let ev = p.clone().symmetric_eigenvalues();
-    checks.push(Check::greater(
-        "riccati.P_pos",
-        "Remark 3.1",
-        "λmin(P) > 0",
-        ev.min(),
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        d.span,
-    ));
+    checks.push(
+        Check::greater(ev.min(), 0.0)
+            .id("riccati.P_pos")
+            .reference("Remark 3.1")
+            .statement("λmin(P) > 0")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(d.span),
+    );
     let lam = points
         .iter()
         .map(|pt| {
@@ -218,31 +215,25 @@ pub fn vertex_p(
                 .max()
         })
         .fold(f64::NEG_INFINITY, f64::max);
-    checks.push(Check::greater(
-        "riccati.3.25",
-        "(3.25) with Ṗ = 0, g1 = Ḡe1",
-        &if loewner.is_some() {
+    checks.push(Check::greater(-lam, 0.0)
+        .id("riccati.3.25")
+        .reference("(3.25) with Ṗ = 0, g1 = Ḡe1")
+        .statement(&if loewner.is_some() {
             format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W/(4ρ1²))P + I) > 0 with W = w̄I + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower), and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
         } else {
             format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
-        },
-        -lam,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        d.span,
-    ));
+        })
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(d.span));
     if let (Some(th), Some(l)) = (theta, loewner) {
-        checks.push(Check::greater(
-            "riccati.b1_lower",
-            "(3.25), B1(x1)",
-            &format!("the residual above uses B1B1ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D with θ = {th}, D = diag(d_r·Σd) ⪰ ΔBΔBᵀ, d = {:?} ≥ |B1(x1) − B0| per row over the domain (interval), folded into W: 1 − θ > 0", l.dev),
-            1.0 - th,
-            0.0,
-            CheckKind::Interval,
-            Severity::Hard,
-            d.span,
-        ));
+        checks.push(Check::greater(1.0 - th, 0.0)
+            .id("riccati.b1_lower")
+            .reference("(3.25), B1(x1)")
+            .statement(&format!("the residual above uses B1B1ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D with θ = {th}, D = diag(d_r·Σd) ⪰ ΔBΔBᵀ, d = {:?} ≥ |B1(x1) − B0| per row over the domain (interval), folded into W: 1 − θ > 0", l.dev))
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(d.span));
         derived.push(Derived {
             name: "b1_theta".into(),
             value: th,

@@ -11,7 +11,7 @@
 
 use super::cascade::is_zero;
 use super::enclose;
-use crate::design::checks::{Check, CheckKind, Severity};
+use crate::design::checks::{Check, CheckKind};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
@@ -108,18 +108,16 @@ pub fn invertible(
             }
         }
     }
-    checks.push(Check::greater(
-        "phi.invertible",
-        "(3.8), Assumption 3.3",
-        &format!(
+    checks.push(Check::greater(mig, 0.0)
+        .id("phi.invertible")
+        .remedy("choose a φ that is strictly monotone over the domain of x2 (φ'(x2) ≠ 0 there, e.g. `phi: x2 + x2^3/3`), or narrow the domain of x2 to where it is")
+        .reference("(3.8), Assumption 3.3")
+        .statement(&format!(
             "min |φ'({name})| over {name} ∈ [{}, {}] > 0 (interval, 256 sub-intervals): φ strictly monotone, invertible there",
             dom.lo, dom.hi
-        ),
-        mig,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        sp,
-    ));
+        ))
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(sp));
     Some(())
 }

@@ -6,7 +6,7 @@
 
 use super::schedule::{self, ScheduleError};
 use super::{bound, cascade::Cascade, domain_of, enclose, PMat};
-use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::Id;
@@ -152,16 +152,15 @@ pub fn static_p(
         }
     };
     let ev = p.clone().symmetric_eigenvalues();
-    checks.push(Check::greater(
-        "riccati.P_pos",
-        "Remark 3.1",
-        "λmin(P) > 0",
-        ev.min(),
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(
+        Check::greater(ev.min(), 0.0)
+            .id("riccati.P_pos")
+            .reference("Remark 3.1")
+            .statement("λmin(P) > 0")
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(span),
+    );
     let res = riccati_residual(
         &p,
         &RiccatiPoint {
@@ -173,16 +172,13 @@ pub fn static_p(
         rho1,
     );
     let lam = res.symmetric_eigenvalues().max();
-    checks.push(Check::greater(
-        "riccati.3.25",
-        "(3.25) with Ṗ = 0",
-        "−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there",
-        -lam,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(Check::greater(-lam, 0.0)
+        .id("riccati.3.25")
+        .reference("(3.25) with Ṗ = 0")
+        .statement("−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there")
+        .kind(CheckKind::Interval)
+        .hard()
+        .span(span));
     for i in 0..n {
         for j in 0..n {
             derived.push(Derived {
@@ -285,16 +281,17 @@ pub fn scheduled_p(
         diags.error(s.r1_span, format!("`r1` must be positive over the domain `{name}` ∈ [{}, {}] (it weighs the control in the H∞ cost of (3.9)), but its interval enclosure reaches {r1_lo:.6}: change r1 or narrow the domain of `{name}`", range.lo, range.hi));
         return None;
     }
-    checks.push(Check::greater(
-        "riccati.r1_pos",
-        "(3.9)",
-        &format!("min r1({name}) over the domain > 0 (interval, 256 sub-intervals)"),
-        r1_lo,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        s.r1_span,
-    ));
+    checks.push(
+        Check::greater(r1_lo, 0.0)
+            .id("riccati.r1_pos")
+            .reference("(3.9)")
+            .statement(&format!(
+                "min r1({name}) over the domain > 0 (interval, 256 sub-intervals)"
+            ))
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(s.r1_span),
+    );
     let problem = schedule::Problem {
         g: d.g1,
         b: d.b1,
@@ -321,29 +318,25 @@ pub fn scheduled_p(
             return None;
         }
     };
-    checks.push(Check::greater(
-        "riccati.P_pos",
-        "Remark 3.1",
-        &format!(
-            "min over the {} nodes of λmin(P) > 0 (P̂ between nodes is a convex combination)",
-            table.nodes.len()
-        ),
-        table.min_eig,
-        0.0,
-        CheckKind::Exact,
-        Severity::Hard,
-        s.span,
-    ));
-    checks.push(Check::greater(
-        "riccati.3.25",
-        "(3.25) with Ṗ = 0",
-        &format!("−λmax(½(P̂G1 + G1ᵀP̂) − P̂(B1B1ᵀ/r1 − C1C1ᵀ/(4ρ1²))P̂ + I) > 0 for the interpolated P̂({name}) over the whole domain (interval arithmetic, {} boxes, {} grid refinements)", table.boxes, table.refinements),
-        table.margin,
-        0.0,
-        CheckKind::Interval,
-        Severity::Hard,
-        d.span,
-    ));
+    checks.push(
+        Check::greater(table.min_eig, 0.0)
+            .id("riccati.P_pos")
+            .reference("Remark 3.1")
+            .statement(&format!(
+                "min over the {} nodes of λmin(P) > 0 (P̂ between nodes is a convex combination)",
+                table.nodes.len()
+            ))
+            .kind(CheckKind::Exact)
+            .hard()
+            .span(s.span),
+    );
+    checks.push(Check::greater(table.margin, 0.0)
+        .id("riccati.3.25")
+        .reference("(3.25) with Ṗ = 0")
+        .statement(&format!("−λmax(½(P̂G1 + G1ᵀP̂) − P̂(B1B1ᵀ/r1 − C1C1ᵀ/(4ρ1²))P̂ + I) > 0 for the interpolated P̂({name}) over the whole domain (interval arithmetic, {} boxes, {} grid refinements)", table.boxes, table.refinements))
+        .kind(CheckKind::Interval)
+        .hard()
+        .span(d.span));
     // the ½Ṗ term: Ṗ = (∂P̂/∂x_s)·ẋ_s
     let tolerance = 2.0 * table.margin / table.slope;
     derived.push(Derived {
@@ -385,16 +378,13 @@ pub fn scheduled_p(
     {
         let rate = iv.mag();
         derived.push(Derived { name: "rate_bound".into(), value: rate, reference: format!("|d{name}/dt| ≤ rate_bound over the domain (interval enclosure of its plant row, uncertainties at their bounds)") });
-        checks.push(Check::at_least(
-                "riccati.pdot",
-                "(3.25), ½Ṗ term",
-                &format!("certified margin ≥ ½·dP_max·max|d{name}/dt| over the domain, so (3.25) holds with Ṗ = (∂P̂/∂{name})·d{name}/dt (the thesis takes Ṗ = 0)"),
-                table.margin,
-                0.5 * table.slope * rate,
-                CheckKind::Interval,
-                Severity::Soft,
-                s.span,
-            ));
+        checks.push(Check::at_least(table.margin, 0.5 * table.slope * rate)
+            .id("riccati.pdot")
+            .reference("(3.25), ½Ṗ term")
+            .statement(&format!("certified margin ≥ ½·dP_max·max|d{name}/dt| over the domain, so (3.25) holds with Ṗ = (∂P̂/∂{name})·d{name}/dt (the thesis takes Ṗ = 0)"))
+            .kind(CheckKind::Interval)
+            .soft()
+            .span(s.span));
     }
     let centre = 0.5 * (table.lo + table.hi);
     let p_mid = table.at(centre);

@@ -10,7 +10,7 @@ pub mod program;
 pub mod recovery;
 pub mod regressor;
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::options::{self, Options};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
@@ -363,40 +363,36 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
         }
     }
     let span = m.plant_span;
-    checks.push(Check::at_least(
-        "regressor.identity",
-        "(7.6)",
-        "E(q, q̇, q̇_r, q̈_r) r = M q̈_r + C q̇_r + g (max relative error over 200 random points)",
-        1e-9,
-        worst,
-        CheckKind::Sampled,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(Check::at_least(1e-9, worst)
+        .id("regressor.identity")
+        .remedy("the regressor separation is inconsistent; report this model")
+        .reference("(7.6)")
+        .statement("E(q, q̇, q̇_r, q̈_r) r = M q̈_r + C q̇_r + g (max relative error over 200 random points)")
+        .kind(CheckKind::Sampled)
+        .hard()
+        .span(span));
     let sspan = m.scheme.span;
     for (i, &x) in eps.iter().enumerate() {
-        checks.push(Check::greater(
-            &format!("eq7.9.eps{}", i + 1),
-            "(7.9)",
-            "ε_i > 0: k_i = [|E| r̄]_i + ε_i in the reaching phase",
-            x,
-            0.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            sspan,
-        ));
+        checks.push(
+            Check::greater(x, 0.0)
+                .id(&format!("eq7.9.eps{}", i + 1))
+                .reference("(7.9)")
+                .statement("ε_i > 0: k_i = [|E| r̄]_i + ε_i in the reaching phase")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(sspan),
+        );
     }
     for (i, &x) in lambda.iter().enumerate() {
-        checks.push(Check::greater(
-            &format!("eq7.3.lambda{}", i + 1),
-            "(7.3)",
-            "λ_i > 0 (σ_i = ė_i + λ_i e_i Hurwitz)",
-            x,
-            0.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            sspan,
-        ));
+        checks.push(
+            Check::greater(x, 0.0)
+                .id(&format!("eq7.3.lambda{}", i + 1))
+                .reference("(7.3)")
+                .statement("λ_i > 0 (σ_i = ė_i + λ_i e_i Hurwitz)")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(sspan),
+        );
     }
     let eps_min = eps.iter().copied().fold(f64::INFINITY, f64::min);
     let mut derived = vec![
@@ -434,67 +430,61 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
     } = &law
     {
         for i in 0..n {
-            checks.push(Check::at_least(
-                &format!("thm7.2.T{}", i + 1),
-                "Theorem 7.2 (7.20)",
-                "T2 ≥ T1 (joint i)",
-                t2[i],
-                t1[i],
-                CheckKind::Exact,
-                Severity::Hard,
-                sspan,
-            ));
-            checks.push(Check::greater(
-                &format!("thm7.2.rho{}", i + 1),
-                "Theorem 7.2 (7.20)",
-                "ρ_i > 0; Γ1 = α|E|r̄ + T1|E_d|r̄ + ρ per sample then meets (7.20) with margin ρ_i",
-                rho[i],
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                sspan,
-            ));
-            checks.push(Check::greater(
-                &format!("lpf.T1_{}", i + 1),
-                "(7.7)",
-                "T1_i > 0",
-                t1[i],
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                sspan,
-            ));
-            checks.push(Check::greater(
-                &format!("lpf.gain{}", i + 1),
-                "(7.10)–(7.11)",
-                "Γ2_i K_g,i > 0",
-                gamma2[i] * kg[i],
-                0.0,
-                CheckKind::Exact,
-                Severity::Hard,
-                sspan,
-            ));
-            checks.push(Check::at_least(
-                &format!("remark7.3.T1_{}", i + 1),
-                "Remark 7.3",
-                "T1 ≥ 10 T_s (the LPF1 bandwidth well below Nyquist)",
-                t1[i],
-                10.0 * m.sample_time,
-                CheckKind::Exact,
-                Severity::Soft,
-                sspan,
-            ));
+            checks.push(
+                Check::at_least(t2[i], t1[i])
+                    .id(&format!("thm7.2.T{}", i + 1))
+                    .remedy("choose T2 ≥ T1 per joint (Theorem 7.2)")
+                    .reference("Theorem 7.2 (7.20)")
+                    .statement("T2 ≥ T1 (joint i)")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(sspan),
+            );
+            checks.push(Check::greater(rho[i], 0.0)
+                .id(&format!("thm7.2.rho{}", i + 1))
+                .reference("Theorem 7.2 (7.20)")
+                .statement("ρ_i > 0; Γ1 = α|E|r̄ + T1|E_d|r̄ + ρ per sample then meets (7.20) with margin ρ_i")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(sspan));
+            checks.push(
+                Check::greater(t1[i], 0.0)
+                    .id(&format!("lpf.T1_{}", i + 1))
+                    .reference("(7.7)")
+                    .statement("T1_i > 0")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(sspan),
+            );
+            checks.push(
+                Check::greater(gamma2[i] * kg[i], 0.0)
+                    .id(&format!("lpf.gain{}", i + 1))
+                    .reference("(7.10)–(7.11)")
+                    .statement("Γ2_i K_g,i > 0")
+                    .kind(CheckKind::Exact)
+                    .hard()
+                    .span(sspan),
+            );
+            checks.push(
+                Check::at_least(t1[i], 10.0 * m.sample_time)
+                    .id(&format!("remark7.3.T1_{}", i + 1))
+                    .reference("Remark 7.3")
+                    .statement("T1 ≥ 10 T_s (the LPF1 bandwidth well below Nyquist)")
+                    .kind(CheckKind::Exact)
+                    .soft()
+                    .span(sspan),
+            );
         }
-        checks.push(Check::greater(
-            "thm7.2.alpha",
-            "Theorem 7.2 (7.20)",
-            "α > 1",
-            *alpha,
-            1.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            sspan,
-        ));
+        checks.push(
+            Check::greater(*alpha, 1.0)
+                .id("thm7.2.alpha")
+                .remedy("choose α > 1")
+                .reference("Theorem 7.2 (7.20)")
+                .statement("α > 1")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(sspan),
+        );
         let (c, d) = recovery::theorem_7_3(t1, *alpha, rho, lambda_max, &rp.saturation, sspan);
         checks.extend(c);
         derived.extend(d);
@@ -532,25 +522,6 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
     }
     m.arena = arena;
     Some(d)
-}
-
-/// What would satisfy a failed hard check of the robot form, for its error message.
-pub fn remedy(id: &str) -> &'static str {
-    if id.starts_with("robot.M.symmetric") {
-        "write M with M_ij = M_ji (the inertia matrix of a mechanical system is symmetric)"
-    } else if id.starts_with("robot.M.posdef") {
-        "check M: an inertia matrix is positive definite for every configuration; a sign or a missing inertia term makes a leading minor non-positive"
-    } else if id.starts_with("robot.skew") {
-        "derive C from the Christoffel symbols of M (C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i), or use `planar_revolute`; the proofs (7.15)–(7.16) need Ṁ − 2C skew"
-    } else if id.starts_with("thm7.2.T") {
-        "choose T2 ≥ T1 per joint (Theorem 7.2)"
-    } else if id.starts_with("thm7.2.alpha") {
-        "choose α > 1"
-    } else if id.starts_with("regressor") {
-        "the regressor separation is inconsistent; report this model"
-    } else {
-        "change the design constants the condition depends on"
-    }
 }
 
 #[cfg(test)]

@@ -4,10 +4,13 @@
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
-use crate::design::checks::{Check, CheckKind, Severity};
+use crate::design::checks::{Check, CheckKind};
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
 use solvers::interval::Interval;
+
+/// The remedy of an inertia matrix that is not positive definite.
+const POSDEF_REMEDY: &str = "check M: an inertia matrix is positive definite for every configuration; a sign or a missing inertia term makes a leading minor non-positive";
 
 /// Joint-angle domain of the sound checks.
 pub const Q_DOMAIN: (f64, f64) = (-std::f64::consts::PI, std::f64::consts::PI);
@@ -367,16 +370,18 @@ pub fn model_checks(m: &mut Model) -> (Vec<Check>, f64) {
             sampled_max(&m.arena, m, &asym, &all_m, 400),
         )
     };
-    checks.push(Check::at_least(
-        "robot.M.symmetric",
-        "(7.1)",
-        "M(q) = M(q)ᵀ (max |M_ij − M_ji| relative to max |M_kl|)",
-        1e-9,
-        worst,
-        kind,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(
+        Check::at_least(1e-9, worst)
+            .id("robot.M.symmetric")
+            .remedy(
+                "write M with M_ij = M_ji (the inertia matrix of a mechanical system is symmetric)",
+            )
+            .reference("(7.1)")
+            .statement("M(q) = M(q)ᵀ (max |M_ij − M_ji| relative to max |M_kl|)")
+            .kind(kind)
+            .hard()
+            .span(span),
+    );
     // positive definiteness: interval Cholesky over boxes of (q, parameters)
     let dom = boxes(m);
     let (mut all, mut min_pivot) = prove_posdef(&m.arena, &mass, &dom);
@@ -408,38 +413,32 @@ pub fn model_checks(m: &mut Model) -> (Vec<Check>, f64) {
                 .collect();
             low = low.min(plain_cholesky_min_pivot(&c).unwrap_or(f64::NAN));
         }
-        checks.push(Check::greater(
-            "robot.M.posdef",
-            "(7.1), (7.15)",
-            "M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: the interval-Cholesky bisection ran out of its box budget, so this is SAMPLED: smallest Cholesky pivot over 4000 random (q, parameter) points",
-            low,
-            0.0,
-            CheckKind::Sampled,
-            Severity::Hard,
-            span,
-        ));
+        checks.push(Check::greater(low, 0.0)
+            .id("robot.M.posdef")
+            .remedy(POSDEF_REMEDY)
+            .reference("(7.1), (7.15)")
+            .statement("M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: the interval-Cholesky bisection ran out of its box budget, so this is SAMPLED: smallest Cholesky pivot over 4000 random (q, parameter) points")
+            .kind(CheckKind::Sampled)
+            .hard()
+            .span(span));
     } else if by_vertices {
-        checks.push(Check::greater(
-            "robot.M.posdef",
-            "(7.1), (7.15)",
-            "M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: M is multi-affine in the uncertain parameters, so positive definiteness at the vertices of their box implies it on the box (convex combination); each vertex by interval Cholesky (Alefeld–Mayer) on a bisection of q; lhs = smallest pivot lower bound",
-            if all { min_pivot } else { min_pivot.min(0.0) },
-            0.0,
-            CheckKind::Interval,
-            Severity::Hard,
-            span,
-        ));
+        checks.push(Check::greater(if all { min_pivot } else { min_pivot.min(0.0) }, 0.0)
+            .id("robot.M.posdef")
+            .remedy(POSDEF_REMEDY)
+            .reference("(7.1), (7.15)")
+            .statement("M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: M is multi-affine in the uncertain parameters, so positive definiteness at the vertices of their box implies it on the box (convex combination); each vertex by interval Cholesky (Alefeld–Mayer) on a bisection of q; lhs = smallest pivot lower bound")
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(span));
     } else {
-        checks.push(Check::greater(
-            "robot.M.posdef",
-            "(7.1), (7.15)",
-            "M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: interval Cholesky (feasible ⇒ every symmetric matrix of the interval matrix is positive definite, Alefeld–Mayer) on a bisection of the box; lhs = smallest pivot lower bound",
-            if all { min_pivot } else { min_pivot.min(0.0) },
-            0.0,
-            CheckKind::Interval,
-            Severity::Hard,
-            span,
-        ));
+        checks.push(Check::greater(if all { min_pivot } else { min_pivot.min(0.0) }, 0.0)
+            .id("robot.M.posdef")
+            .remedy(POSDEF_REMEDY)
+            .reference("(7.1), (7.15)")
+            .statement("M(q) ≻ 0 for q ∈ [−π, π]ⁿ and every parameter in its interval: interval Cholesky (feasible ⇒ every symmetric matrix of the interval matrix is positive definite, Alefeld–Mayer) on a bisection of the box; lhs = smallest pivot lower bound")
+            .kind(CheckKind::Interval)
+            .hard()
+            .span(span));
     }
     // Ṁ − 2C skew: N + Nᵀ = 0 with N = Σ_k ∂M/∂q_k q̇_k − 2C
     let mut nmat = vec![vec![m.arena.num(0.0); n]; n];
@@ -475,16 +474,14 @@ pub fn model_checks(m: &mut Model) -> (Vec<Check>, f64) {
             sampled_max(&m.arena, m, &sym_parts, &scale, 400),
         )
     };
-    checks.push(Check::at_least(
-        "robot.skew",
-        "(7.15)–(7.16)",
-        "Ṁ − 2C is skew-symmetric: (Ṁ − 2C) + (Ṁ − 2C)ᵀ = 0 (symbolic zero when Exact; otherwise max relative |entry| over 400 random (q, q̇, parameter) points)",
-        1e-9,
-        worst,
-        kind,
-        Severity::Hard,
-        span,
-    ));
+    checks.push(Check::at_least(1e-9, worst)
+        .id("robot.skew")
+        .remedy("derive C from the Christoffel symbols of M (C_kj = Σ_i ½(∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i), or use `planar_revolute`; the proofs (7.15)–(7.16) need Ṁ − 2C skew")
+        .reference("(7.15)–(7.16)")
+        .statement("Ṁ − 2C is skew-symmetric: (Ṁ − 2C) + (Ṁ − 2C)ᵀ = 0 (symbolic zero when Exact; otherwise max relative |entry| over 400 random (q, q̇, parameter) points)")
+        .kind(kind)
+        .hard()
+        .span(span));
     // λ_max(M) ≤ max_i Σ_j |M_ij| (Gershgorin), bounded over the box by interval arithmetic
     let mut lam = 0.0_f64;
     for row in &mass {

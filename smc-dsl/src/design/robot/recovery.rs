@@ -12,7 +12,7 @@
 //! T1 ln(α/(α − 1)). From t2 = t1 + max(t_σ, t_γ) on, V̇ ≤ −|σ|ᵀ(1 − e^{−(t2−t1)/T1})ρ and (7.19)'s
 //! argument gives t3 − t2 ≤ λ_max/[(1 − e^{−(t2−t1)/T1})ρ]_min ‖σ(t2)‖.
 
-use crate::design::checks::{Check, CheckKind, Derived, Severity};
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::diag::SpanRange;
 
 /// The Theorem 7.3 checks (bounded actuation for the passivity argument) and derived bounds.
@@ -28,17 +28,16 @@ pub fn theorem_7_3(
         .iter()
         .enumerate()
         .map(|(i, &u)| {
-            Check::greater(
-                &format!("thm7.3.saturation{}", i + 1),
-                "Theorem 7.3",
-                "0 < u*_i < ∞: bounded torque keeps q̇ finite over finite time (passivity), \
+            Check::greater(u, 0.0)
+                .id(&format!("thm7.3.saturation{}", i + 1))
+                .reference("Theorem 7.3")
+                .statement(
+                    "0 < u*_i < ∞: bounded torque keeps q̇ finite over finite time (passivity), \
                  which the recovery argument needs",
-                u,
-                0.0,
-                CheckKind::Exact,
-                Severity::Soft,
-                span,
-            )
+                )
+                .kind(CheckKind::Exact)
+                .soft()
+                .span(span)
         })
         .collect();
     let t1max = t1.iter().copied().fold(0.0, f64::max);
