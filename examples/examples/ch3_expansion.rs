@@ -15,7 +15,7 @@ fn main() {
             let dt = t0.elapsed().as_secs_f64();
             if dt < best {
                 best = dt;
-                solver = match &c.design {
+                solver = match &c.design.detail {
                     smc_dsl::design::Design::Hinf(d) => d.solver_seconds,
                     _ => 0.0,
                 };

@@ -17,7 +17,7 @@ fn main() {
             let dt = t0.elapsed().as_secs_f64();
             if dt < best {
                 best = dt;
-                lmi = match &c.design {
+                lmi = match &c.design.detail {
                     smc_dsl::design::Design::Integral(d) => d.solver_seconds,
                     _ => 0.0,
                 };

@@ -4,7 +4,7 @@ fn main() {
     let src = std::fs::read_to_string(&path).unwrap_or_default();
     match smc_dsl::compile_str(&src, smc_dsl::CodegenOptions::default()) {
         Ok(c) => {
-            println!("{}", c.design.report().table());
+            println!("{}", c.design.report.table());
             match smc_dsl::format_code(&c.code) {
                 Ok(s) => println!("{s}"),
                 Err(e) => println!("unformattable: {e}\n{}", c.code),

@@ -96,7 +96,7 @@ impl Interpreter {
     /// Build from a compiled description. The plant truth is built when `simulate:` is present.
     pub fn new(c: &Compiled) -> Result<Self, InterpError> {
         let mut model = c.model.clone();
-        let machine = machine::Machine::new(c.design.program().clone(), model.arena.clone())
+        let machine = machine::Machine::new(c.design.program.clone(), model.arena.clone())
             .map_err(|e| InterpError::Eval(e.to_string()))?;
         let truth = Truth::new(&mut model)?;
         Ok(Interpreter {

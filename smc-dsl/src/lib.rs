@@ -19,7 +19,7 @@ pub mod syntax;
 use proc_macro2::TokenStream;
 
 pub use codegen::CodegenOptions;
-pub use design::{Design, DesignReport};
+pub use design::{Design, DesignReport, Designed};
 pub use ir::{Model, Scalar};
 
 /// A compiled description: the resolved model, the design with its report, and the code.
@@ -28,7 +28,7 @@ pub struct Compiled {
     /// The resolved model.
     pub model: Model,
     /// The designed controller.
-    pub design: Design,
+    pub design: Designed,
     /// The generated code.
     pub code: TokenStream,
 }
@@ -87,7 +87,7 @@ pub fn partial_report(src: &str) -> Option<DesignReport> {
     let desc = syntax::parse_description(tokens).ok()?;
     let mut diags = diag::Diagnostics::new();
     let mut model = lower(&desc).ok()?;
-    design::design(&mut model, &mut diags).map(|d| d.report().clone())
+    design::design(&mut model, &mut diags).map(|d| d.report)
 }
 
 /// The proc-macro entry: the controller, or `compile_error!`s plus a stub of the type so the
@@ -96,7 +96,7 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
     match compile(tokens.clone(), CodegenOptions::default()) {
         Ok(c) => {
             let mut out = c.code;
-            out.extend(soft_findings(c.design.report()));
+            out.extend(soft_findings(&c.design.report));
             out
         }
         Err(e) => {

@@ -26,7 +26,7 @@ pub(super) fn check(file: &Path, json: bool, out: &mut dyn Write, err: &mut dyn 
         Err(code) => return code,
     };
     let (report, errors) = match compile_str(&src, CodegenOptions::default()) {
-        Ok(c) => (Some(c.design.report().clone()), None),
+        Ok(c) => (Some(c.design.report.clone()), None),
         Err(e) => (partial_report(&src), Some(e)),
     };
     let hard_fail = report

@@ -10,7 +10,7 @@ pub mod robot;
 pub(crate) mod sim;
 mod stub;
 
-use crate::design::Design;
+use crate::design::Designed;
 use crate::ir::{Model, Scalar};
 use crate::sym::emit;
 use proc_macro2::TokenStream;
@@ -26,16 +26,12 @@ pub struct CodegenOptions {
 }
 
 /// Generate the controller (and, when the description has `simulate:`, its simulation truth).
-pub fn generate(m: &Model, d: &Design, opts: CodegenOptions) -> Result<TokenStream, String> {
+pub fn generate(m: &Model, d: &Designed, opts: CodegenOptions) -> Result<TokenStream, String> {
     let scalar = opts.scalar.unwrap_or(m.scalar);
-    let mut out = match d {
-        Design::Classic(c) => print::print(&c.program, &m.arena, &c.report, scalar)?,
-        Design::Filtering(f) => print::print(&f.program, &m.arena, &f.report, scalar)?,
-        Design::Integral(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
-        Design::Hinf(h) => print::print(&h.program, &m.arena, &h.report, scalar)?,
-        Design::Nussbaum(d) => print::print(&d.program, &m.arena, &d.report, scalar)?,
-        Design::Robot(d) => robot::controller(m, d, scalar)?,
-    };
+    let mut out = print::print(&d.program, &m.arena, &d.report, scalar)?;
+    if m.robot().is_some() {
+        out.extend(robot::model_impl(m)?);
+    }
     if let (Some(spec), Some(_)) = (&m.simulate, m.ode()) {
         out.extend(sim::simulation_truth(m, spec)?);
     }

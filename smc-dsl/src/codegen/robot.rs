@@ -5,7 +5,6 @@
 
 use super::report::f64_tokens;
 use super::{emit_scalar, print};
-use crate::design::robot::RobotDesign;
 use crate::ir::Model;
 use crate::ir::Scalar;
 use crate::sym::{emit, Arena, Id};
@@ -38,17 +37,16 @@ fn idents(p: &str, n: usize) -> Vec<proc_macro2::Ident> {
     (1..=n).map(|i| format_ident!("__{}{}", p, i)).collect()
 }
 
-/// The controller tokens: the program, and the model functions in an `impl` of their own.
-pub fn controller(m: &Model, d: &RobotDesign, scalar: Scalar) -> Result<TokenStream, String> {
-    let mut out = print::print(&d.program, &m.arena, &d.report, scalar)?;
+/// The declared model's functions in an `impl` of their own, beside the controller the one
+/// shell prints from the program.
+pub fn model_impl(m: &Model) -> Result<TokenStream, String> {
     let name = print::ident(&m.name)?;
     let model_fns = model_functions(m, m.joints())?;
-    out.extend(quote! {
+    Ok(quote! {
         impl #name {
             #model_fns
         }
-    });
-    Ok(out)
+    })
 }
 
 /// `mass_matrix(p, q)`, `bias(p, q, dq)` = C q̇ + g and `saturate(u)` = ψ(u), in f64 with the

@@ -7,6 +7,7 @@ use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::{self, BoxedDynamics};
 use super::hurwitz::routh;
 use super::options::Options;
+use super::scheme::{Design, Designed, PlantForm, Scheme};
 use super::smoothing::{parse_switching, smoothing_checks, Switching};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
@@ -31,10 +32,21 @@ pub struct ClassicDesign {
     pub gain: Id,
     /// The switching function.
     pub switching: Switching,
-    /// Design report.
-    pub report: DesignReport,
-    /// The controller program: u = u_c − k·s(σ).
-    pub program: Program,
+}
+
+/// Classic SMC with a switching function (chapter 6).
+pub struct Classic;
+
+impl Scheme for Classic {
+    fn name(&self) -> &'static str {
+        "classic"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_classic(m, diags)
+    }
 }
 
 /// Pieces shared by the schemes that start from σ̇ = θ + ρ(u + η) (2.3).
@@ -283,7 +295,7 @@ fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f6
 }
 
 /// Design the classic scheme: `scheme: classic { k: …, switching: … }` or `eps: …` for k = β + ε.
-pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicDesign> {
+pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let opts = Options::new(&scheme.options, scheme.span, "scheme `classic`");
     let switching = parse_switching(opts.get("switching"), scheme.span, diags);
@@ -426,13 +438,15 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<ClassicD
         derived,
         laws,
     };
-    Some(ClassicDesign {
-        sigma: dynamics.sigma,
-        u_c,
-        gain,
-        switching,
+    Some(Designed {
         report,
         program,
+        detail: Design::Classic(ClassicDesign {
+            sigma: dynamics.sigma,
+            u_c,
+            gain,
+            switching,
+        }),
     })
 }
 

@@ -9,6 +9,7 @@ use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::{compensation, surface_dynamics};
 use super::common::bounds;
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
 use crate::program::{ConstValue, Expr, Program, Stmt};
@@ -62,10 +63,21 @@ pub struct FilteringDesign {
     pub lpf2: Option<GainShaping>,
     /// Reaching rule.
     pub reaching: Reaching,
-    /// Report.
-    pub report: DesignReport,
-    /// The controller program.
-    pub program: Program,
+}
+
+/// SMC with closed-loop filtering (chapter 2).
+pub struct Filtering;
+
+impl Scheme for Filtering {
+    fn name(&self) -> &'static str {
+        "closed_loop_filtering"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_filtering(m, diags)
+    }
 }
 
 fn block<'a>(
@@ -89,7 +101,7 @@ fn block<'a>(
 
 /// Design `scheme: closed_loop_filtering { lpf1: { tau, gamma? }, lpf2: { tau, gamma, kg?, q? } | none,
 /// beta_k, alpha?, reaching: worst_case_bound | detect { eps } }`.
-pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<FilteringDesign> {
+pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let o = Options::new(
         &scheme.options,
@@ -389,7 +401,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         derived,
         laws,
     };
-    let mut d = FilteringDesign {
+    let d = FilteringDesign {
         sigma: dynamics.sigma,
         u_c,
         rho: dynamics.rho,
@@ -400,19 +412,19 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         gamma1,
         lpf2: shaping.map(|s| s.0),
         reaching,
-        report,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
-    match filtering_program(m, &d) {
-        Ok(p) => d.program = p,
+    let program = match filtering_program(m, &d, &report.laws) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(scheme.span, e);
             return None;
         }
-    }
-    Some(d)
+    };
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Filtering(d),
+    })
 }
 
 /// (β0, βd, kind) of η_eff = u_c(p̂) − u_c(p) + Σ c_j(p)η_j: β0 = sup |η_eff|, βd = sup
@@ -462,14 +474,18 @@ fn zoh(tau: f64, gamma: f64, ts: f64) -> ConstValue {
 
 /// The law of (2.5)–(2.9): the reaching phase with k_s = β0 + βk, the phase switch at t_r, then
 /// LPF1 and LPF2 (runtime `LowPass` blocks, coefficients folded).
-fn filtering_program(m: &Model, d: &FilteringDesign) -> Result<Program, String> {
+fn filtering_program(
+    m: &Model,
+    d: &FilteringDesign,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
     use super::common::program::{all_finite, standard_outputs, ModelProgram};
     let doc = if d.lpf2.is_some() {
         "SMC with closed-loop filtering, thesis (2.5)–(2.9)"
     } else {
         "SMC with LPF1 only, no gain shaping"
     };
-    let mut mp = ModelProgram::new(m, doc, &d.report.laws);
+    let mut mp = ModelProgram::new(m, doc, laws);
     let (prologue, epilogue) = (mp.prologue(), mp.epilogue());
     let b = &mut mp.b;
     let started = match d.reaching {

@@ -32,6 +32,7 @@ use super::integral_lmi::{design_lmi, LmiInput};
 use super::integral_plant::{plant_parts, PlantParts};
 use super::integral_roles::{bound_of, err, list, role, roles};
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
 use crate::sym::Id;
@@ -69,17 +70,28 @@ pub struct IntegralDesign {
     pub phi: Option<f64>,
     /// P (integral form).
     pub p: Option<DMatrix<f64>>,
-    /// Report.
-    pub report: DesignReport,
     /// Time spent in the LMI solver (s), for the expansion-time report.
     pub solver_seconds: f64,
-    /// The controller program.
-    pub program: crate::program::Program,
+}
+
+/// Integral sliding-mode control (chapter 4).
+pub struct Integral;
+
+impl Scheme for Integral {
+    fn name(&self) -> &'static str {
+        "integral"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_integral(m, diags)
+    }
 }
 
 /// Design `scheme: integral { r, rho, gamma3?, alpha, matched?, input_uncertainty?,
 /// boundary_layer?, surface: integral | linear }` with `surface: sigma = h1*e1 + … ` giving H.
-pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<IntegralDesign> {
+pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let o = Options::new(&scheme.options, scheme.span, "scheme `integral`");
     let form = match o.get("surface") {
@@ -506,7 +518,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         derived,
         laws,
     };
-    let mut d = IntegralDesign {
+    let d = IntegralDesign {
         form,
         s_lin,
         drift,
@@ -516,20 +528,20 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         beta_b,
         phi,
         p: p_out,
-        report,
         solver_seconds,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
-    match super::integral_program::integral_program(m, &d) {
-        Ok(p) => d.program = p,
+    let program = match super::integral_program::integral_program(m, &d, &report.laws) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(m.scheme.span, e);
             return None;
         }
-    }
-    Some(d)
+    };
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Integral(d),
+    })
 }
 /// One expression, or a list `[a, b, …]`, as the report prints laws.
 fn show_list(m: &Model, v: &[Id]) -> String {

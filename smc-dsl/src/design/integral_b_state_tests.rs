@@ -61,10 +61,10 @@ fn worst_residual(p: &DMatrix<f64>, r: f64, rho: f64) -> f64 {
 fn b_of_e_design_is_sound_at_sampled_points() {
     let (r, rho) = (0.1, 2.0);
     let c = compiled(&src(rho, r)).expect("compiles");
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
-    let rep = &d.report;
+    let rep = &c.design.report;
     let lmi = rep.checks.iter().find(|c| c.id == "eq4.15").unwrap();
     assert!(lmi.pass && lmi.statement.contains("Loewner"), "{lmi:?}");
     let get = |n: &str| rep.derived.iter().find(|x| x.name == n).unwrap().value;
@@ -119,12 +119,18 @@ fn two_inputs_with_b_of_e_use_the_symbolic_hb_inverse() {
              domain: { x1 in [-2, 2], x2 in [-2, 2], x3 in [-2, 2] }, \
              scheme: integral { H: [[0, 1, 0], [0, 0, 1]], r: 0.1, rho: 2, alpha: 0.5 },";
     let c = compiled(s).expect("compiles");
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
-    assert!(d.report.hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     // f and N are constant here; the certificate still rests on B(e)'s interval hull
-    let lmi = d.report.checks.iter().find(|c| c.id == "eq4.15").unwrap();
+    let lmi = c
+        .design
+        .report
+        .checks
+        .iter()
+        .find(|c| c.id == "eq4.15")
+        .unwrap();
     assert_eq!(lmi.kind, crate::design::CheckKind::Interval);
     let p = d.p.clone().expect("P");
     let mut worst = f64::NEG_INFINITY;
@@ -143,7 +149,8 @@ fn two_inputs_with_b_of_e_use_the_symbolic_hb_inverse() {
         worst = worst.max(l);
     }
     assert!(worst < 0.0, "(4.15) violated with the true B(e): {worst}");
-    let smax = d
+    let smax = c
+        .design
         .report
         .derived
         .iter()

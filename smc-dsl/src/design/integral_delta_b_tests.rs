@@ -46,7 +46,7 @@ fn err_of(s: &str) -> String {
 }
 
 fn beta_b_at(c: &Compiled, x: &[f64]) -> f64 {
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
     let xs: Vec<_> = c.model.states.iter().map(|s| s.id).collect();
@@ -56,7 +56,7 @@ fn beta_b_at(c: &Compiled, x: &[f64]) -> f64 {
 
 /// (pass, rhs) of a check: for `assumption4.1.beta_b` the rhs is max β_b over the domain.
 fn check_value(c: &Compiled, id: &str) -> (bool, f64) {
-    let r = c.design.report();
+    let r = &c.design.report;
     let ch = r.checks.iter().find(|c| c.id == id).expect(id);
     (ch.pass, ch.rhs)
 }
@@ -65,7 +65,7 @@ fn check_value(c: &Compiled, id: &str) -> (bool, f64) {
 fn state_dependent_scalar_delta_b_is_bounded_per_sample() {
     // §4.4's Δb = 0.2 cos e2 written as a term of the plant: β_b(e) = 0.2|cos e2|, not 0.2
     let c = ok(&src1("0.2*cos(x2)*d", "|d| <= 1", "input_uncertainty: [d]"));
-    assert!(c.design.report().hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     for &x2 in &[-2.0, -1.0, 0.0, 0.4, 1.3, 2.0] {
         let bb = beta_b_at(&c, &[0.3, x2]);
         // ‖Δb‖ at the worst admissible δ = ±1
@@ -89,7 +89,7 @@ fn matrix_delta_b_bound_dominates_the_spectral_norm() {
     let plant = "dot(x2) = -x1 - x2 + (1 + d1)*u1 + 0.5*d2*u2, \
                  dot(x3) = -x2 - 2*x3 + 0.3*sin(x1)*d2*u1 + (1 + d1)*u2";
     let c = ok(&src2(plant, "|d1| <= 0.3, |d2| <= 0.4", "d1, d2"));
-    assert!(c.design.report().hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     let (pass, _) = check_value(&c, "plant.delta_b");
     assert!(pass);
     for &x1 in &[-2.0, -0.7, 0.0, 1.2, 2.0] {

@@ -29,7 +29,11 @@ fn sign_of(x: Expr) -> Expr {
 }
 
 /// The program of an integral (or linear-surface) design.
-pub fn integral_program(m: &Model, d: &IntegralDesign) -> Result<Program, String> {
+pub fn integral_program(
+    m: &Model,
+    d: &IntegralDesign,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
     let doc = match (d.form, d.kappa.len() > 1) {
         (SurfaceForm::Integral, false) => {
             "integral sliding-mode control, thesis (4.4), (4.5), (4.10)"
@@ -44,7 +48,7 @@ pub fn integral_program(m: &Model, d: &IntegralDesign) -> Result<Program, String
             "multi-input conventional linear surface σ = He with κ = −(HB)⁻¹Hf, §4.4 baseline"
         }
     };
-    let mut mp = ModelProgram::new(m, doc, &d.report.laws);
+    let mut mp = ModelProgram::new(m, doc, laws);
     if d.kappa.len() == 1 {
         single(m, d, &mut mp)?;
     } else {

@@ -30,10 +30,10 @@ fn err_of(s: &str) -> String {
 #[test]
 fn section_4_4_design_is_certified() {
     let c = compile_str(&src(PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
-    assert!(d.report.hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     let p = d.p.clone().expect("P");
     // P satisfies (4.15) with the exact NNᵀ = [[1, −½], [−½, ¼]] too
     let w = nalgebra::dmatrix![1.0, -0.5; -0.5, 0.25];
@@ -50,10 +50,11 @@ fn section_4_4_design_is_certified() {
 #[test]
 fn nn_bound_dominates_the_exact_value() {
     let c = compile_str(&src(PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(_) = &c.design.detail else {
         panic!()
     };
-    let b = d
+    let b = c
+        .design
         .report
         .derived
         .iter()
@@ -119,7 +120,7 @@ fn linear_surface_needs_no_lmi() {
         CodegenOptions::default(),
     )
     .expect("compiles");
-    assert!(c.design.report().checks.iter().all(|c| c.id != "eq4.15"));
+    assert!(c.design.report.checks.iter().all(|c| c.id != "eq4.15"));
 }
 
 /// A two-input plant (not in the thesis): n = 3, m = 2, B = [[0, 0], [1, 0], [½, 1]].
@@ -146,10 +147,10 @@ fn two_input_design_is_certified() {
                 .join("\n")
         ),
     };
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
-    assert!(d.report.hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     assert_eq!(d.kappa.len(), 2);
 }
 
@@ -187,7 +188,7 @@ fn bound_conditions_of_4_8() {
         &format!("{SCHEME}, bound_conditions: all"),
     );
     let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
-    let r = c.design.report();
+    let r = &c.design.report;
     let chk = |id: &str| r.checks.iter().find(|c| c.id == id).expect(id).clone();
     let der = |n: &str| r.derived.iter().find(|x| x.name == n).expect(n).value;
     // w ∈ L∞ with β_u(0) > 0: (a) fails (a counterexample), (b) and (c) hold
@@ -235,7 +236,7 @@ fn bound_conditions_with_two_inputs() {
     let t0 = std::time::Instant::now();
     let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
     let dt = t0.elapsed().as_secs_f64();
-    let r = c.design.report();
+    let r = &c.design.report;
     for ch in r.checks.iter().filter(|c| c.id.starts_with("bound.")) {
         eprintln!(
             "{} pass={} lhs={} rhs={} {:?}",
@@ -272,11 +273,12 @@ const NL_PLANT: &str = "dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2, \
 #[test]
 fn nonlinear_f_is_certified_at_the_jacobian_vertices() {
     let c = compile_str(&src(NL_PLANT, UNC, SCHEME), CodegenOptions::default()).expect("compiles");
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!()
     };
-    assert!(d.report.hard_failures().next().is_none());
-    let chk = d
+    assert!(c.design.report.hard_failures().next().is_none());
+    let chk = c
+        .design
         .report
         .checks
         .iter()

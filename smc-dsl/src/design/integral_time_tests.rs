@@ -39,10 +39,10 @@ fn err_of(s: &str) -> String {
 #[test]
 fn time_varying_f_is_certified_at_every_sampled_time() {
     let c = ok(&src("-(2 + 1.5*sin(t))*x1 - 4*x2", ""));
-    let Design::Integral(d) = &c.design else {
+    let Design::Integral(d) = &c.design.detail else {
         panic!("not integral")
     };
-    let r = &d.report;
+    let r = &c.design.report;
     let f0 = r
         .checks
         .iter()
@@ -115,7 +115,7 @@ fn unbounded_time_term_asks_for_a_time_range() {
     assert!(e.contains("t in [0, T]"), "{e}");
     // with a declared range it is certified on that range, and the check says so
     let c = ok(&src("-(2 + 0.01*t)*x1 - 4*x2", ", t in [0, 10]"));
-    let r = c.design.report();
+    let r = &c.design.report;
     let f0 = r.checks.iter().find(|c| c.id == "eq4.15").unwrap();
     assert!(
         f0.pass && f0.statement.contains("declared time range"),

@@ -48,6 +48,7 @@
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::surface_dynamics;
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
 use crate::program::{Expr, Program, Stmt};
@@ -79,10 +80,21 @@ pub struct NussbaumDesign {
     pub k: Id,
     /// k(0).
     pub k0: f64,
-    /// The report.
-    pub report: DesignReport,
-    /// The controller program.
-    pub program: Program,
+}
+
+/// Nussbaum-gain adaptive VSC for an unknown control direction (chapter 5).
+pub struct Nussbaum;
+
+impl Scheme for Nussbaum {
+    fn name(&self) -> &'static str {
+        "nussbaum"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_nussbaum(m, diags)
+    }
 }
 
 /// (1/s)∫₀ˢ k²cos k dk in closed form.
@@ -180,7 +192,7 @@ fn input_gain(m: &mut Model, diags: &mut Diagnostics) -> Option<(usize, f64)> {
 }
 
 /// Design `scheme: nussbaum { eps: ε, v?: expression in k, k0?: k(0) }`.
-pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<NussbaumDesign> {
+pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let o = Options::new(&scheme.options, scheme.span, "scheme `nussbaum`");
     let eps = o.optional_num("eps", diags);
@@ -582,16 +594,18 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Nussbau
             return None;
         }
     };
-    Some(NussbaumDesign {
-        sigma: dynamics.sigma,
-        z_c,
-        z_gain,
-        a: a_const,
-        v,
-        k,
-        k0,
+    Some(Designed {
         report,
         program,
+        detail: Design::Nussbaum(NussbaumDesign {
+            sigma: dynamics.sigma,
+            z_c,
+            z_gain,
+            a: a_const,
+            v,
+            k,
+            k0,
+        }),
     })
 }
 

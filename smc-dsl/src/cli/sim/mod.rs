@@ -274,7 +274,7 @@ pub(super) fn sim(args: &SimArgs, out: &mut dyn Write, err: &mut dyn Write) -> i
             ),
         );
     }
-    let band = band(args, &ip, compiled.design.report());
+    let band = band(args, &ip, &compiled.design.report);
     let mut mcfg = MetricsConfig::new(band);
     let first_surge = spec.surges.iter().map(|s| s.at).min_by(f64::total_cmp);
     if let Some(at) = first_surge {

@@ -17,7 +17,7 @@ pub(super) fn write(r: &Run, out: &mut dyn Write) -> Result<(), String> {
         .unwrap_or_default();
     let factor =
         r.c.design
-            .report()
+            .report
             .derived
             .iter()
             .find(|d| d.name == "reaching_factor")
@@ -78,7 +78,7 @@ pub(super) fn write(r: &Run, out: &mut dyn Write) -> Result<(), String> {
         show(m.reaching_time, " s")
     );
     let gain_shaped = matches!(
-        &r.c.design,
+        &r.c.design.detail,
         crate::design::Design::Robot(d) if matches!(d.law, crate::design::robot::RobotLaw::GainShaped { .. })
     );
     if gain_shaped {

@@ -6,14 +6,14 @@ use crate::{compile_str, CodegenOptions};
 
 fn report(s: &str) -> DesignReport {
     match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => c.design.report().clone(),
+        Ok(c) => c.design.report.clone(),
         Err(e) => panic!("expected a design: {e}"),
     }
 }
 
 fn err_of(s: &str) -> String {
     match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => panic!("expected an error; report:\n{}", c.design.report().table()),
+        Ok(c) => panic!("expected an error; report:\n{}", c.design.report.table()),
         Err(e) => e
             .into_iter()
             .map(|e| e.to_string())

@@ -25,7 +25,7 @@ fn error_of(src: &str) -> String {
 fn defined_check(src: &str) -> crate::design::Check {
     let c = compile_str(src, CodegenOptions::default()).unwrap_or_else(|e| panic!("{e}\n{src}"));
     c.design
-        .report()
+        .report
         .checks
         .iter()
         .find(|c| c.id == super::defined::ID)

@@ -34,6 +34,7 @@ pub mod schedule;
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::jacobian_hull;
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
 use crate::sym::{Arena, Id};
@@ -100,10 +101,21 @@ pub struct HinfDesign {
     pub solver_seconds: f64,
     /// The extracted cascaded form.
     pub cascade: cascade::Cascade,
-    /// Design report.
-    pub report: DesignReport,
-    /// The controller program.
-    pub program: crate::program::Program,
+}
+
+/// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
+pub struct Hinf;
+
+impl Scheme for Hinf {
+    fn name(&self) -> &'static str {
+        "hinf"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_hinf(m, diags)
+    }
 }
 
 /// What the code generator needs of a scheduled P.
@@ -139,7 +151,7 @@ pub(crate) fn enclose(m: &Model, e: Id, extra: &[(Id, Interval)]) -> Result<Inte
 }
 
 /// Design the `hinf` scheme.
-pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign> {
+pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme_span = m.scheme.span;
     let opts_owned = m.scheme.options.clone();
     let o = Options::new(&opts_owned, scheme_span, "scheme `hinf`");
@@ -931,7 +943,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
             (p_mid, f64::NAN, Some(sch))
         }
     };
-    let mut d = HinfDesign {
+    let d = HinfDesign {
         sigma,
         u_c,
         u_s,
@@ -940,19 +952,19 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<HinfDesign>
         scheduled,
         solver_seconds,
         cascade: c,
-        report,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
-    match program::hinf_program(m, &d) {
-        Ok(p) => d.program = p,
+    let program = match program::hinf_program(m, &d, &report.laws) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(m.scheme.span, e);
             return None;
         }
-    }
-    Some(d)
+    };
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Hinf(Box::new(d)),
+    })
 }
 
 #[cfg(test)]

@@ -31,9 +31,8 @@ fn err_of(s: &str) -> String {
     }
 }
 
-fn derived(d: &crate::design::hinf::HinfDesign, name: &str) -> f64 {
-    d.report
-        .derived
+fn derived(r: &crate::design::DesignReport, name: &str) -> f64 {
+    r.derived
         .iter()
         .find(|x| x.name == name)
         .map_or(f64::NAN, |x| x.value)
@@ -47,12 +46,12 @@ fn cubic_f1_is_certified_at_every_point_of_the_hull() {
         "x11 in [-1, 1], x12 in [-2, 2], t in [0, 30]",
     );
     let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
-    let Design::Hinf(d) = &c.design else {
+    let Design::Hinf(d) = &c.design.detail else {
         panic!("not hinf")
     };
-    assert!(d.report.hard_failures().next().is_none());
-    assert_eq!(derived(d, "jacobian_vertices"), 2.0);
-    assert!((derived(d, "dF1[1][1]_lo") + 3.0).abs() < 1e-9);
+    assert!(c.design.report.hard_failures().next().is_none());
+    assert_eq!(derived(&c.design.report, "jacobian_vertices"), 2.0);
+    assert!((derived(&c.design.report, "dF1[1][1]_lo") + 3.0).abs() < 1e-9);
     // the vertex certificate holds at G(x11) = [[1 − 3x11², …]] for every x11 in the domain,
     // not only at the two vertices (affine in G, so this is the claim the design makes)
     for k in 0..=40 {
@@ -71,7 +70,8 @@ fn cubic_f1_is_certified_at_every_point_of_the_hull() {
     }
     // a P designed for the linear part alone (G11 = 0) is not what we got: the hull mattered
     let chk = |id: &str| {
-        d.report
+        c.design
+            .report
             .checks
             .iter()
             .find(|c| c.id == id)
@@ -106,7 +106,7 @@ fn reference_not_compatible_with_the_cubic_term_is_an_error() {
     let msg = match compile_str(&s, CodegenOptions::default()) {
         Ok(c) => c
             .design
-            .report()
+            .report
             .hard_failures()
             .map(|c| c.id.clone())
             .collect::<Vec<_>>()
@@ -164,13 +164,14 @@ fn phi_gives_b1_gamma_and_the_laws() {
         CodegenOptions::default(),
     )
     .expect("compiles");
-    let Design::Hinf(d) = &c.design else {
+    let Design::Hinf(d) = &c.design.detail else {
         panic!("not hinf")
     };
-    assert!(d.report.hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     assert_eq!(d.cascade.b1, dmatrix![0.0; 1.0]);
     let law = |n: &str| {
-        d.report
+        c.design
+            .report
             .laws
             .iter()
             .find(|l| l.0 == n)
@@ -221,7 +222,7 @@ fn reference_model_is_checked_on_samples() {
     let c = compile_str(&s, CodegenOptions::default()).expect("compiles");
     let chk = c
         .design
-        .report()
+        .report
         .checks
         .iter()
         .find(|c| c.id == "ass3.4.reference_in_domain")
@@ -243,10 +244,10 @@ fn state_dependent_b1_is_certified_for_every_b1_in_the_domain() {
         CodegenOptions::default(),
     )
     .expect("compiles");
-    let Design::Hinf(d) = &c.design else {
+    let Design::Hinf(d) = &c.design.detail else {
         panic!("not hinf")
     };
-    assert!(d.report.hard_failures().next().is_none());
+    assert!(c.design.report.hard_failures().next().is_none());
     // (3.25) with the true B1(x11) = [0, 1 + 0.2 sin x11]ᵀ and C1C1ᵀ = I, on a grid of x11
     for k in 0..=64 {
         let x11 = -std::f64::consts::PI + std::f64::consts::TAU * f64::from(k) / 64.0;
@@ -262,7 +263,14 @@ fn state_dependent_b1_is_certified_for_every_b1_in_the_domain() {
         assert!(lam < 0.0, "(3.25) fails at x11 = {x11}: λmax = {lam}");
     }
     // σ1 = B1(x11)ᵀP e1/r1 + ζ(x11, t): the law carries sin(x11)
-    let sigma = &d.report.laws.iter().find(|l| l.0 == "sigma").expect("σ").1;
+    let sigma = &c
+        .design
+        .report
+        .laws
+        .iter()
+        .find(|l| l.0 == "sigma")
+        .expect("σ")
+        .1;
     assert!(sigma.contains("sin(x11)"), "{sigma}");
 }
 

@@ -14,7 +14,11 @@ use crate::program::{
 };
 
 /// The program of a designed `hinf` controller.
-pub fn hinf_program(m: &Model, d: &HinfDesign) -> Result<Program, String> {
+pub fn hinf_program(
+    m: &Model,
+    d: &HinfDesign,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
     let mi = d.sigma.len();
     if mi == 0 || d.u_c.len() != mi || d.u_s.len() != mi {
         return Err("the `hinf` design has no input".into());
@@ -22,7 +26,7 @@ pub fn hinf_program(m: &Model, d: &HinfDesign) -> Result<Program, String> {
     let mut mp = ModelProgram::new(
         m,
         "nonlinear H∞ sliding surface for a cascaded system, thesis chapter 3",
-        &d.report.laws,
+        laws,
     );
     let (prologue, epilogue) = (mp.prologue(), mp.epilogue());
     let b = &mut mp.b;

@@ -12,13 +12,11 @@ pub mod regressor;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::options::{self, Options};
+use super::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
 use crate::ir::OptionValue;
 use crate::sym::Id;
-
-/// The schemes of the robot form.
-pub const ROBOT_SCHEMES: &[&str] = &["gain_shaped", "robot_classic"];
 
 /// The switching of the conventional baseline.
 #[derive(Clone, Debug)]
@@ -85,10 +83,27 @@ pub struct RobotDesign {
     pub qr_syms: [Vec<Id>; 3],
     /// λ̄_max(M) over the domain (for (7.19) and Theorem 7.3).
     pub lambda_max: f64,
-    /// The report.
-    pub report: DesignReport,
-    /// The controller program.
-    pub program: crate::program::Program,
+}
+
+/// A scheme of the robot form: both laws share the model checks and the regressor, the name
+/// picks the law.
+pub struct RobotScheme(&'static str);
+
+/// Gain-shaped MIMO SMC (7.7)–(7.11).
+pub static GAIN_SHAPED: RobotScheme = RobotScheme("gain_shaped");
+/// The conventional robot SMC baselines (7.34)–(7.36).
+pub static ROBOT_CLASSIC: RobotScheme = RobotScheme("robot_classic");
+
+impl Scheme for RobotScheme {
+    fn name(&self) -> &'static str {
+        self.0
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::Robot
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_robot(m, diags)
+    }
 }
 
 fn list(
@@ -132,21 +147,13 @@ fn list(
 }
 
 /// Design a robot-form controller. Hard failures are spanned errors.
-pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesign> {
+///
+/// Reached through the registry only, so `m.scheme.name` is one of the robot schemes.
+pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let rp = m.robot_plant();
     let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
     let n = m.joints();
     let scheme = m.scheme.name.clone();
-    if !ROBOT_SCHEMES.contains(&scheme.as_str()) {
-        diags.error(
-            m.scheme.span,
-            format!(
-                "unknown robot scheme `{scheme}`; expected one of: {}",
-                ROBOT_SCHEMES.join(", ")
-            ),
-        );
-        return None;
-    }
     let opts_vec = m.scheme.options.clone();
     let opts = Options::new(&opts_vec, m.scheme.span, &format!("scheme `{scheme}`"));
     let lambda = list(&opts, "lambda", n, None, diags)?;
@@ -497,7 +504,7 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
         derived,
         laws: Vec::new(),
     };
-    let mut d = RobotDesign {
+    let d = RobotDesign {
         law,
         lambda,
         eps,
@@ -507,21 +514,21 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<RobotDesig
         uc,
         qr_syms: qr,
         lambda_max,
-        report,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
     let mut arena = m.arena.clone();
-    match program::robot_program(m, &d, &mut arena) {
-        Ok(p) => d.program = p,
+    let program = match program::robot_program(m, &d, &report.laws, &mut arena) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(m.scheme.span, e);
             return None;
         }
-    }
+    };
     m.arena = arena;
-    Some(d)
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Robot(Box::new(d)),
+    })
 }
 
 #[cfg(test)]

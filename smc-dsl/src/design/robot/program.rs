@@ -107,7 +107,12 @@ fn unpack(ls: &[LocalId]) -> Vec<Option<LocalId>> {
 
 /// The robot controller's program; the expressions are built in `a` (the model's arena, which
 /// the program's `Eval` ids then refer to).
-pub fn robot_program(m: &Model, d: &RobotDesign, a: &mut Arena) -> Result<Program, String> {
+pub fn robot_program(
+    m: &Model,
+    d: &RobotDesign,
+    laws: &[(String, String)],
+    a: &mut Arena,
+) -> Result<Program, String> {
     let n = m.joints();
     let x = step_exprs(m, d, a)?;
     let gain_shaped = matches!(d.law, RobotLaw::GainShaped { .. });
@@ -120,11 +125,7 @@ pub fn robot_program(m: &Model, d: &RobotDesign, a: &mut Arena) -> Result<Progra
     b.docs(
         &[],
         doc,
-        d.report
-            .laws
-            .iter()
-            .map(|(k, v)| format!("- `{k} = {v}`"))
-            .collect(),
+        laws.iter().map(|(k, v)| format!("- `{k} = {v}`")).collect(),
     );
     b.inputs(m.inputs.iter().map(|u| u.name.clone()).collect());
     let q: Vec<(String, Id)> = m.q().iter().map(|s| (s.name.clone(), s.id)).collect();

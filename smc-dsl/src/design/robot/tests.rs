@@ -10,14 +10,16 @@ use crate::{compile_str, CodegenOptions};
 struct Robot {
     model: crate::ir::Model,
     design: super::RobotDesign,
+    report: crate::design::DesignReport,
 }
 
 fn compile_robot_str(src: &str, opts: CodegenOptions) -> syn::Result<Robot> {
     let c = compile_str(src, opts)?;
-    match c.design {
+    match c.design.detail {
         crate::design::Design::Robot(d) => Ok(Robot {
             model: c.model,
             design: *d,
+            report: c.design.report,
         }),
         _ => Err(c.model.span.error("not a robot design")),
     }
@@ -50,7 +52,7 @@ fn two_link_derivation() {
         CodegenOptions::default(),
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let r = &c.design.report;
+    let r = &c.report;
     println!("{}", r.table());
     for l in &c.design.lumped {
         println!("r = {}  r0 = {}  rbar = {}", l.text, l.nominal, l.bound);
@@ -105,14 +107,13 @@ fn planar_three_link() {
         reference: { q1 = deg(30)*(1 - cos(2*pi*t)), q2 = deg(45)*(1 - cos(2*pi*t)), q3 = deg(20)*(1 - cos(2*pi*t)) },
         scheme: gain_shaped { lambda: [5, 5, 5], eps: [1, 1, 1], T1: [0.1, 0.1, 0.1], T2: [0.1, 0.1, 0.1], alpha: 1.1, rho: [1, 1, 1] },";
     let c = compile_robot_str(src, CodegenOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    println!("{}", c.design.report.table());
+    println!("{}", c.report.table());
     for l in &c.design.lumped {
         println!("r = {}  r0 = {}  rbar = {}", l.text, l.nominal, l.bound);
     }
-    assert!(c.design.report.hard_failures().next().is_none());
+    assert!(c.report.hard_failures().next().is_none());
     // M is affine in m3 and I3: the vertex argument plus interval Cholesky over q proves M ≻ 0
     let pd = c
-        .design
         .report
         .checks
         .iter()

@@ -1,0 +1,103 @@
+//! The [`Scheme`] trait and its registry: the pipeline knows no scheme by name (the way
+//! Clarabel's solver loop knows no cone by name). A scheme is one `impl Scheme` in its own
+//! module, listed once in [`schemes`]; the "unknown scheme" and wrong-plant-form messages are
+//! built from that list.
+
+use super::checks::DesignReport;
+use super::{classic, filtering, hinf, integral, nussbaum, robot};
+use crate::diag::Diagnostics;
+use crate::ir::Model;
+use crate::program::Program;
+
+/// The plant declaration a scheme designs for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlantForm {
+    /// A state-space plant, `plant: { dot(x) = … }`.
+    StateSpace,
+    /// The robot form (7.1), `robot: { … }`.
+    Robot,
+}
+
+impl PlantForm {
+    /// The form of a lowered model.
+    pub fn of(m: &Model) -> PlantForm {
+        if m.robot().is_some() {
+            PlantForm::Robot
+        } else {
+            PlantForm::StateSpace
+        }
+    }
+}
+
+/// A sliding-mode design scheme: from the model to a designed controller with its checks.
+pub trait Scheme: Sync {
+    /// The name a description gives in `scheme: name`.
+    fn name(&self) -> &'static str;
+    /// The plant form it designs for.
+    fn form(&self) -> PlantForm;
+    /// Design the controller; hard check failures are left in the report for the pipeline to
+    /// turn into errors, other failures are diagnostics at their span.
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed>;
+}
+
+/// A designed controller of any scheme: what every consumer reads (the report, the program),
+/// and the scheme's own design for the few that need more (the robot code generator, the
+/// expansion-time examples).
+#[derive(Clone, Debug)]
+pub struct Designed {
+    /// The design report.
+    pub report: DesignReport,
+    /// The controller program: codegen prints it, `smc sim` interprets it.
+    pub program: Program,
+    /// The scheme-specific part.
+    pub detail: Design,
+}
+
+/// The scheme-specific part of a designed controller.
+#[derive(Clone, Debug)]
+pub enum Design {
+    /// Classic SMC with a switching function (chapter 6).
+    Classic(classic::ClassicDesign),
+    /// SMC with closed-loop filtering (chapter 2).
+    Filtering(filtering::FilteringDesign),
+    /// Integral sliding-mode control (chapter 4).
+    Integral(integral::IntegralDesign),
+    /// Nonlinear H∞ sliding surface for cascaded systems (chapter 3).
+    Hinf(Box<hinf::HinfDesign>),
+    /// Nussbaum-gain adaptive VSC for an unknown control direction (chapter 5).
+    Nussbaum(nussbaum::NussbaumDesign),
+    /// Gain-shaped (or conventional) SMC of the robot form (chapter 7).
+    Robot(Box<robot::RobotDesign>),
+}
+
+/// Every scheme the toolkit knows, state-space ones first, each group in the order the error
+/// messages list them.
+static SCHEMES: &[&dyn Scheme] = &[
+    &classic::Classic,
+    &filtering::Filtering,
+    &hinf::Hinf,
+    &integral::Integral,
+    &nussbaum::Nussbaum,
+    &robot::GAIN_SHAPED,
+    &robot::ROBOT_CLASSIC,
+];
+
+/// The registry.
+pub fn schemes() -> &'static [&'static dyn Scheme] {
+    SCHEMES
+}
+
+/// The scheme of a name.
+pub fn find(name: &str) -> Option<&'static dyn Scheme> {
+    SCHEMES.iter().copied().find(|s| s.name() == name)
+}
+
+/// The names of the schemes of a form, comma-separated, for error messages.
+pub fn names(form: PlantForm) -> String {
+    SCHEMES
+        .iter()
+        .filter(|s| s.form() == form)
+        .map(|s| s.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
