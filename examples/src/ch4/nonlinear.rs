@@ -12,7 +12,7 @@
 //! 0.02, T_s = 1 ms, domain |e1|, |e2| ≤ 2, e(0) = [0.8, 0.3].
 //!
 //! The design certifies (4.15) with one constant P at the vertices of the interval hull of
-//! ∂f/∂e over the domain (`smc_dsl::design::integral_nonlinear`): ∂f2/∂e1 = 2 cos e1 ∈
+//! ∂f/∂e over the domain (`smc_dsl::design::integral::nonlinear`): ∂f2/∂e1 = 2 cos e1 ∈
 //! [2 cos 2, 2] and ∂f2/∂e2 = −½ − 0.6e2² ∈ [−2.9, −½], two varying entries, four vertices.
 //! κ = −(1/r)bᵀPe and the integrand H(f + bκ) keep the nonlinear f. The baseline is the same
 //! scheme with `surface: linear`: σ = He, κ = −(Hb)⁻¹Hf (also with the nonlinear f).

@@ -14,8 +14,8 @@
 //! overflow-safe), scaled by min(1, ‖σ‖/φ) with a boundary layer φ; for m = 1 this is
 //! −β·sign(HB)·sat(σ/φ).
 
-use super::common::program::{all_finite, standard_outputs, ModelProgram};
-use super::integral::{IntegralDesign, SurfaceForm};
+use super::{IntegralDesign, SurfaceForm};
+use crate::design::common::program::{all_finite, standard_outputs, ModelProgram};
 use crate::ir::Model;
 use crate::program::{Bin, Call, Elem, Expr, Init, Len, LocalId, Program, Stmt, Ty};
 

@@ -1,7 +1,7 @@
 //! The integral scheme's options that name uncertainties and numbers (`matched: eta`,
 //! `input_uncertainty: db`, `H: [1, 2]`) and the uncertainties' declared bounds (Assumption 4.1).
 
-use super::options::Options;
+use crate::design::options::Options;
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
 use crate::sym::Id;

@@ -2,7 +2,7 @@
 //! claim is an expression that must vanish, checked symbolically where it folds to a constant and
 //! otherwise at a grid of the domain (reported `Sampled`).
 
-use super::checks::{Check, CheckKind};
+use crate::design::checks::{Check, CheckKind};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;

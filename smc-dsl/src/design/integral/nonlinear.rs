@@ -8,7 +8,7 @@
 //! of that interval matrix: a P that certifies (4.15) at every vertex certifies it for every e in
 //! the domain and every t in the range. With a constant P, Ṗ = 0 and D_tV = 0, so (4.15) with
 //! Ṗ = 0 is the whole condition. This is what the toolkit does (at most 2⁸ vertices; the hull is
-//! [`super::jacobian_hull`], shared with chapter 3);
+//! [`crate::design::jacobian_hull`], shared with chapter 3);
 //! κ = −(1/r)BᵀPe and the integrand H(f + Bκ) keep the nonlinear f(e, t), evaluated per sample.
 //!
 //! The time range is `t in [lo, hi]` of `domain` when declared (the certificate then holds on that
@@ -18,10 +18,10 @@
 //! e = 0 simplifies to 0: `Exact`) or by the interval enclosure of f(0, t) over the time range
 //! being {0} (`Interval`); otherwise it is an error with a time at which f(0, t) ≠ 0.
 //!
-//! A state-dependent B(e) is handled in `integral_b_state` (a Loewner lower bound of B(e)B(e)ᵀ).
+//! A state-dependent B(e) is handled in `b_state` (a Loewner lower bound of B(e)B(e)ᵀ).
 
-use super::checks::{Check, CheckKind};
-use super::jacobian_hull::{self, HullError, MAX_VARYING};
+use crate::design::checks::{Check, CheckKind};
+use crate::design::jacobian_hull::{self, HullError, MAX_VARYING};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -202,5 +202,5 @@ fn enclose(m: &Model, e: Id, tb: Interval) -> Result<Interval, String> {
 }
 
 #[cfg(test)]
-#[path = "integral_time_tests.rs"]
+#[path = "time_tests.rs"]
 mod tests;

@@ -11,8 +11,8 @@
 //! The same expression is the β_b of the generated β (4.5) and is the one whose interval maximum
 //! over the domain must be < 1 (Assumption 4.1), so the law and the check cannot drift apart.
 
-use super::checks::{Check, CheckKind};
-use super::integral_structure::{flag, is_zero, worse};
+use super::structure::{flag, is_zero, worse};
+use crate::design::checks::{Check, CheckKind};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;
@@ -129,7 +129,7 @@ pub(super) fn full_delta_b(
         ok,
         span,
     )
-    .remedy(super::integral_plant::DELTA_B_REMEDY);
+    .remedy(super::plant::DELTA_B_REMEDY);
     // β_b = ‖[Σ_l |∂ΔB_jk/∂δ_l|·β_l]‖_F, ΔB linear in δ
     let mut entry_bounds: Vec<Id> = Vec::new();
     for (jk, &e) in entries.iter().enumerate() {
@@ -180,5 +180,5 @@ pub(super) fn full_delta_b(
 }
 
 #[cfg(test)]
-#[path = "integral_delta_b_tests.rs"]
+#[path = "delta_b_tests.rs"]
 mod tests;

@@ -21,7 +21,7 @@
 //!   unbounded states (so the domain does not enter), β̄_u < ∞ gives
 //!   (γ3 + γ4)/β_a ≥ q‖e‖/(‖P(I − B(HB)⁻¹H)‖·β̄_u) → ∞. The checked number is that slope.
 
-use super::checks::{Check, CheckKind, Derived};
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::Id;

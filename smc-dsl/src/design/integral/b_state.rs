@@ -55,7 +55,7 @@ pub(super) fn b_hull(m: &Model, b: &[Vec<Id>]) -> Result<BHull, String> {
             match m.arena.as_const(e) {
                 Some(c) => b0[(i, k)] = c,
                 None => {
-                    let iv = super::common::bounds::eval_over_domain(m, e)?;
+                    let iv = crate::design::common::bounds::eval_over_domain(m, e)?;
                     b0[(i, k)] = iv.mid();
                     // the radius about the rounded midpoint, padded for its rounding
                     let rad = (iv.hi - b0[(i, k)]).max(b0[(i, k)] - iv.lo) * (1.0 + 1e-12)
@@ -126,5 +126,5 @@ pub(super) fn m_symbolic(a: &mut Arena, b: &[Vec<Id>], inv: &[Id], h: &[f64]) ->
 }
 
 #[cfg(test)]
-#[path = "integral_b_state_tests.rs"]
+#[path = "b_state_tests.rs"]
 mod tests;

@@ -10,8 +10,8 @@
 //! invertibility the thesis assumes), and g is the Frobenius norm ‖(HB)⁻¹H‖_F ≥ ‖(HB)⁻¹H‖,
 //! evaluated per sample.
 
-use super::checks::{Check, CheckKind};
-use super::common::bounds::eval_over_domain;
+use crate::design::checks::{Check, CheckKind};
+use crate::design::common::bounds::eval_over_domain;
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::{Arena, Id};

@@ -8,37 +8,46 @@
 //!
 //! f may be nonlinear with f(0, t) = 0 and may depend on t (Remark 4.4's F(e, t)e; (4.15) is then
 //! certified at the vertices of the Jacobian's interval hull over the domain × the time range, see
-//! [`super::integral_nonlinear`]); B may depend on the states (the LMI then uses a Loewner lower
-//! bound of B(e)B(e)ᵀ, see `integral_b_state`). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
-//! (see `integral_delta_b`).
+//! [`nonlinear`]); B may depend on the states (the LMI then uses a Loewner lower
+//! bound of B(e)B(e)ᵀ, see `b_state`). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
+//! (see `delta_b`).
 //!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
 //! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked
 //! in the original coordinates; κ = −(1/r)BᵀPe (4.10); the per-sample gain β (4.5). The
 //! conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4's baseline) is `surface: linear`.
 //!
-//! m ≥ 1 inputs: H is m×n, HB m×m (see [`super::integral_hb`] for its inverse and the gain of β)
+//! m ≥ 1 inputs: H is m×n, HB m×m (see [`hb`] for its inverse and the gain of β)
 //! and the unit vector is u_s = −β(HB)ᵀσ/‖(HB)ᵀσ‖ (4.5); with m = 1 it is −β·sign(HB·σ). With a
 //! boundary layer φ the magnitude is scaled by min(1, ‖σ‖/φ), which for m = 1 is
 //! −β·sign(HB)·sat(σ/φ). ΔB = δ·I_m for one scalar `input_uncertainty` δ (‖ΔB‖ = |δ|); η_m has one
 //! named component per input (`matched: [eta1, eta2]`).
 
+mod b_state;
+pub mod bounds;
+mod delta_b;
+pub mod hb;
+mod lmi;
+mod nn;
+pub mod nonlinear;
+mod plant;
+mod program;
+mod roles;
+mod structure;
+
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::eval_over_domain;
-use super::integral_bounds;
-use super::integral_delta_b;
-use super::integral_hb;
-use super::integral_lmi::{design_lmi, LmiInput};
-use super::integral_plant::{plant_parts, PlantParts};
-use super::integral_roles::{bound_of, err, list, role, roles};
 use super::options::Options;
 use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
 use crate::sym::Id;
+use lmi::{design_lmi, LmiInput};
 use nalgebra::DMatrix;
+use plant::{plant_parts, PlantParts};
+use roles::{bound_of, err, list, role, roles};
 
-pub use super::integral_nn::nn_bound;
+pub use nn::nn_bound;
 
 /// Which sliding surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,7 +121,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
     let alpha = o.positive("alpha", diags);
     let phi = o.optional_positive("boundary_layer", diags);
     let matched = roles(&o, "matched", m, diags);
-    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`integral_delta_b`)
+    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`delta_b`)
     let input_unc = match o.get("input_uncertainty").map(|v| &v.value) {
         Some(OptionValue::Names(_)) => {
             roles(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (i, sp, true)))
@@ -127,7 +136,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
     let want = match o.get("bound_conditions") {
         None => Some(None),
         Some(opt) => match &opt.value {
-            OptionValue::Name(nm) => match integral_bounds::Wanted::parse(nm) {
+            OptionValue::Name(nm) => match bounds::Wanted::parse(nm) {
                 Some(w) => Some(Some((w, opt.span))),
                 None => err(
                     diags,
@@ -249,7 +258,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
         checks.push(
             Check::greater(hb_mig, 0.0)
                 .id("hb.invertible")
-                .remedy(super::integral_hb::HB_REMEDY)
+                .remedy(hb::HB_REMEDY)
                 .reference("(4.4)/(4.5): HB uniformly invertible")
                 .statement("min |HB| over the domain > 0")
                 .kind(hb_kind)
@@ -258,7 +267,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
         );
         (vec![hb], None, hb_mig)
     } else {
-        match integral_hb::hb_parts(m, &h, &b, mi, scheme.span) {
+        match hb::hb_parts(m, &h, &b, mi, scheme.span) {
             Ok(parts) => {
                 checks.push(parts.check.clone());
                 (parts.hb.clone(), Some(parts.clone()), parts.margin)
@@ -277,7 +286,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 .map(|&i| bound_of(m, i, diags))
                 .collect::<Option<_>>()?;
             let sp = o.span_of("input_uncertainty");
-            match integral_delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
+            match delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
                 Ok(db) => {
                     checks.push(db.check);
                     delta_b_law = Some(show_list(m, &db.entries));
@@ -382,7 +391,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 })
                 .collect();
             let inv = hb_mimo.as_ref().map(|p| p.inv.clone()).unwrap_or_default();
-            integral_hb::inv_times(a, &inv, &hf)
+            hb::inv_times(a, &inv, &hf)
                 .into_iter()
                 .map(|q| a.neg(q))
                 .collect()
@@ -530,7 +539,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
         p: p_out,
         solver_seconds,
     };
-    let program = match super::integral_program::integral_program(m, &d, &report.laws) {
+    let program = match program::integral_program(m, &d, &report.laws) {
         Ok(p) => p,
         Err(e) => {
             diags.error(m.scheme.span, e);
@@ -559,5 +568,4 @@ fn show_list(m: &Model, v: &[Id]) -> String {
 }
 
 #[cfg(test)]
-#[path = "integral_tests.rs"]
 mod tests;

@@ -3,12 +3,12 @@
 //! checks of P, the thesis' NNᵀ = I reading for comparison, κ = −(1/r)BᵀPe and, when asked, the
 //! bound conditions (a)–(c) after (4.8).
 
-use super::checks::{Check, CheckKind, Derived};
-use super::integral_b_state;
-use super::integral_bounds;
-use super::integral_nn::nn_bound;
-use super::integral_nonlinear;
-use super::integral_roles::err;
+use super::b_state;
+use super::bounds;
+use super::nn::nn_bound;
+use super::nonlinear;
+use super::roles::err;
+use crate::design::checks::{Check, CheckKind, Derived};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::Id;
@@ -45,7 +45,7 @@ pub(super) struct LmiInput<'a> {
     /// β_u(e).
     pub beta_u: Id,
     /// The bound conditions asked for.
-    pub want: Option<(integral_bounds::Wanted, SpanRange)>,
+    pub want: Option<(bounds::Wanted, SpanRange)>,
     /// Where the plant, the scheme, `H` and `rho` are.
     pub ps: SpanRange,
     /// The scheme's span.
@@ -88,14 +88,14 @@ pub(super) fn design_lmi(
     let mi = m.inputs.len();
     // f = F(e)e (Remark 4.4) with a constant P: F(e) = ∫₀¹ ∂f/∂e(se) ds lies in the
     // interval hull of the Jacobian over the domain (a box about 0), and (4.15) is affine
-    // in F, so the vertices of that hull are the LMI points (see `integral_nonlinear`)
-    let fv = match integral_nonlinear::f_vertices(m, f, ps) {
+    // in F, so the vertices of that hull are the LMI points (see `nonlinear`)
+    let fv = match nonlinear::f_vertices(m, f, ps) {
         Ok(v) => v,
         Err(msg) => return err(diags, ps, msg),
     };
     let fm = fv.centre.clone();
-    // B constant, or B(e) with the Loewner lower bound of `integral_b_state`
-    let b_hull = match integral_b_state::b_hull(m, b) {
+    // B constant, or B(e) with the Loewner lower bound of `b_state`
+    let b_hull = match b_state::b_hull(m, b) {
         Ok(hull) => hull,
         Err(msg) => return err(diags, ps, msg),
     };
@@ -140,7 +140,7 @@ pub(super) fn design_lmi(
                 vec![a.div(one, hb_vec[0])]
             }
         };
-        let msym = integral_b_state::m_symbolic(a, b, &inv, h);
+        let msym = b_state::m_symbolic(a, b, &inv, h);
         for (i, row) in nmat.iter_mut().enumerate() {
             for col in e_cols {
                 let mut s = zero;
@@ -218,8 +218,8 @@ pub(super) fn design_lmi(
     // B(e): the θ of the Loewner lower bound with the largest certified margin
     let (b_eff, w_eff) = if b_state {
         let mut best: Option<(f64, f64)> = None;
-        for &th in &integral_b_state::THETAS {
-            let (bp, wp) = integral_b_state::loewner_b_w(&b_hull, &wbar, r, rho, th);
+        for &th in &b_state::THETAS {
+            let (bp, wp) = b_state::loewner_b_w(&b_hull, &wbar, r, rho, th);
             if let Ok(sol) = riccati_inequality_lmi_points(&points(&bp, &wp), rhos, &opts) {
                 let margin = -sol
                     .riccati_max_eig
@@ -253,7 +253,7 @@ pub(super) fn design_lmi(
             value: th,
             reference: "θ of BBᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I (scanned, largest margin)".into(),
         });
-        integral_b_state::loewner_b_w(&b_hull, &wbar, r, rho, th)
+        b_state::loewner_b_w(&b_hull, &wbar, r, rho, th)
     } else {
         (bm.clone(), wbar.clone())
     };
@@ -430,7 +430,7 @@ pub(super) fn design_lmi(
         kappa.push(k);
     }
     if let Some((w, sp)) = want {
-        let inp = integral_bounds::BoundInput {
+        let inp = bounds::BoundInput {
             p: &p,
             mm: &mm,
             nmat: &nmat,
@@ -438,7 +438,7 @@ pub(super) fn design_lmi(
             q,
             rho,
         };
-        match integral_bounds::bound_checks(m, &inp, w, sp) {
+        match bounds::bound_checks(m, &inp, w, sp) {
             Ok((c, d)) => {
                 checks.extend(c);
                 derived.extend(d);

@@ -2,8 +2,8 @@
 //! columns of E(e) = ∂ė/∂w (§4.3) by symbolic differentiation, with the structural checks that
 //! the named uncertainties enter as the scheme says (ΔB as B·ΔB·u, η_m as B·η_m, w linearly).
 
-use super::checks::{Check, CheckKind};
-use super::integral_structure::{flag, is_zero, worse};
+use super::structure::{flag, is_zero, worse};
+use crate::design::checks::{Check, CheckKind};
 use crate::diag::SpanRange;
 use crate::ir::Model;
 use crate::sym::{Arena, Id};
@@ -107,7 +107,7 @@ pub(super) fn plant_parts(
     // roles of the uncertainties
     let (mut db_idx, mut eta_idx): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
     if let Some((idx, _, true)) = &input_unc {
-        // a full ΔB: checked by `integral_delta_b`
+        // a full ΔB: checked by `delta_b`
         db_idx.clone_from(idx);
     }
     if let Some((idx, span, false)) = input_unc {
@@ -146,7 +146,7 @@ pub(super) fn plant_parts(
     }
     if let Some((idx, span)) = matched {
         if idx.len() != mi {
-            return super::integral_roles::err(
+            return super::roles::err(
                 diags,
                 span,
                 format!(

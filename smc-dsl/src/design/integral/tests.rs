@@ -317,7 +317,7 @@ fn nonlinear_f_is_certified_at_the_jacobian_vertices() {
 
 #[test]
 fn unsupported_nonlinear_forms_are_errors() {
-    // f(e, t) with f(0, t) = 0 is certified over t ∈ [0, ∞) (see `integral_time_tests`); a
+    // f(e, t) with f(0, t) = 0 is certified over t ∈ [0, ∞) (see `time_tests`); a
     // time-varying offset is not
     let t_dep = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*sin(t)*x1");
     compile_str(&src(&t_dep, UNC, SCHEME), CodegenOptions::default()).expect("f(e, t)");
