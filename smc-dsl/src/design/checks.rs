@@ -217,3 +217,28 @@ impl DesignReport {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constructors_fix_the_verdict_and_setters_only_the_words() {
+        // ≥ passes within the relative rounding slack, > does not
+        let c = Check::at_least(1.0 - 1e-13, 1.0);
+        assert!(c.pass && c.margin < 0.0);
+        assert!(!Check::greater(1.0, 1.0).pass);
+        assert!(!Check::at_least(f64::NAN, 0.0).pass);
+        let e = Check::equal(2.0, 2.0 + 1e-10, 1e-9);
+        assert!(e.pass && e.margin < 0.0);
+        let w = Check::greater(0.0, 1.0)
+            .id("x")
+            .reference("r")
+            .statement("s")
+            .kind(CheckKind::Interval)
+            .soft();
+        assert_eq!((w.pass, w.margin, w.verdict()), (false, -1.0, "warn"));
+        assert_eq!(w.remedy, DEFAULT_REMEDY);
+        assert_eq!(w.clone().remedy("fix").remedy, "fix");
+    }
+}

@@ -101,3 +101,24 @@ pub fn names(form: PlantForm) -> String {
         .collect::<Vec<_>>()
         .join(", ")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_is_registered_once_and_grouped_by_form() {
+        let all: Vec<&str> = schemes().iter().map(|s| s.name()).collect();
+        for n in &all {
+            assert_eq!(all.iter().filter(|m| *m == n).count(), 1, "{n}");
+            assert_eq!(find(n).map(|s| s.name()), Some(*n));
+        }
+        assert!(find("sliding").is_none());
+        // the error messages list these, in this order (tests/ui compares them)
+        assert_eq!(
+            names(PlantForm::StateSpace),
+            "classic, closed_loop_filtering, hinf, integral, nussbaum"
+        );
+        assert_eq!(names(PlantForm::Robot), "gain_shaped, robot_classic");
+    }
+}
