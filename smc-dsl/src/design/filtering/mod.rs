@@ -5,10 +5,11 @@
 //! Checks: Theorem 2.1 (2.10), the reaching-time bound, Theorem 2.2's recovery quantities
 //! (2.34)–(2.36) as functions of k(t1), and Remark 2.4 (τ ≥ 10 T_s).
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::{compensation, surface_dynamics};
 use super::common::bounds;
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::{Model, OptionValue};
 use crate::program::{ConstValue, Expr, Program, Stmt};
@@ -62,10 +63,21 @@ pub struct FilteringDesign {
     pub lpf2: Option<GainShaping>,
     /// Reaching rule.
     pub reaching: Reaching,
-    /// Report.
-    pub report: DesignReport,
-    /// The controller program.
-    pub program: Program,
+}
+
+/// SMC with closed-loop filtering (chapter 2).
+pub struct Filtering;
+
+impl Scheme for Filtering {
+    fn name(&self) -> &'static str {
+        "closed_loop_filtering"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_filtering(m, diags)
+    }
 }
 
 fn block<'a>(
@@ -89,7 +101,7 @@ fn block<'a>(
 
 /// Design `scheme: closed_loop_filtering { lpf1: { tau, gamma? }, lpf2: { tau, gamma, kg?, q? } | none,
 /// beta_k, alpha?, reaching: worst_case_bound | detect { eps } }`.
-pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<FilteringDesign> {
+pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let o = Options::new(
         &scheme.options,
@@ -163,7 +175,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
     };
     let (rho_min, rho_max, rho_kind) = (rho.min_abs(), rho.max_abs(), rho.kind);
     if rho_min <= 0.0 {
-        diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::remedy("control.rho")));
+        diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::classic::RHO_REMEDY));
         return None;
     }
     let (beta0, beta_d, bound_kind) = match effective_bounds(m, &dynamics.boxed, u_c, &etas, &rates)
@@ -182,105 +194,97 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         checks.push(c);
     }
     let mut derived = Vec::new();
-    checks.push(Check::greater(
-        "control.rho",
-        "(2.3): ρ = (D_en σ)·b ≠ 0",
-        "|ρ|_min > 0",
-        rho_min,
-        0.0,
-        rho_kind,
-        Severity::Hard,
-        m.plant_span,
-    ));
+    checks.push(
+        Check::greater(rho_min, 0.0)
+            .id("control.rho")
+            .remedy(super::classic::RHO_REMEDY)
+            .reference("(2.3): ρ = (D_en σ)·b ≠ 0")
+            .statement("|ρ|_min > 0")
+            .kind(rho_kind)
+            .hard()
+            .span(m.plant_span),
+    );
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least(
-            "thm2.1.tau",
-            "Theorem 2.1 (2.10)",
-            "τ2 ≥ τ1",
-            g.tau,
-            tau1,
-            CheckKind::Exact,
-            Severity::Hard,
-            *span,
-        ));
+        checks.push(
+            Check::at_least(g.tau, tau1)
+                .id("thm2.1.tau")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("τ2 ≥ τ1")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(*span),
+        );
     }
     let g1_span = l1_span_of(lpf1, "gamma", lpf1_span);
-    checks.push(Check::at_least(
-        "thm2.1.gamma1",
-        "Theorem 2.1 (2.10)",
-        "γ1 ≥ 2(2β0 + βd·τ1)",
-        gamma1,
-        gamma1_min,
-        bound_kind,
-        Severity::Hard,
-        g1_span,
-    ));
+    checks.push(
+        Check::at_least(gamma1, gamma1_min)
+            .id("thm2.1.gamma1")
+            .reference("Theorem 2.1 (2.10)")
+            .statement("γ1 ≥ 2(2β0 + βd·τ1)")
+            .kind(bound_kind)
+            .hard()
+            .span(g1_span),
+    );
     let alpha_max = beta_k / beta0;
     let alpha = alpha_given.unwrap_or(alpha_max);
-    checks.push(Check::greater(
-        "thm2.1.alpha",
-        "Theorem 2.1 (2.10)",
-        "βk ≥ αβ0 with α > 1: the largest admissible α = βk/β0 exceeds 1",
-        alpha_max,
-        1.0,
-        bound_kind,
-        Severity::Hard,
-        o.span_of("beta_k"),
-    ));
+    checks.push(
+        Check::greater(alpha_max, 1.0)
+            .id("thm2.1.alpha")
+            .reference("Theorem 2.1 (2.10)")
+            .statement("βk ≥ αβ0 with α > 1: the largest admissible α = βk/β0 exceeds 1")
+            .kind(bound_kind)
+            .hard()
+            .span(o.span_of("beta_k")),
+    );
     if alpha_given.is_some() {
-        checks.push(Check::at_least(
-            "thm2.1.beta_k",
-            "Theorem 2.1 (2.10)",
-            "βk ≥ αβ0 for the given α",
-            beta_k,
-            alpha * beta0,
-            bound_kind,
-            Severity::Hard,
-            o.span_of("beta_k"),
-        ));
-        checks.push(Check::greater(
-            "thm2.1.alpha_gt_1",
-            "Theorem 2.1 (2.10)",
-            "α > 1",
-            alpha,
-            1.0,
-            CheckKind::Exact,
-            Severity::Hard,
-            o.span_of("alpha"),
-        ));
+        checks.push(
+            Check::at_least(beta_k, alpha * beta0)
+                .id("thm2.1.beta_k")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("βk ≥ αβ0 for the given α")
+                .kind(bound_kind)
+                .hard()
+                .span(o.span_of("beta_k")),
+        );
+        checks.push(
+            Check::greater(alpha, 1.0)
+                .id("thm2.1.alpha_gt_1")
+                .reference("Theorem 2.1 (2.10)")
+                .statement("α > 1")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(o.span_of("alpha")),
+        );
     }
-    checks.push(Check::greater(
-        "thm2.2.gamma1_gt_beta0",
-        "Theorem 2.2 (2.33)",
-        "γ1 > β0: after a surge, V̇ ≤ −(γ1 − β0)|σρ| eventually (recovery)",
-        gamma1,
-        beta0,
-        bound_kind,
-        Severity::Hard,
-        g1_span,
-    ));
+    checks.push(
+        Check::greater(gamma1, beta0)
+            .id("thm2.2.gamma1_gt_beta0")
+            .reference("Theorem 2.2 (2.33)")
+            .statement("γ1 > β0: after a surge, V̇ ≤ −(γ1 − β0)|σρ| eventually (recovery)")
+            .kind(bound_kind)
+            .hard()
+            .span(g1_span),
+    );
     let ts = m.sample_time;
-    checks.push(Check::at_least(
-        "remark2.4.tau1",
-        "Remark 2.4",
-        "τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)",
-        tau1,
-        10.0 * ts,
-        CheckKind::Exact,
-        Severity::Soft,
-        lpf1_span,
-    ));
+    checks.push(
+        Check::at_least(tau1, 10.0 * ts)
+            .id("remark2.4.tau1")
+            .reference("Remark 2.4")
+            .statement("τ1 ≥ 10·T_s (LPF1 within the sampled bandwidth)")
+            .kind(CheckKind::Exact)
+            .soft()
+            .span(lpf1_span),
+    );
     if let Some((g, span)) = &shaping {
-        checks.push(Check::at_least(
-            "remark2.4.tau2",
-            "Remark 2.4",
-            "τ2 ≥ 10·T_s",
-            g.tau,
-            10.0 * ts,
-            CheckKind::Exact,
-            Severity::Soft,
-            *span,
-        ));
+        checks.push(
+            Check::at_least(g.tau, 10.0 * ts)
+                .id("remark2.4.tau2")
+                .reference("Remark 2.4")
+                .statement("τ2 ≥ 10·T_s")
+                .kind(CheckKind::Exact)
+                .soft()
+                .span(*span),
+        );
     }
     if gamma1_given.is_none() {
         derived.push(Derived {
@@ -397,7 +401,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         derived,
         laws,
     };
-    let mut d = FilteringDesign {
+    let d = FilteringDesign {
         sigma: dynamics.sigma,
         u_c,
         rho: dynamics.rho,
@@ -408,19 +412,19 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Filter
         gamma1,
         lpf2: shaping.map(|s| s.0),
         reaching,
-        report,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
-    match filtering_program(m, &d) {
-        Ok(p) => d.program = p,
+    let program = match filtering_program(m, &d, &report.laws) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(scheme.span, e);
             return None;
         }
-    }
-    Some(d)
+    };
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Filtering(d),
+    })
 }
 
 /// (β0, βd, kind) of η_eff = u_c(p̂) − u_c(p) + Σ c_j(p)η_j: β0 = sup |η_eff|, βd = sup
@@ -470,14 +474,18 @@ fn zoh(tau: f64, gamma: f64, ts: f64) -> ConstValue {
 
 /// The law of (2.5)–(2.9): the reaching phase with k_s = β0 + βk, the phase switch at t_r, then
 /// LPF1 and LPF2 (runtime `LowPass` blocks, coefficients folded).
-fn filtering_program(m: &Model, d: &FilteringDesign) -> Result<Program, String> {
+fn filtering_program(
+    m: &Model,
+    d: &FilteringDesign,
+    laws: &[(String, String)],
+) -> Result<Program, String> {
     use super::common::program::{all_finite, standard_outputs, ModelProgram};
     let doc = if d.lpf2.is_some() {
         "SMC with closed-loop filtering, thesis (2.5)–(2.9)"
     } else {
         "SMC with LPF1 only, no gain shaping"
     };
-    let mut mp = ModelProgram::new(m, doc, &d.report.laws);
+    let mut mp = ModelProgram::new(m, doc, laws);
     let (prologue, epilogue) = (mp.prologue(), mp.epilogue());
     let b = &mut mp.b;
     let started = match d.reaching {

@@ -8,36 +8,46 @@
 //!
 //! f may be nonlinear with f(0, t) = 0 and may depend on t (Remark 4.4's F(e, t)e; (4.15) is then
 //! certified at the vertices of the Jacobian's interval hull over the domain × the time range, see
-//! [`super::integral_nonlinear`]); B may depend on the states (the LMI then uses a Loewner lower
-//! bound of B(e)B(e)ᵀ, see `integral_b_state`). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
-//! (see `integral_delta_b`).
+//! [`nonlinear`]); B may depend on the states (the LMI then uses a Loewner lower
+//! bound of B(e)B(e)ᵀ, see `b_state`). ΔB is δ·I for one named δ, or a full ΔB(e, δ) for a list of terms
+//! (see `delta_b`).
 //!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
 //! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked
 //! in the original coordinates; κ = −(1/r)BᵀPe (4.10); the per-sample gain β (4.5). The
 //! conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4's baseline) is `surface: linear`.
 //!
-//! m ≥ 1 inputs: H is m×n, HB m×m (see [`super::integral_hb`] for its inverse and the gain of β)
+//! m ≥ 1 inputs: H is m×n, HB m×m (see [`hb`] for its inverse and the gain of β)
 //! and the unit vector is u_s = −β(HB)ᵀσ/‖(HB)ᵀσ‖ (4.5); with m = 1 it is −β·sign(HB·σ). With a
 //! boundary layer φ the magnitude is scaled by min(1, ‖σ‖/φ), which for m = 1 is
 //! −β·sign(HB)·sat(σ/φ). ΔB = δ·I_m for one scalar `input_uncertainty` δ (‖ΔB‖ = |δ|); η_m has one
 //! named component per input (`matched: [eta1, eta2]`).
 
-use super::checks::{Check, CheckKind, Derived, DesignReport, Severity};
+mod b_state;
+pub mod bounds;
+mod delta_b;
+pub mod hb;
+mod lmi;
+mod nn;
+pub mod nonlinear;
+mod plant;
+mod program;
+mod roles;
+mod structure;
+
+use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::eval_over_domain;
-use super::integral_bounds;
-use super::integral_delta_b;
-use super::integral_hb;
-use super::integral_lmi::{design_lmi, LmiInput};
-use super::integral_plant::{plant_parts, PlantParts};
-use super::integral_roles::{bound_of, err, list, role, roles};
 use super::options::Options;
+use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, OptionValue};
 use crate::sym::Id;
+use lmi::{design_lmi, LmiInput};
 use nalgebra::DMatrix;
+use plant::{plant_parts, PlantParts};
+use roles::{bound_of, err, list, role, roles};
 
-pub use super::integral_nn::nn_bound;
+pub use nn::nn_bound;
 
 /// Which sliding surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,17 +79,28 @@ pub struct IntegralDesign {
     pub phi: Option<f64>,
     /// P (integral form).
     pub p: Option<DMatrix<f64>>,
-    /// Report.
-    pub report: DesignReport,
     /// Time spent in the LMI solver (s), for the expansion-time report.
     pub solver_seconds: f64,
-    /// The controller program.
-    pub program: crate::program::Program,
+}
+
+/// Integral sliding-mode control (chapter 4).
+pub struct Integral;
+
+impl Scheme for Integral {
+    fn name(&self) -> &'static str {
+        "integral"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::StateSpace
+    }
+    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        design_integral(m, diags)
+    }
 }
 
 /// Design `scheme: integral { r, rho, gamma3?, alpha, matched?, input_uncertainty?,
 /// boundary_layer?, surface: integral | linear }` with `surface: sigma = h1*e1 + … ` giving H.
-pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<IntegralDesign> {
+pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme = m.scheme.clone();
     let o = Options::new(&scheme.options, scheme.span, "scheme `integral`");
     let form = match o.get("surface") {
@@ -100,7 +121,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let alpha = o.positive("alpha", diags);
     let phi = o.optional_positive("boundary_layer", diags);
     let matched = roles(&o, "matched", m, diags);
-    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`integral_delta_b`)
+    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`delta_b`)
     let input_unc = match o.get("input_uncertainty").map(|v| &v.value) {
         Some(OptionValue::Names(_)) => {
             roles(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (i, sp, true)))
@@ -115,7 +136,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
     let want = match o.get("bound_conditions") {
         None => Some(None),
         Some(opt) => match &opt.value {
-            OptionValue::Name(nm) => match integral_bounds::Wanted::parse(nm) {
+            OptionValue::Name(nm) => match bounds::Wanted::parse(nm) {
                 Some(w) => Some(Some((w, opt.span))),
                 None => err(
                     diags,
@@ -234,19 +255,19 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 Err(msg) => return err(diags, ps, msg),
             },
         };
-        checks.push(Check::greater(
-            "hb.invertible",
-            "(4.4)/(4.5): HB uniformly invertible",
-            "min |HB| over the domain > 0",
-            hb_mig,
-            0.0,
-            hb_kind,
-            Severity::Hard,
-            scheme.span,
-        ));
+        checks.push(
+            Check::greater(hb_mig, 0.0)
+                .id("hb.invertible")
+                .remedy(hb::HB_REMEDY)
+                .reference("(4.4)/(4.5): HB uniformly invertible")
+                .statement("min |HB| over the domain > 0")
+                .kind(hb_kind)
+                .hard()
+                .span(scheme.span),
+        );
         (vec![hb], None, hb_mig)
     } else {
-        match integral_hb::hb_parts(m, &h, &b, mi, scheme.span) {
+        match hb::hb_parts(m, &h, &b, mi, scheme.span) {
             Ok(parts) => {
                 checks.push(parts.check.clone());
                 (parts.hb.clone(), Some(parts.clone()), parts.margin)
@@ -265,7 +286,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 .map(|&i| bound_of(m, i, diags))
                 .collect::<Option<_>>()?;
             let sp = o.span_of("input_uncertainty");
-            match integral_delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
+            match delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
                 Ok(db) => {
                     checks.push(db.check);
                     delta_b_law = Some(show_list(m, &db.entries));
@@ -327,16 +348,15 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
             ),
         );
     }
-    checks.push(Check::greater(
-        "assumption4.1.beta_b",
-        "Assumption 4.1: ‖ΔB‖ ≤ β_b < 1",
-        "1 > max β_b",
-        1.0,
-        bb_hi.0,
-        bb_hi.1,
-        Severity::Hard,
-        scheme.span,
-    ));
+    checks.push(
+        Check::greater(1.0, bb_hi.0)
+            .id("assumption4.1.beta_b")
+            .reference("Assumption 4.1: ‖ΔB‖ ≤ β_b < 1")
+            .statement("1 > max β_b")
+            .kind(bb_hi.1)
+            .hard()
+            .span(scheme.span),
+    );
     // κ, P
     let mut derived: Vec<Derived> = Vec::new();
     let mut p_out = None;
@@ -371,7 +391,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
                 })
                 .collect();
             let inv = hb_mimo.as_ref().map(|p| p.inv.clone()).unwrap_or_default();
-            integral_hb::inv_times(a, &inv, &hf)
+            hb::inv_times(a, &inv, &hf)
                 .into_iter()
                 .map(|q| a.neg(q))
                 .collect()
@@ -507,7 +527,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         derived,
         laws,
     };
-    let mut d = IntegralDesign {
+    let d = IntegralDesign {
         form,
         s_lin,
         drift,
@@ -517,20 +537,20 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Integra
         beta_b,
         phi,
         p: p_out,
-        report,
         solver_seconds,
-        program: crate::program::ProgramBuilder::new(&m.name, m.sample_time)
-            .program()
-            .clone(),
     };
-    match super::integral_program::integral_program(m, &d) {
-        Ok(p) => d.program = p,
+    let program = match program::integral_program(m, &d, &report.laws) {
+        Ok(p) => p,
         Err(e) => {
             diags.error(m.scheme.span, e);
             return None;
         }
-    }
-    Some(d)
+    };
+    Some(Designed {
+        report,
+        program,
+        detail: Design::Integral(d),
+    })
 }
 /// One expression, or a list `[a, b, …]`, as the report prints laws.
 fn show_list(m: &Model, v: &[Id]) -> String {
@@ -548,5 +568,4 @@ fn show_list(m: &Model, v: &[Id]) -> String {
 }
 
 #[cfg(test)]
-#[path = "integral_tests.rs"]
 mod tests;
