@@ -10,6 +10,14 @@ pub mod case1_new {
     include!(concat!(env!("OUT_DIR"), "/case1_new.rs"));
 }
 
+/// A robot-form controller whose parameter and joint names are upper case (`I1`, `Q`): the
+/// generated file compiles warning-free.
+#[allow(unused_attributes)]
+#[deny(warnings)]
+pub mod upper_names {
+    include!(concat!(env!("OUT_DIR"), "/upper_names.rs"));
+}
+
 pub use case1_new::{Case1New, Case1NewOutput};
 
 /// One control period as a firmware main loop would call it: read the state, compute u, and

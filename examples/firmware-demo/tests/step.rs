@@ -56,3 +56,12 @@ fn closed_loop_reaches_the_precision_band() {
     assert!(last_sigma.abs() <= 0.1, "|σ(10 s)| = {}", last_sigma.abs());
     assert_eq!(c.faults(), 0);
 }
+
+#[test]
+fn upper_case_names_generate_a_working_controller() {
+    use firmware_demo::upper_names::UpperNames;
+    assert!(UpperNames::REPORT.hard_checks_pass());
+    let mut c = UpperNames::new();
+    let out = c.step(0.0, &[0.1], &[0.0]);
+    assert!(!out.fault && out.u.iter().all(|u| u.is_finite()), "{out:?}");
+}

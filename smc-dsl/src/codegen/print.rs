@@ -915,6 +915,7 @@ impl Printer<'_> {
             #[doc = #scheme_doc]
             #(#law_doc)*
             #[derive(Clone, Debug)]
+            #[allow(non_snake_case)]
             pub struct #name #gdecl {
                 faults: u32,
                 #tick_field
@@ -930,12 +931,15 @@ impl Printer<'_> {
 
             #[doc = #out_doc]
             #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            #[allow(non_snake_case)]
             pub struct #out_name {
                 #(#out_fields)*
                 /// Set when a measurement or the result was not finite; `u` is then 0.
                 pub fault: bool,
             }
 
+            // the user's names (states, parameters, estimates) become bindings and accessors
+            #[allow(non_snake_case)]
             impl #gimpl #name #guse {
                 /// Sample time T_s in seconds.
                 pub const SAMPLE_TIME: #ty = #ts;

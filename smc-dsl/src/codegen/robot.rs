@@ -43,6 +43,7 @@ pub fn model_impl(m: &Model) -> Result<TokenStream, String> {
     let name = print::ident(&m.name)?;
     let model_fns = model_functions(m, m.joints())?;
     Ok(quote! {
+        #[allow(non_snake_case)] // the user's parameter and state names are bound as locals
         impl #name {
             #model_fns
         }
@@ -141,6 +142,9 @@ fn model_functions(m: &Model, n: usize) -> Result<TokenStream, String> {
         }
 
         /// The actuator limits ψ(u) of (7.1).
+        // max/min rather than clamp: a NaN torque is held at a limit, as the controller's own
+        // saturation does, instead of reaching the integrator
+        #[allow(clippy::manual_clamp)]
         pub fn saturate(u: &[f64; #n]) -> [f64; #n] {
             let [#(#un),*] = *u;
             [#(#sats),*]

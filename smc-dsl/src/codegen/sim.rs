@@ -191,6 +191,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         (quote!(#u_name: f64), TokenStream::new())
     };
     Ok(quote! {
+        #[allow(non_snake_case)] // the user's parameter and state names are bound as locals
         impl #name {
             /// Initial state of the simulation truth.
             pub const SIM_X0: [f64; #n] = [#(#x0),*];

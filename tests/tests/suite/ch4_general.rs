@@ -2,25 +2,13 @@
 //! per-sample β_b(e), a time-varying drift f(e, t) and a state-dependent b(e). Design numbers, the closed loop against the §4.4 controller and the
 //! linear-surface baseline, and snapshots of the generated code (f32/f64).
 
-use smc_dsl::{CodegenOptions, Scalar};
+use smc_dsl::Scalar;
 use smc_examples::ch4::general::{
     self, IsmcStateB, IsmcStateDb, IsmcTimeVarying, LinearStateB, LinearStateDb, LinearTimeVarying,
 };
 use smc_examples::ch4::{self, IsmcCase1};
 
-fn generated(source: &str, scalar: Scalar) -> String {
-    let opts = CodegenOptions {
-        scalar: Some(scalar),
-    };
-    let compiled = match smc_dsl::compile_str(source, opts) {
-        Ok(c) => c,
-        Err(e) => panic!("an example description failed to compile: {e}"),
-    };
-    match smc_dsl::format_code(&compiled.code) {
-        Ok(s) => s,
-        Err(e) => panic!("generated code does not parse as a file: {e}"),
-    }
-}
+use crate::snapshots::generated;
 
 #[test]
 fn state_dependent_delta_b_design_numbers() {

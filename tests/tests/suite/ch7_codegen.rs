@@ -4,7 +4,7 @@
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
-use smc_dsl::{CodegenOptions, Scalar};
+use smc_dsl::Scalar;
 
 use smc_examples::ch7::{Arm3GainShaped, ArmConventional, ArmGainShaped, ArmSat005};
 
@@ -92,19 +92,7 @@ fn step_is_allocation_free_and_guards_non_finite_input() {
     assert!(o.u.iter().all(|v| v.abs() <= 300.0), "{o:?}");
 }
 
-fn generated(source: &str, scalar: Scalar) -> String {
-    let opts = CodegenOptions {
-        scalar: Some(scalar),
-    };
-    let compiled = match smc_dsl::compile_str(source, opts) {
-        Ok(c) => c,
-        Err(e) => panic!("an example description failed to compile: {e}"),
-    };
-    match smc_dsl::format_code(&compiled.code) {
-        Ok(s) => s,
-        Err(e) => panic!("generated code does not parse as a file: {e}"),
-    }
-}
+use crate::snapshots::generated;
 
 #[test]
 fn ch7_generated_code() {

@@ -59,3 +59,47 @@ fn expanded_nussbaum_controllers_run() {
         .check("def5.1.limsup")
         .is_some_and(|c| c.pass && c.kind == smc_runtime::report::CheckKind::Sampled));
 }
+
+// A user's names are the user's: upper-case parameters and states (the thesis' I1, I2, a state
+// `X`) become bindings, fields and accessors of the generated code, which must still compile
+// warning-free under `deny(warnings)` (the `non_snake_case` lint), in the robot and the
+// state-space form.
+smc_macros::controller! {
+    name: LintRobotUpper,
+    scalar: f64,
+    sample_time: 1e-3,
+    params: { M1 = 1, I1 = 0.2 in [0.1, 0.3], L = 0.5, G = 9.8 },
+    robot: {
+        q: [Q], dq: [DQ], inputs: [U],
+        M: [[I1 + M1*L^2]],
+        C: [[0]],
+        g: [M1*G*L*cos(Q)],
+        saturation: [100],
+    },
+    reference: { Q = 0.5*sin(t) },
+    scheme: robot_classic { lambda: [5], eps: [1], switching: sat { phi: [0.1] } },
+}
+
+smc_macros::controller! {
+    name: LintStateUpper,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [X, V],
+    input: U,
+    params: { K = 2 },
+    plant: { dot(X) = V, dot(V) = -K*X + U + eta },
+    reference: { X = sin(t) },
+    uncertainty: { |eta| <= 1 },
+    surface: sigma = e2 + 2*e1,
+    scheme: classic { k: 2, switching: sat { alpha: 0.1 } },
+}
+
+#[test]
+fn controllers_with_upper_case_names_compile_warning_free_and_run() {
+    let mut r = LintRobotUpper::new();
+    let o = r.step(0.0, &[0.1], &[0.0]);
+    assert!(!o.fault && o.u.iter().all(|u| u.is_finite()));
+    let mut s = LintStateUpper::new();
+    let o = s.step(0.0, &[0.1, 0.0]);
+    assert!(!o.fault && o.u.is_finite());
+}

@@ -6,7 +6,14 @@
 
 use smc_dsl::{CodegenOptions, Scalar};
 
-fn generated(source: &str, scalar: Scalar) -> String {
+/// The generated code of a description as a snapshot: formatted by prettyplease, with every
+/// float literal of more than [`SIGNIFICANT`] significant digits cut to that many and marked `…`.
+/// A snapshot pins the structure of the code (which expressions are evaluated, folded, shared);
+/// the exact constants are pinned where they are the point: the report tests against the thesis
+/// and the QEMU run, whose f32 outputs must equal the host's bit for bit. A last-digit change of
+/// a solved constant (an interval product rounded outward, a Riccati refinement) therefore does
+/// not churn dozens of snapshot files.
+pub(crate) fn generated(source: &str, scalar: Scalar) -> String {
     let opts = CodegenOptions {
         scalar: Some(scalar),
     };
@@ -15,9 +22,100 @@ fn generated(source: &str, scalar: Scalar) -> String {
         Err(e) => panic!("an example description failed to compile: {e}"),
     };
     match smc_dsl::format_code(&compiled.code) {
-        Ok(s) => s,
+        Ok(s) => round_long_floats(&s),
         Err(e) => panic!("generated code does not parse as a file: {e}"),
     }
+}
+
+/// Significant digits a snapshot keeps of a float literal.
+const SIGNIFICANT: usize = 8;
+
+/// `text` with every decimal float literal (digits, a point or an exponent) that has more than
+/// [`SIGNIFICANT`] significant digits rounded to that many and followed by `…`; integers,
+/// identifiers (`__t12`) and short literals are left as they are.
+fn round_long_floats(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < b.len() {
+        let starts_number = b[i].is_ascii_digit()
+            && (i == 0
+                || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_' || b[i - 1] == b'.'));
+        if !starts_number {
+            let ch = text[i..].chars().next().expect("inside the text");
+            out.push(ch);
+            i += ch.len_utf8();
+            continue;
+        }
+        let end = float_end(b, i);
+        let lit = &text[i..end];
+        out.push_str(&round_literal(lit).unwrap_or_else(|| lit.to_string()));
+        i = end;
+    }
+    out
+}
+
+/// The end of the number starting at `i`: digits, an optional `.digits`, an optional exponent.
+fn float_end(b: &[u8], mut i: usize) -> usize {
+    let digits = |b: &[u8], mut i: usize| {
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        i
+    };
+    i = digits(b, i);
+    if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
+        i = digits(b, i + 1);
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            i = digits(b, j);
+        }
+    }
+    i
+}
+
+/// `lit` rounded to [`SIGNIFICANT`] digits with a `…`, or `None` when it is an integer or short.
+fn round_literal(lit: &str) -> Option<String> {
+    if !lit.contains(['.', 'e', 'E']) {
+        return None;
+    }
+    let mantissa = lit.split(['e', 'E']).next().unwrap_or(lit);
+    let significant = mantissa
+        .trim_start_matches(['0', '.'])
+        .chars()
+        .filter(char::is_ascii_digit)
+        .count();
+    if significant <= SIGNIFICANT {
+        return None;
+    }
+    let v: f64 = lit.parse().ok()?;
+    let rounded: f64 = format!("{:.*e}", SIGNIFICANT - 1, v).parse().ok()?;
+    Some(format!("{rounded:?}…"))
+}
+
+#[test]
+fn long_float_literals_are_rounded_and_marked() {
+    assert_eq!(
+        round_long_floats("let a = 0.07500000000000001_f64 * __t12 + 2.0_f64;"),
+        "let a = 0.075…_f64 * __t12 + 2.0_f64;"
+    );
+    assert_eq!(
+        round_long_floats("x = 2.23606797749979e-7;"),
+        "x = 2.236068e-7…;"
+    );
+    assert_eq!(
+        round_long_floats("[f64; 12345678901usize] 1.5"),
+        "[f64; 12345678901usize] 1.5"
+    );
+    assert_eq!(
+        round_long_floats("β = 3.5934000000000004 (Exact)"),
+        "β = 3.5934… (Exact)"
+    );
 }
 
 #[test]

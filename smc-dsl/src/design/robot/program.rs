@@ -12,7 +12,7 @@ use super::{RobotDesign, RobotLaw, Switching};
 use crate::design::common::program::all_finite;
 use crate::ir::Model;
 use crate::program::{
-    Bin, Call, ConstValue, Elem, Expr, Init, Len, LocalId, Program, ProgramBuilder, Stmt, Ty,
+    Bin, Call, ConstValue, Elem, Expr, Init, Len, LocalId, Program, ProgramBuilder, RegId, Stmt, Ty,
 };
 use crate::sym::{Arena, Id};
 
@@ -105,6 +105,16 @@ fn unpack(ls: &[LocalId]) -> Vec<Option<LocalId>> {
     ls.iter().map(|l| Some(*l)).collect()
 }
 
+/// The registers of the gain shaping: whether a sample ran, which σ_i reached zero, σ of the
+/// previous sample, the filtered gains K and the LPF1 outputs u_v.
+struct ShapingRegs {
+    started: RegId,
+    reached: RegId,
+    prev: RegId,
+    k: RegId,
+    uv: RegId,
+}
+
 /// The robot controller's program; the expressions are built in `a` (the model's arena, which
 /// the program's `Eval` ids then refer to).
 pub fn robot_program(
@@ -142,15 +152,19 @@ pub fn robot_program(
     b.bind_time(m.t);
     let arr = Ty::Array(Elem::Real, Len::Fixed(n));
     let sliding = b.bool_reg("sliding", false);
-    let started = b.bool_reg("started", false);
-    let reached = b.reg(
-        "reached",
-        Ty::Array(Elem::Bool, Len::Fixed(n)),
-        Init::Bools(vec![false; n]),
-    );
-    let prev = b.reg("prev_sigma", arr, Init::Reals(vec![0.0; n]));
-    let kreg = b.reg("k", arr, Init::Reals(vec![0.0; n]));
-    let uvreg = b.reg("uv", arr, Init::Reals(vec![0.0; n]));
+    // the memory of the gain shaping (7.9)–(7.11), only for that law: the conventional one
+    // would carry fields nobody reads (a `dead_code` warning in a generated file)
+    let shaped = gain_shaped.then(|| ShapingRegs {
+        started: b.bool_reg("started", false),
+        reached: b.reg(
+            "reached",
+            Ty::Array(Elem::Bool, Len::Fixed(n)),
+            Init::Bools(vec![false; n]),
+        ),
+        prev: b.reg("prev_sigma", arr, Init::Reals(vec![0.0; n])),
+        k: b.reg("k", arr, Init::Reals(vec![0.0; n])),
+        uv: b.reg("uv", arr, Init::Reals(vec![0.0; n])),
+    });
     let t_r = b.real_reg("t_r", 0.0);
     let sig = b.reals("__sigma", 1, n);
     let uc = b.reals("__uc", 1, n);
@@ -209,6 +223,16 @@ pub fn robot_program(
             alpha,
             rho,
         } => {
+            let Some(ShapingRegs {
+                started,
+                reached,
+                prev,
+                k: kreg,
+                uv: uvreg,
+            }) = shaped
+            else {
+                return Err("the gain-shaped law without its registers".into());
+            };
             let ts = m.sample_time;
             let lpf1: Vec<_> = (0..n)
                 .map(|i| {
