@@ -25,6 +25,24 @@ pub enum Severity {
     Soft,
 }
 
+/// The relation a check's verdict decides, so that a reader of `report.json` can recompute
+/// `pass` from `lhs`, `rhs`, `margin` and `tolerance`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Relation {
+    /// `lhs ≥ rhs`: pass ⇔ `margin ≥ −tolerance` (the tolerance is the rounding slack of
+    /// [`ROUNDING_SLACK`] relative to the larger side, for conditions that hold with equality in
+    /// exact arithmetic).
+    AtLeast,
+    /// `lhs > rhs`: pass ⇔ `margin > 0` (tolerance 0).
+    Greater,
+    /// `lhs = rhs`: pass ⇔ `|lhs − rhs| = −margin ≤ tolerance`.
+    Equal,
+    /// Decided by the scheme from more than the two numbers (a solver status, a search): the
+    /// verdict is `pass` itself and the tolerance is not defined.
+    Decided,
+}
+
 /// One checked condition.
 ///
 /// Built by a constructor that fixes the numbers and the verdict ([`Check::at_least`],
@@ -47,6 +65,11 @@ pub struct Check {
     pub margin: f64,
     /// Verdict.
     pub pass: bool,
+    /// The relation `pass` decides.
+    pub relation: Relation,
+    /// The absolute tolerance of that relation (see [`Relation`]); `null` in JSON when
+    /// undefined.
+    pub tolerance: f64,
     /// How it was established.
     pub kind: CheckKind,
     /// Whether a failure stops compilation.
@@ -78,6 +101,8 @@ impl Check {
             rhs,
             margin,
             pass,
+            relation: Relation::Decided,
+            tolerance: f64::NAN,
             kind: CheckKind::Exact,
             severity: Severity::Hard,
             span: SpanRange::default(),
@@ -89,20 +114,35 @@ impl Check {
         let margin = lhs - rhs;
         let slack = ROUNDING_SLACK * lhs.abs().max(rhs.abs()).max(1.0);
         let pass = margin.is_finite() && margin >= -slack;
-        Check::decided(lhs, rhs, margin, pass)
+        Check::decided(lhs, rhs, margin, pass).relation(Relation::AtLeast, slack)
     }
     /// A strict `lhs > rhs` condition.
     pub fn greater(lhs: f64, rhs: f64) -> Check {
-        let mut c = Check::at_least(lhs, rhs);
+        let mut c = Check::at_least(lhs, rhs).relation(Relation::Greater, 0.0);
         c.pass = c.margin.is_finite() && c.margin > 0.0;
         c
     }
     /// An equality `lhs = rhs` up to a relative tolerance; the margin is `−|lhs − rhs|`.
     pub fn equal(lhs: f64, rhs: f64, rel_tol: f64) -> Check {
         let diff = (lhs - rhs).abs();
-        let pass =
-            diff.is_finite() && diff <= rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
-        Check::decided(lhs, rhs, -diff, pass)
+        let tolerance = rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
+        let pass = diff.is_finite() && diff <= tolerance;
+        Check::decided(lhs, rhs, -diff, pass).relation(Relation::Equal, tolerance)
+    }
+    fn relation(mut self, relation: Relation, tolerance: f64) -> Check {
+        self.relation = relation;
+        self.tolerance = tolerance;
+        self
+    }
+    /// Whether `pass` follows from the numbers by the relation (always for [`Relation::Decided`]).
+    pub fn verdict_follows_from_numbers(&self) -> bool {
+        let recomputed = match self.relation {
+            Relation::AtLeast => self.margin.is_finite() && self.margin >= -self.tolerance,
+            Relation::Greater => self.margin.is_finite() && self.margin > 0.0,
+            Relation::Equal => self.margin.is_finite() && -self.margin <= self.tolerance,
+            Relation::Decided => self.pass,
+        };
+        recomputed == self.pass
     }
     /// The stable identifier.
     pub fn id(mut self, id: &str) -> Check {

@@ -193,6 +193,7 @@ pub fn sampling_check(
     sw: &Switching,
     k: f64,
     rho_max: f64,
+    rho_kind: CheckKind,
     ts: f64,
     span: SpanRange,
 ) -> Option<Check> {
@@ -201,7 +202,7 @@ pub fn sampling_check(
         .id("sampling.boundary_layer")
         .reference("Remark 2.4 (sampled-data limit of the smoothing)")
         .statement("2 ≥ T_s·|ρ|max·k·|s′(0)|: the smoothed law does not chatter at this sample time (linearised at σ = 0)")
-        .kind(CheckKind::Exact)
+        .kind(rho_kind)
         .soft()
         .span(span))
 }
@@ -211,6 +212,7 @@ pub fn smoothing_checks(
     sw: &Switching,
     k: f64,
     beta: f64,
+    beta_kind: CheckKind,
     span: SpanRange,
     checks: &mut Vec<Check>,
     derived: &mut Vec<Derived>,
@@ -223,7 +225,7 @@ pub fn smoothing_checks(
                 .remedy(GAIN_REMEDY)
                 .reference("(6.6)")
                 .statement("the equivalent gain of k·sat(σ, α) outside |σ| ≥ α equals k ≥ β: |σ| ≤ α is reached")
-                .kind(CheckKind::Exact)
+                .kind(beta_kind)
                 .hard()
                 .span(span));
             derived.push(Derived {
@@ -252,7 +254,7 @@ pub fn smoothing_checks(
                         .statement(
                             "Zinober's precision bound βδ/ε is within the target α (α ≥ βδ/ε)",
                         )
-                        .kind(CheckKind::Exact)
+                        .kind(beta_kind)
                         .soft()
                         .span(span),
                 );
@@ -320,7 +322,7 @@ pub fn smoothing_checks(
                     .remedy(GAIN_REMEDY)
                     .reference("Proposition 6.1 P1, Assumption 6.1")
                     .statement("outside |σ| ≥ α the equivalent gain k3 ≥ k ≥ β: |σ| ≤ α is reached")
-                    .kind(CheckKind::Exact)
+                    .kind(beta_kind)
                     .hard()
                     .span(span),
             );

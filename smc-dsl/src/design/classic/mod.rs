@@ -406,10 +406,23 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed
         value: k - beta,
         reference: "(6.2): ε = k − β".into(),
     });
-    smoothing_checks(&switching, k, beta, sw_span, &mut checks, &mut derived);
-    if let Some(c) =
-        super::smoothing::sampling_check(&switching, k, rho.max_abs(), m.sample_time, sw_span)
-    {
+    smoothing_checks(
+        &switching,
+        k,
+        beta,
+        beta_kind,
+        sw_span,
+        &mut checks,
+        &mut derived,
+    );
+    if let Some(c) = super::smoothing::sampling_check(
+        &switching,
+        k,
+        rho.max_abs(),
+        rho.kind,
+        m.sample_time,
+        sw_span,
+    ) {
         checks.push(c);
     }
     let gain = m.arena.num(k);

@@ -171,6 +171,15 @@ fn extreme(a: &Arena, e: Id, bx: &DesignBox, sign: f64) -> Result<Sup, String> {
         .chain(done)
         .fold(f64::NEG_INFINITY, f64::max);
     if !upper.is_finite() {
+        let env = |s: Id| vars.iter().find(|v| v.0 == s).map(|v| v.1);
+        let culprit = where_unbounded(a, e, &env);
+        if a.sym_name(culprit).is_none() {
+            return Err(format!(
+                "`{}` is unbounded over the declared domain × parameter box × t: its sub-expression `{}` is unbounded although its operands are bounded (a division by a range containing 0, or a pole of tan/ln); narrow `domain` to exclude that point or rewrite the plant/surface",
+                a.display(e),
+                a.display(culprit)
+            ));
+        }
         return Err(format!(
             "`{}` is unbounded over the declared domain × parameter box × t; bound every state it uses in `domain: {{ … }}` (and `t` if it grows with time)",
             a.display(e)
@@ -202,7 +211,20 @@ pub fn minimise(a: &Arena, e: Id, bx: &DesignBox) -> Result<Sup, String> {
 /// Interval enclosure of an expression over the declared domain and parameter intervals (one
 /// natural interval extension, no time range: an expression in `t` needs a `t` box).
 pub fn eval_over_domain(m: &Model, e: Id) -> Result<Interval, String> {
+    enclose(m, e, None)
+}
+
+/// Interval enclosure of `e` over the declared domain, the parameter intervals and, when given,
+/// `t ∈ t_range`. An unbounded enclosure is an error that names the sub-expression where the
+/// bound is lost (a division by an interval containing 0, a pole of tan or ln) when that is the
+/// cause, and asks for a `domain` only when a name has none.
+pub fn enclose(m: &Model, e: Id, t_range: Option<Interval>) -> Result<Interval, String> {
     let env = |s: Id| -> Option<Interval> {
+        if s == m.t {
+            if let Some(tb) = t_range {
+                return Some(tb);
+            }
+        }
         if let Some((_, iv)) = m.domain.iter().find(|(d, _)| *d == s) {
             return Some(*iv);
         }
@@ -210,15 +232,39 @@ pub fn eval_over_domain(m: &Model, e: Id) -> Result<Interval, String> {
     };
     match m.arena.eval_interval(e, &env) {
         Ok(iv) if iv.is_finite() => Ok(iv),
-        Ok(_) => Err(format!(
-            "`{}` is unbounded over the declared domain; declare `domain: {{ x1 in [lo, hi], … }}` bounding every state it uses",
-            m.arena.display(e)
-        )),
+        Ok(_) => {
+            let culprit = where_unbounded(&m.arena, e, &env);
+            if m.arena.sym_name(culprit).is_some() {
+                Err(format!(
+                    "`{}` is unbounded over the declared domain: `{}` has no bounded range; declare `domain: {{ {} in [lo, hi], … }}`",
+                    m.arena.display(e),
+                    m.arena.display(culprit),
+                    m.arena.display(culprit)
+                ))
+            } else {
+                Err(format!(
+                    "`{}` is unbounded over the declared domain: its sub-expression `{}` is unbounded although its operands are bounded (a division by a range containing 0, or a pole of tan/ln); narrow `domain` to exclude that point or rewrite the plant/surface",
+                    m.arena.display(e),
+                    m.arena.display(culprit)
+                ))
+            }
+        }
         Err(err) => Err(format!(
             "`{}` depends on names without a domain ({err}); declare `domain: {{ x1 in [lo, hi], … }}`",
             m.arena.display(e)
         )),
     }
+}
+
+/// The innermost sub-expression of `e` whose enclosure is unbounded while every operand's is
+/// bounded (or a leaf with an unbounded range): where the bound is lost.
+fn where_unbounded(a: &Arena, e: Id, env: &dyn Fn(Id) -> Option<Interval>) -> Id {
+    let bounded = |x: Id| a.eval_interval(x, env).is_ok_and(|iv| iv.is_finite());
+    let mut at = e;
+    while let Some(&child) = a.children(at).iter().find(|&&c| !bounded(c)) {
+        at = child;
+    }
+    at
 }
 
 /// θ, ρ and ∂σ̇/∂η_j with the parameters that carry an interval still symbolic (the plant's

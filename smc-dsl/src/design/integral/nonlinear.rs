@@ -176,29 +176,9 @@ fn time_box(m: &Model) -> (Interval, bool) {
     }
 }
 
-/// The interval enclosure of `e` over the state domain × the time range `tb` (parameters over
-/// their intervals); an unbounded enclosure is an error that names the expression.
+/// The shared enclosure over the domain, the parameter box and `t ∈ tb`.
 fn enclose(m: &Model, e: Id, tb: Interval) -> Result<Interval, String> {
-    let env = |s: Id| -> Option<Interval> {
-        if s == m.t {
-            return Some(tb);
-        }
-        if let Some((_, iv)) = m.domain.iter().find(|(d, _)| *d == s) {
-            return Some(*iv);
-        }
-        m.params.iter().find(|p| p.sym.id == s).map(|p| p.interval)
-    };
-    match m.arena.eval_interval(e, &env) {
-        Ok(iv) if iv.is_finite() => Ok(iv),
-        Ok(_) => Err(format!(
-            "`{}` is unbounded over the declared domain; declare `domain: {{ x1 in [lo, hi], … }}` bounding every state it uses",
-            m.arena.display(e)
-        )),
-        Err(err) => Err(format!(
-            "`{}` depends on names without a domain ({err}); declare `domain: {{ x1 in [lo, hi], … }}`",
-            m.arena.display(e)
-        )),
-    }
+    crate::design::common::bounds::enclose(m, e, Some(tb))
 }
 
 #[cfg(test)]
