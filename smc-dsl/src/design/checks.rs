@@ -43,6 +43,20 @@ pub enum Relation {
     Decided,
 }
 
+impl Relation {
+    /// Whether a check with this margin and tolerance passes (`None` for [`Relation::Decided`]):
+    /// the one rule the constructors apply and a reader of the report can re-apply.
+    pub fn holds(self, margin: f64, tolerance: f64) -> Option<bool> {
+        let finite = margin.is_finite();
+        match self {
+            Relation::AtLeast => Some(finite && margin >= -tolerance),
+            Relation::Greater => Some(finite && margin > 0.0),
+            Relation::Equal => Some(finite && -margin <= tolerance),
+            Relation::Decided => None,
+        }
+    }
+}
+
 /// One checked condition.
 ///
 /// Built by a constructor that fixes the numbers and the verdict ([`Check::at_least`],
@@ -111,38 +125,31 @@ impl Check {
     }
     /// A `lhs ≥ rhs` condition (pass when the margin is non-negative up to rounding slack).
     pub fn at_least(lhs: f64, rhs: f64) -> Check {
-        let margin = lhs - rhs;
         let slack = ROUNDING_SLACK * lhs.abs().max(rhs.abs()).max(1.0);
-        let pass = margin.is_finite() && margin >= -slack;
-        Check::decided(lhs, rhs, margin, pass).relation(Relation::AtLeast, slack)
+        Check::related(lhs, rhs, lhs - rhs, Relation::AtLeast, slack)
     }
     /// A strict `lhs > rhs` condition.
     pub fn greater(lhs: f64, rhs: f64) -> Check {
-        let mut c = Check::at_least(lhs, rhs).relation(Relation::Greater, 0.0);
-        c.pass = c.margin.is_finite() && c.margin > 0.0;
-        c
+        Check::related(lhs, rhs, lhs - rhs, Relation::Greater, 0.0)
     }
     /// An equality `lhs = rhs` up to a relative tolerance; the margin is `−|lhs − rhs|`.
     pub fn equal(lhs: f64, rhs: f64, rel_tol: f64) -> Check {
-        let diff = (lhs - rhs).abs();
         let tolerance = rel_tol * lhs.abs().max(rhs.abs()).max(f64::MIN_POSITIVE);
-        let pass = diff.is_finite() && diff <= tolerance;
-        Check::decided(lhs, rhs, -diff, pass).relation(Relation::Equal, tolerance)
+        Check::related(lhs, rhs, -(lhs - rhs).abs(), Relation::Equal, tolerance)
     }
-    fn relation(mut self, relation: Relation, tolerance: f64) -> Check {
-        self.relation = relation;
-        self.tolerance = tolerance;
-        self
+    /// A check whose verdict is `relation` applied to `margin` and `tolerance`.
+    fn related(lhs: f64, rhs: f64, margin: f64, relation: Relation, tolerance: f64) -> Check {
+        let pass = relation.holds(margin, tolerance).unwrap_or(false);
+        let mut c = Check::decided(lhs, rhs, margin, pass);
+        c.relation = relation;
+        c.tolerance = tolerance;
+        c
     }
     /// Whether `pass` follows from the numbers by the relation (always for [`Relation::Decided`]).
     pub fn verdict_follows_from_numbers(&self) -> bool {
-        let recomputed = match self.relation {
-            Relation::AtLeast => self.margin.is_finite() && self.margin >= -self.tolerance,
-            Relation::Greater => self.margin.is_finite() && self.margin > 0.0,
-            Relation::Equal => self.margin.is_finite() && -self.margin <= self.tolerance,
-            Relation::Decided => self.pass,
-        };
-        recomputed == self.pass
+        self.relation
+            .holds(self.margin, self.tolerance)
+            .is_none_or(|p| p == self.pass)
     }
     /// The stable identifier.
     pub fn id(mut self, id: &str) -> Check {
