@@ -16,7 +16,7 @@ fn main() {
             if dt < best {
                 best = dt;
                 solver = match &c.design.detail {
-                    smc_dsl::design::Design::Hinf(d) => d.solver_seconds,
+                    smc_dsl::Design::Hinf(d) => d.solver_seconds,
                     _ => 0.0,
                 };
             }

@@ -18,7 +18,7 @@ fn main() {
             if dt < best {
                 best = dt;
                 lmi = match &c.design.detail {
-                    smc_dsl::design::Design::Integral(d) => d.solver_seconds,
+                    smc_dsl::Design::Integral(d) => d.solver_seconds,
                     _ => 0.0,
                 };
             }

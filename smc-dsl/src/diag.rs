@@ -73,14 +73,6 @@ impl Diagnostics {
     pub fn has_errors(&self) -> bool {
         !self.errors.is_empty()
     }
-    /// Number of recorded errors.
-    pub fn len(&self) -> usize {
-        self.errors.len()
-    }
-    /// Whether nothing was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.errors.is_empty()
-    }
     /// `Ok(())` if nothing was recorded, else all errors combined.
     pub fn finish(self) -> syn::Result<()> {
         let mut it = self.errors.into_iter();

@@ -4,22 +4,28 @@
 //! The proc macro, the CLI and build scripts all call this crate; the grammar is in `GRAMMAR.md`.
 #![deny(missing_docs)]
 
+// The public facade: the compiler's entry points below, the build-script API, the CLI, the
+// controller program (the one interface between a scheme and codegen/interpretation: a program
+// built by hand prints and runs like a designed one), its interpreter, and the symbolic core
+// the program's expressions live in. Syntax, lowering, the schemes and the printer are
+// implementation details behind them.
 pub mod build;
 #[cfg(feature = "cli")]
 pub mod cli;
-pub mod codegen;
-pub mod design;
-pub mod diag;
+pub(crate) mod codegen;
+pub(crate) mod design;
+pub(crate) mod diag;
 pub mod interp;
-pub mod ir;
+pub(crate) mod ir;
 pub mod program;
 pub mod sym;
-pub mod syntax;
+pub(crate) mod syntax;
 
 use proc_macro2::TokenStream;
 
+pub use codegen::print::print as print_program;
 pub use codegen::CodegenOptions;
-pub use design::{Design, DesignReport, Designed};
+pub use design::{Check, CheckKind, Design, DesignReport, Designed, Relation, Severity};
 pub use ir::{Model, Scalar};
 
 /// A compiled description: the resolved model, the design with its report, and the code.
@@ -92,8 +98,20 @@ pub fn partial_report(src: &str) -> Option<DesignReport> {
 
 /// The proc-macro entry: the controller, or `compile_error!`s plus a stub of the type so the
 /// user's other code does not cascade into secondary errors.
+///
+/// The tokens are parsed once; the stub takes the controller's name from the parsed
+/// description, and only when the description does not even parse does it look for
+/// `name: Ident` in the raw tokens.
 pub fn expand(tokens: TokenStream) -> TokenStream {
-    match compile(tokens.clone(), CodegenOptions::default()) {
+    let desc = match syntax::parse_description(tokens.clone()) {
+        Ok(desc) => desc,
+        Err(e) => {
+            let mut out = e.to_compile_error();
+            out.extend(codegen::stub::stub_from_tokens(&tokens));
+            return out;
+        }
+    };
+    match compile_desc(&desc, CodegenOptions::default()) {
         Ok(c) => {
             let mut out = c.code;
             out.extend(soft_findings(&c.design.report));
@@ -101,7 +119,11 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
         }
         Err(e) => {
             let mut out = e.to_compile_error();
-            out.extend(codegen::stub(&tokens));
+            let name = desc.entries.iter().find_map(|e| match &e.item {
+                syntax::ast::Item::Name(n) => Some(n),
+                _ => None,
+            });
+            out.extend(name.map(codegen::stub::stub).unwrap_or_default());
             out
         }
     }

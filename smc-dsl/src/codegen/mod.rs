@@ -8,15 +8,13 @@ pub mod print;
 pub mod report;
 pub mod robot;
 pub(crate) mod sim;
-mod stub;
+pub(crate) mod stub;
 
 use crate::design::Designed;
 use crate::ir::{Model, Scalar};
 use crate::sym::emit;
 use proc_macro2::TokenStream;
 use quote::quote;
-
-pub use stub::stub;
 
 /// Options of a code-generation run.
 #[derive(Clone, Copy, Debug, Default)]

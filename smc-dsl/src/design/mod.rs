@@ -17,7 +17,7 @@ pub mod smoothing;
 use crate::diag::Diagnostics;
 use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Relation, Severity};
-pub use scheme::{schemes, Design, Designed, PlantForm, Scheme};
+pub use scheme::{Design, Designed, PlantForm, Scheme};
 
 /// Design the scheme the model names. Hard check failures are errors at the construct's span.
 pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {

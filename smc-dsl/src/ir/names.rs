@@ -6,7 +6,6 @@
 //! the AST unraw identifiers ([`syn::ext::IdentExt::unraw`]); the table normalises its keys
 //! with [`unraw`] as well, for names that reach it as text.
 
-use crate::diag::SpanRange;
 use crate::sym::Id;
 use std::collections::HashMap;
 
@@ -54,8 +53,6 @@ pub struct NameEntry {
     pub kind: NameKind,
     /// Its symbol.
     pub id: Id,
-    /// Where it was declared.
-    pub span: SpanRange,
 }
 
 /// The name `text` stands for: without a leading `r#`.

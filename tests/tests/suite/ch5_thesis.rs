@@ -30,9 +30,7 @@ fn one_controller_for_both_directions() {
     // generate the same controller, names aside
     let gen = |src: &str, name: &str| {
         let c = smc_dsl::compile_str(src, Default::default()).expect("compiles");
-        let code = smc_dsl::codegen::generate(&c.model, &c.design, Default::default())
-            .expect("generates")
-            .to_string();
+        let code = c.code.to_string();
         let cut = code.find("SIM_X0").unwrap_or(code.len());
         code[..cut].replace(name, "N")
     };

@@ -79,7 +79,7 @@ fn every_verdict_follows_from_the_numbers_and_the_stated_tolerance() {
                 check.tolerance
             );
             // a decided check states no tolerance: its pass needs a margin that is not negative
-            if check.pass && check.relation == smc_dsl::design::Relation::Decided {
+            if check.pass && check.relation == smc_dsl::Relation::Decided {
                 assert!(
                     check.margin.is_nan() || check.margin >= 0.0,
                     "{name} {}: passes with margin {}",
@@ -115,11 +115,8 @@ fn smoothing_gain_checks_are_labelled_by_how_beta_was_obtained() {
             .map(|k| k.kind)
             .unwrap_or_else(|| panic!("no {id}"))
     };
-    assert_eq!(kind("reaching.gain"), smc_dsl::design::CheckKind::Interval);
-    assert_eq!(
-        kind("sat.outside_gain"),
-        smc_dsl::design::CheckKind::Interval
-    );
+    assert_eq!(kind("reaching.gain"), smc_dsl::CheckKind::Interval);
+    assert_eq!(kind("sat.outside_gain"), smc_dsl::CheckKind::Interval);
 }
 
 /// An unbounded β names the sub-expression where the bound is lost (here a bound that divides

@@ -4,7 +4,7 @@
 
 use crate::ir::Model;
 use crate::program::{
-    Binding, ConstValue, Elem, Expr, Init, Len, LocalId, ProgramBuilder, RegId, Stmt, Ty, Var,
+    Binding, ConstValue, Elem, Expr, Init, Len, LocalId, ProgramBuilder, Stmt, Ty, Var,
 };
 
 /// A program under construction for a model, with the reference-model statements a scheme puts
@@ -102,14 +102,6 @@ impl ModelProgram {
     /// The statements that close the sample (advance the reference model).
     pub fn epilogue(&self) -> Vec<Stmt> {
         self.epilogue.clone()
-    }
-
-    /// The reference model's state register, when there is one.
-    pub fn reference_register(&self) -> Option<RegId> {
-        self.prologue.first().and_then(|s| match s {
-            Stmt::Unpack(_, Expr::Var(Var::Reg(r))) => Some(*r),
-            _ => None,
-        })
     }
 }
 

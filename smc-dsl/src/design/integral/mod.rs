@@ -47,8 +47,6 @@ use nalgebra::DMatrix;
 use plant::{plant_parts, PlantParts};
 use roles::{bound_of, err, list, role, roles};
 
-pub use nn::nn_bound;
-
 /// Which sliding surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SurfaceForm {

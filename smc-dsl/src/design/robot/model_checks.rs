@@ -48,62 +48,6 @@ fn boxes(m: &Model) -> Vec<(Id, Interval)> {
     v
 }
 
-/// Whether `e > 0` on the whole box, by interval evaluation with bisection of the widest
-/// dimension. Returns (proved, lowest lower bound seen on an unresolved box or the minimum of
-/// the lower bounds).
-pub fn prove_positive(a: &Arena, e: Id, dom: &[(Id, Interval)]) -> (bool, f64) {
-    let vars: Vec<(Id, Interval)> = dom
-        .iter()
-        .copied()
-        .filter(|(s, i)| a.depends_on(e, *s) && i.width() > 0.0)
-        .collect();
-    let fixed: Vec<(Id, Interval)> = dom.to_vec();
-    let mut stack = vec![vars.iter().map(|v| v.1).collect::<Vec<_>>()];
-    let mut visited = 0;
-    let mut lowest = f64::INFINITY;
-    while let Some(b) = stack.pop() {
-        visited += 1;
-        if visited > MAX_BOXES {
-            return (false, lowest.min(f64::NEG_INFINITY));
-        }
-        let env = |s: Id| {
-            vars.iter()
-                .position(|v| v.0 == s)
-                .map(|k| b[k])
-                .or_else(|| fixed.iter().find(|f| f.0 == s).map(|f| f.1))
-        };
-        let Ok(v) = a.eval_interval(e, &env) else {
-            return (false, f64::NAN);
-        };
-        if v.lo > 0.0 {
-            lowest = lowest.min(v.lo);
-            continue;
-        }
-        // a point evaluation at the box centre refutes
-        let mid = |s: Id| env(s).map(|i| i.mid());
-        if let Ok(c) = a.eval(e, &mid) {
-            if c <= 0.0 {
-                return (false, c);
-            }
-        }
-        let Some((k, _)) = b
-            .iter()
-            .enumerate()
-            .max_by(|x, y| (x.1.width()).total_cmp(&y.1.width()))
-        else {
-            return (false, v.lo);
-        };
-        let (l, r) = b[k].split();
-        let mut bl = b.clone();
-        bl[k] = l;
-        let mut br = b;
-        br[k] = r;
-        stack.push(bl);
-        stack.push(br);
-    }
-    (true, lowest)
-}
-
 /// Interval Cholesky of M over each box of a bisection of `dom`: (proved, smallest pivot² lower
 /// bound over the proved boxes, or a refuting value ≤ 0).
 pub fn prove_posdef(a: &Arena, mass: &[Vec<Id>], dom: &[(Id, Interval)]) -> (bool, f64) {
@@ -269,35 +213,6 @@ fn plain_cholesky_min_pivot(m: &[Vec<f64>]) -> Option<f64> {
         }
     }
     Some(low)
-}
-
-/// Determinant of a small symbolic matrix by cofactor expansion.
-pub fn det(a: &mut Arena, m: &[Vec<Id>]) -> Id {
-    let n = m.len();
-    if n == 1 {
-        return m[0][0];
-    }
-    let mut acc = a.num(0.0);
-    for j in 0..n {
-        let minor: Vec<Vec<Id>> = m[1..]
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .enumerate()
-                    .filter(|(k, _)| *k != j)
-                    .map(|(_, &x)| x)
-                    .collect()
-            })
-            .collect();
-        let d = det(a, &minor);
-        let t = a.mul(m[0][j], d);
-        acc = if j % 2 == 0 {
-            a.add(acc, t)
-        } else {
-            a.sub(acc, t)
-        };
-    }
-    acc
 }
 
 fn simplified(a: &mut Arena, e: Id) -> Id {

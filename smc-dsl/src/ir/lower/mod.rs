@@ -127,7 +127,6 @@ impl Cx {
                     NameEntry {
                         kind: NameKind::Error,
                         id,
-                        span,
                     },
                 );
                 Symbol { name: n, id, span }
@@ -168,7 +167,6 @@ impl Cx {
                     NameEntry {
                         kind: NameKind::Reference,
                         id,
-                        span: s.span,
                     },
                 );
                 Symbol {
@@ -306,7 +304,7 @@ impl Cx {
         {
             self.diags.error(span, format!("`{name}` is reserved (generated code or a function uses it); choose another name"));
         }
-        if let Err(prev) = self.names.declare(name, NameEntry { kind, id, span }) {
+        if let Err(prev) = self.names.declare(name, NameEntry { kind, id }) {
             let what = if prev.kind == NameKind::Time
                 || prev.kind == NameKind::Sigma
                 || prev.kind == NameKind::Error
