@@ -3,9 +3,8 @@
 /// Result of the Routh test of `λ^m + a_{m-1}λ^{m-1} + … + a_0`.
 #[derive(Clone, Debug)]
 pub struct RouthResult {
-    /// Whether every root has negative real part.
-    pub hurwitz: bool,
-    /// The smallest entry of the first column (positive iff Hurwitz, for a monic polynomial).
+    /// The smallest entry of the first column: positive iff every root has negative real part
+    /// (+∞ for the empty polynomial, ≤ 0 for a zero or non-finite entry).
     pub min_first_column: f64,
 }
 
@@ -19,7 +18,6 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
     if m == 0 {
         // σ = e_1 alone: the sliding dynamics has order zero, trivially stable.
         return RouthResult {
-            hurwitz: true,
             min_first_column: f64::INFINITY,
         };
     }
@@ -34,7 +32,6 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
         let (a, b) = (&rows[rows.len() - 2], &rows[rows.len() - 1]);
         if b[0] == 0.0 || !b[0].is_finite() {
             return RouthResult {
-                hurwitz: false,
                 min_first_column: 0.0f64.min(b[0]),
             };
         }
@@ -50,9 +47,13 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
         first.push(next[0]);
         rows.push(next);
     }
-    let min = first.iter().copied().fold(f64::INFINITY, f64::min);
+    // `f64::min` skips NaN: a non-finite entry (a NaN coefficient) is a failed test, not a pass
+    let min = if first.iter().all(|v| v.is_finite()) {
+        first.iter().copied().fold(f64::INFINITY, f64::min)
+    } else {
+        0.0
+    };
     RouthResult {
-        hurwitz: min > 0.0 && min.is_finite(),
         min_first_column: min,
     }
 }
@@ -61,24 +62,31 @@ pub fn routh(coeffs: &[f64]) -> RouthResult {
 mod tests {
     use super::routh;
 
+    fn hurwitz(c: &[f64]) -> bool {
+        routh(c).min_first_column > 0.0
+    }
+
     #[test]
     fn first_order() {
-        assert!(routh(&[5.0]).hurwitz);
-        assert!(!routh(&[-5.0]).hurwitz);
-        assert!(!routh(&[0.0]).hurwitz);
+        assert!(hurwitz(&[5.0]));
+        assert!(!hurwitz(&[-5.0]));
+        assert!(!hurwitz(&[0.0]));
+        // a NaN coefficient is no pass (f64::min would skip it)
+        assert!(!hurwitz(&[f64::NAN, 1.0]));
+        assert!(!hurwitz(&[f64::NAN]));
     }
 
     #[test]
     fn second_and_third_order() {
         // (λ+1)(λ+2) = λ² + 3λ + 2
-        assert!(routh(&[2.0, 3.0]).hurwitz);
+        assert!(hurwitz(&[2.0, 3.0]));
         // λ² − λ + 2 has roots with positive real part
-        assert!(!routh(&[2.0, -1.0]).hurwitz);
+        assert!(!hurwitz(&[2.0, -1.0]));
         // (λ+1)³ = λ³ + 3λ² + 3λ + 1
-        assert!(routh(&[1.0, 3.0, 3.0]).hurwitz);
+        assert!(hurwitz(&[1.0, 3.0, 3.0]));
         // λ³ + λ² + λ + 2: a1 a2 = 1 < a0 = 2 → unstable
-        assert!(!routh(&[2.0, 1.0, 1.0]).hurwitz);
+        assert!(!hurwitz(&[2.0, 1.0, 1.0]));
         // λ³ + λ² + 4λ + 4 has roots ±2j: on the axis → not Hurwitz
-        assert!(!routh(&[4.0, 4.0, 1.0]).hurwitz);
+        assert!(!hurwitz(&[4.0, 4.0, 1.0]));
     }
 }
