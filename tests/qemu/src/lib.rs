@@ -109,6 +109,15 @@ fn emit(sink: &mut impl Sink, name: &str, k: u32, fault: u32, vals: &[f32]) {
     sink.line(l.as_str());
 }
 
+/// Runs one `step()` in a function of its own, never inlined into [`run`]: its instruction
+/// count then depends on that controller alone, not on how LLVM allocates registers in the
+/// 24 KB `run` that would otherwise inline every controller (there an unchanged hand-written
+/// baseline moved by 2.4 % when other controllers changed). The count includes the call.
+#[inline(never)]
+fn isolated<O>(f: impl FnOnce() -> O) -> O {
+    f()
+}
+
 /// A controller with two measured states and scalar outputs (chapters 4 and 6).
 macro_rules! siso2 {
     ($sink:expr, $ty:ident, $name:literal, $ts:expr) => {{
@@ -120,7 +129,7 @@ macro_rules! siso2 {
             let t = k as f32 * $ts;
             let x = [r.next(-2.0, 2.0), r.next(-2.0, 2.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             emit(
                 sink,
@@ -157,7 +166,7 @@ pub fn run(sink: &mut impl Sink) {
             let t = k as f32 * 1e-3;
             let x = [r.next(-1.0, 1.0), r.next(-1.0, 1.0), r.next(-2.0, 2.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             emit(
                 sink,
@@ -181,7 +190,7 @@ pub fn run(sink: &mut impl Sink) {
                 r.next(-1.0, 1.0),
             ];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             let v = [o.u[0], o.u[1], o.sigma[0], o.sigma[1], o.u_c[0], o.u_c[1]];
             emit(sink, "HinfEx2", k, o.fault as u32, &v);
@@ -196,7 +205,7 @@ pub fn run(sink: &mut impl Sink) {
             let q = [r.next(-0.5, 1.5), r.next(-0.5, 1.5)];
             let dq = [r.next(-3.0, 3.0), r.next(-3.0, 3.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(q), &black_box(dq)));
+            let o = black_box(isolated(|| c.step(t, &black_box(q), &black_box(dq))));
             sink.end();
             let v = [
                 o.u[0], o.u[1], o.sigma[0], o.sigma[1], o.k[0], o.k[1], o.uv[0], o.uv[1],
@@ -218,7 +227,7 @@ pub fn run(sink: &mut impl Sink) {
             let t = k as f32 * 1e-4;
             let x = [r.next(-0.5, 1.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             emit(
                 sink,
@@ -241,7 +250,7 @@ pub fn run(sink: &mut impl Sink) {
             let t = k as f32 * 1e-3;
             let x = [r.next(-2.0, 2.0), r.next(-2.0, 2.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             emit(
                 sink,
@@ -260,7 +269,7 @@ pub fn run(sink: &mut impl Sink) {
             let t = k as f32 * 1e-3;
             let x = [r.next(-1.0, 1.0), r.next(-1.0, 1.0), r.next(-2.0, 2.0)];
             sink.begin();
-            let o = black_box(c.step(t, &black_box(x)));
+            let o = black_box(isolated(|| c.step(t, &black_box(x))));
             sink.end();
             emit(
                 sink,

@@ -393,11 +393,15 @@ pub fn robot_program(
         };
         body.push(Stmt::Let(psat[i], v));
     }
-    // the unsaturated u too: a NaN or ±∞ torque must be a fault, not clamped to a limit
+    // The unsaturated u: a NaN or ±∞ torque must be a fault, not clamped to a limit. What a
+    // finite u implies needs no check of its own (each one costs instructions on the M4F):
+    // - ψ(u) is a clamp to finite limits (or u itself), so it is finite;
+    // - u = u_c + k·s + u_v with s ∈ [−1, 1] finite (sign, sat and the relay of (7.10) are
+    //   comparisons or clamps, finite even at a NaN σ): a sum with an infinite or NaN term is
+    //   never finite, and k·s is not finite for an infinite k (∞·0 is NaN), so k is finite.
+    // σ (stored for the crossing test) and Γ1 (the LPF1 input) are not implied by u.
     let mut finite = u.clone();
-    finite.extend(&psat);
     finite.extend(&sig);
-    finite.extend(&kk);
     finite.extend(&g1);
     body.push(Stmt::FaultUnless(all_finite(&finite)));
     body.extend(commit);
