@@ -37,6 +37,7 @@ pub mod report;
 pub mod sim;
 pub mod switching;
 pub mod table;
+pub mod time;
 pub mod vector;
 
 pub use error::ParamError;

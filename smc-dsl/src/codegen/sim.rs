@@ -85,7 +85,7 @@ fn disturbance_fn(
     let mut chain = block(m, &variants[0])?;
     for (sg, v) in surges.iter().zip(&variants[1..]) {
         let b = block(m, v)?;
-        let at = lit(sg.at, Scalar::F64)?;
+        let at = lit(smc_runtime::time::onset(sg.at, m.sample_time), Scalar::F64)?;
         chain = quote!(if t >= #at #b else #chain);
     }
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
@@ -158,7 +158,8 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         .map(|i| format_ident!("__dx{i}"))
         .collect();
     body = quote!({ #body [#(#dx),*] });
-    // surges in time order: the latest one whose time has passed is in force
+    // surges in time order: the latest one whose time has passed is in force, "passed" by the
+    // one sample-boundary rule of `smc_runtime::time`
     let mut chain = body;
     for (sg, after) in surges.iter().zip(&afters) {
         let outs: Vec<(String, Id)> = after
@@ -167,7 +168,7 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
             .map(|(i, &r)| (format!("__dx{i}"), r))
             .collect();
         let b = emit_block(&m, &outs, s, &leaves)?;
-        let at = lit(sg.at, s)?;
+        let at = lit(smc_runtime::time::onset(sg.at, m.sample_time), s)?;
         chain = quote!(if t >= #at { #b [#(#dx),*] } else #chain);
     }
     let x0 = spec.x0.iter().map(|v| f64_tokens(*v));

@@ -680,6 +680,7 @@ fn call(block: Call, a: &[Value]) -> Result<Value, MachineError> {
         Call::Sat => Value::Real(sw::sat(r(0)?, r(1)?)),
         Call::Zinober => Value::Real(sw::zinober(r(0)?, r(1)?)),
         Call::NewFractionalUnit => Value::Real(sw::new_fractional_unit(r(0)?, r(1)?, r(2)?)),
+        Call::Onset => Value::Real(smc_runtime::time::onset(r(0)?, r(1)?)),
         Call::Unit | Call::Norm => {
             let v = match a.first() {
                 Some(Value::Reals(v)) => v.as_slice(),

@@ -47,7 +47,7 @@ impl Truth {
                         }
                     }
                     let rhs = true_plant(model, &spec, &dist).map_err(InterpError::Eval)?;
-                    phases.push((sg.at, rhs));
+                    phases.push((smc_runtime::time::onset(sg.at, model.sample_time), rhs));
                 }
                 Ok(Truth::Ode(phases))
             }
@@ -77,7 +77,7 @@ impl Truth {
                             *slot = v;
                         }
                     }
-                    phases.push((sg.at, p));
+                    phases.push((smc_runtime::time::onset(sg.at, model.sample_time), p));
                 }
                 Ok(Truth::Robot { bias, phases })
             }

@@ -73,6 +73,9 @@ pub enum Call {
     Unit,
     /// `vector::norm(&v)`: the Euclidean norm without spurious overflow.
     Norm,
+    /// `time::onset(τ, T_s)`: the earliest sampled time that counts as reaching the threshold τ
+    /// (the one sample-boundary rule of every time threshold).
+    Onset,
 }
 
 impl Call {
@@ -80,7 +83,7 @@ impl Call {
     pub fn arity(self) -> usize {
         match self {
             Call::Sign | Call::Unit | Call::Norm => 1,
-            Call::Sat | Call::Zinober => 2,
+            Call::Sat | Call::Zinober | Call::Onset => 2,
             Call::NewFractionalUnit => 3,
         }
     }

@@ -201,6 +201,7 @@ impl Printer<'_> {
             }
             Call::Unit => quote!(::smc_runtime::vector::unit(&#(#a),*)),
             Call::Norm => quote!(::smc_runtime::vector::norm(&#(#a),*)),
+            Call::Onset => quote!(::smc_runtime::time::onset(#(#a),*)),
         })
     }
 

@@ -775,6 +775,15 @@ fn call_range(c: Call, args: &[Val]) -> Val {
                 _ => Val::Real(Interval::ENTIRE),
             }
         }
+        // τ − max(10⁻⁶·|T_s|, 8ε|τ|): within [τ − 10⁻⁶|T_s| − 8ε|τ|, τ] (ε of f32, the coarser)
+        Call::Onset => match (args.first().map(Val::real), args.get(1).map(Val::real)) {
+            (Some(t), Some(ts)) => {
+                let tol = ts.mag() * smc_runtime::time::SAMPLE_FRACTION
+                    + t.mag() * f64::from(f32::EPSILON) * smc_runtime::time::ULPS;
+                Val::Real(Interval::new(t.lo - tol, t.hi))
+            }
+            _ => Val::Real(Interval::ENTIRE),
+        },
         Call::Unit => match args.first() {
             Some(Val::Arr(xs)) => Val::Arr(vec![Val::Real(unit); xs.len()]),
             _ => Val::Other,

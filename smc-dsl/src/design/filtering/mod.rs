@@ -493,6 +493,8 @@ fn filtering_program(
         Reaching::Detect { .. } => None,
     };
     let t_r = b.real_reg("t_r", 0.0);
+    // the sample from which t_r counts as reached (`smc_runtime::time::onset`)
+    let t_on = started.map(|_| b.real_reg("t_on", 0.0));
     let sliding = b.bool_reg("sliding", false);
     let u_v = b.real_reg("u_v", 0.0);
     let k = b.real_reg("k", d.k0);
@@ -512,8 +514,8 @@ fn filtering_program(
         (u_c, d.u_c),
         (rho, d.rho),
     ]));
-    match (d.reaching, started) {
-        (Reaching::WorstCaseBound, Some(started)) => {
+    match (d.reaching, started, t_on) {
+        (Reaching::WorstCaseBound, Some(started), Some(t_on)) => {
             // §2.3 A: t_r = |σ(0)|/(βk|ρ|min) from the first sample
             body.push(Stmt::If(
                 Expr::reg(started).not(),
@@ -523,15 +525,22 @@ fn filtering_program(
                         t_r,
                         Expr::time().add(abs_sigma().mul(Expr::Real(1.0 / (d.beta_k * d.rho_min)))),
                     ),
+                    Stmt::Set(
+                        t_on,
+                        Expr::call(
+                            crate::program::Call::Onset,
+                            vec![Expr::reg(t_r), Expr::Real(m.sample_time)],
+                        ),
+                    ),
                 ],
                 Vec::new(),
             ));
             body.push(Stmt::Let(
                 reached,
-                Expr::time().bin(crate::program::Bin::Ge, Expr::reg(t_r)),
+                Expr::time().bin(crate::program::Bin::Ge, Expr::reg(t_on)),
             ));
         }
-        (Reaching::Detect { eps }, _) => {
+        (Reaching::Detect { eps }, ..) => {
             body.push(Stmt::Let(
                 reached,
                 abs_sigma().bin(crate::program::Bin::Le, Expr::Real(eps)),
