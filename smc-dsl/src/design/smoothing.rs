@@ -295,14 +295,15 @@ pub fn smoothing_checks(
                     .hard()
                     .span(span),
             );
-            // P3: g(σ) = (σ² + δ1σ)/(σ² + 2δσ + δ²) for σ > 0: numerator and denominator are monic
-            // quadratics, so lim g = 1 whatever δ, δ1 — the ratio of leading coefficients.
+            // P3: g(σ) = (σ² + δ1σ)/(σ² + 2δσ + δ²) for σ > 0, so g − 1 = ((δ1 − 2δ)σ − δ²)/(σ + δ)²
+            // → 0: k3 = k·g → k. Checked on the function the generated code calls, far out.
+            let (far, deviation, allowed) = p3_far_out(delta, delta1);
             checks.push(
-                Check::equal(1.0, 1.0, 0.0)
+                Check::at_least(allowed, deviation)
                     .id("prop6.1.P3")
                     .reference("Proposition 6.1 P3")
-                    .statement("k3 → k as |σ| → ∞ (leading-coefficient ratio of g(σ) = 1)")
-                    .kind(CheckKind::Exact)
+                    .statement(&format!("k3 → k as |σ| → ∞: |g(±S) ∓ 1| of the runtime function at S = {far:e} is within |(δ1 − 2δ)S − δ²|/(S + δ)² (which → 0) plus rounding"))
+                    .kind(CheckKind::Sampled)
                     .hard()
                     .span(span),
             );
@@ -346,6 +347,17 @@ pub fn smoothing_checks(
 }
 
 /// One-sided difference quotients of −k·s(σ) at σ = 0 with step 1e-7·δ.
+/// Proposition 6.1 P3 on the implementation: at S = 10⁶(δ + δ1) the deviation max |g(±S) ∓ 1|
+/// of the runtime function, against the algebraic |(δ1 − 2δ)S − δ²|/(S + δ)² plus 8 ulps.
+fn p3_far_out(delta: f64, delta1: f64) -> (f64, f64, f64) {
+    let far = 1e6 * (delta + delta1);
+    let g = |s: f64| smc_runtime::switching::new_fractional_unit(s, delta, delta1);
+    let deviation = (g(far) - 1.0).abs().max((g(-far) + 1.0).abs());
+    let exact =
+        ((delta1 - 2.0 * delta) * far - delta * delta).abs() / ((far + delta) * (far + delta));
+    (far, deviation, exact + 8.0 * f64::EPSILON)
+}
+
 fn one_sided_slopes(sw: &Switching, k: f64) -> (f64, f64) {
     let delta = match *sw {
         Switching::NewFractional { delta, .. } | Switching::Zinober { delta, .. } => delta,
@@ -355,4 +367,27 @@ fn one_sided_slopes(sw: &Switching, k: f64) -> (f64, f64) {
     let h = 1e-7 * delta;
     let u = |s: f64| -k * sw.eval(s);
     ((u(0.0) - u(-h)) / h, (u(h) - u(0.0)) / h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p3_measures_the_runtime_function_far_out() {
+        // §6.4: δ = 0.01, α = 0.1, δ1 = 2δ + δ²/α
+        let (delta, alpha) = (0.01, 0.1);
+        let delta1 = 2.0 * delta + delta * delta / alpha;
+        let (far, deviation, allowed) = p3_far_out(delta, delta1);
+        assert!(far > 1e3);
+        // the deviation is the algebraic remainder (δ1 − 2δ)/S, not a constant 1 against 1
+        assert!(
+            deviation > 0.0 && deviation <= allowed,
+            "{deviation} {allowed}"
+        );
+        assert!((deviation - (delta1 - 2.0 * delta) / far).abs() < 1e-12);
+        // a δ1 far from (6.9) still converges: P3 holds for every δ1 ≥ 0
+        let (_, dev, ok) = p3_far_out(delta, 0.0);
+        assert!(dev <= ok);
+    }
 }
