@@ -41,8 +41,10 @@ pub struct Certificate {
     pub holds: bool,
 }
 
-/// Eigenvalues of a symmetric matrix (ascending) with the error bound above.
-pub(crate) fn sym_eigs(f: &DMatrix<f64>) -> (Vec<f64>, f64) {
+/// Eigenvalues of the symmetric part `(F + Fᵀ)/2` of `f`, ascending, with the
+/// floating-point error bound `8·n·ε·‖F‖_F` on each of them (the bound of
+/// [`ConstraintCheck::eig_error_bound`], see the module docs).
+pub fn sym_eigs(f: &DMatrix<f64>) -> (Vec<f64>, f64) {
     let n = f.nrows();
     let sym = (f + f.transpose()) * 0.5;
     let mut ev: Vec<f64> = SymmetricEigen::new(sym.clone())

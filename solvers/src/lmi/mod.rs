@@ -13,8 +13,8 @@
 //! residuals and an independent [`Certificate`]: the eigenvalues of every
 //! constraint matrix re-evaluated from the expressions at the returned point
 //! (nalgebra's `SymmetricEigen`, no packing involved), with the margin each one
-//! achieves. [`riccati`] states the thesis' Riccati inequalities (3.25)/(4.15)
-//! as LMIs and searches the smallest attenuation level ρ.
+//! achieves ([`sym_eigs`] is that eigenvalue routine, for callers who check
+//! their own matrices the same way).
 //!
 //! Problem-construction mistakes (shape mismatches, a non-symmetric LMI,
 //! non-finite data) are [`LmiError`]s.
@@ -22,11 +22,10 @@
 mod assemble;
 mod certify;
 mod expr;
-pub mod riccati;
 mod solve;
 
 pub use assemble::{smat, svec};
-pub use certify::{Certificate, ConstraintCheck};
+pub use certify::{sym_eigs, Certificate, ConstraintCheck};
 pub use expr::{LinExpr, MatExpr, ScalarVar, SymVar};
 pub use solve::{LmiSolution, LmiStatus, Residuals, SolveOptions};
 

@@ -1,7 +1,8 @@
 //! Continuous algebraic Riccati equation `AᵀX + XA − XSX + Q = 0`.
 //!
-//! `S` and `Q` symmetric; `S` may be indefinite (the H∞ forms of thesis
-//! chapters 3 and 4, see [`thesis`]). The solver returns the *stabilising*
+//! `S` and `Q` symmetric; `S` may be indefinite (H∞-type problems, where a
+//! disturbance term enters `S` with a negative sign; `smc-dsl` states the
+//! thesis' forms (3.25)/(4.15) this way). The solver returns the *stabilising*
 //! solution (`A − SX` Hurwitz) when one exists, by
 //!
 //! 1. symplectic balancing of the Hamiltonian `[[A, −S], [−Q, −Aᵀ]]`
@@ -35,7 +36,6 @@ pub mod ordered_schur;
 pub mod refine;
 mod residual;
 pub mod sign;
-pub mod thesis;
 
 use crate::lyapunov::{fro, symmetrise, to_faer, to_nalgebra};
 use faer::{Mat, MatRef};

@@ -9,8 +9,6 @@ mod freq;
 mod interval;
 mod lapack;
 mod lmi;
-mod lmi_riccati;
 mod lyapunov;
 mod riccati_fixtures;
 mod riccati_status;
-mod riccati_thesis;

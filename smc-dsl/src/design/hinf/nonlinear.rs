@@ -21,17 +21,17 @@ use super::domain_of;
 use super::riccati::{w_bar, Data};
 use crate::design::checks::{Check, CheckKind, Derived};
 use crate::design::common::reference::{self, horizon};
+use crate::design::common::riccati::care::scalar_bound;
+use crate::design::common::riccati::lmi::{
+    min_feasible_rho_points, riccati_inequality_lmi_points, riccati_residual, RhoSearch,
+    RiccatiLmiOptions, RiccatiPoint,
+};
 use crate::design::jacobian_hull::{self, Hull, HullError, MAX_VARYING};
 use crate::diag::Diagnostics;
 use crate::ir::{Model, Reference};
 use crate::sym::Id;
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
-use solvers::lmi::riccati::{
-    min_feasible_rho_points, riccati_inequality_lmi_points, riccati_residual, RhoSearch,
-    RiccatiLmiOptions, RiccatiPoint,
-};
-use solvers::riccati::thesis::scalar_bound;
 
 /// The interval hull of ∂f1/∂x1 over the domain, or a spanned error saying what to change.
 pub fn g1_hull(m: &mut Model, diags: &mut Diagnostics, c: &Cascade) -> Option<Hull> {

@@ -1,10 +1,10 @@
 //! Unit tests of the nonlinear-f1 `hinf` design: the Jacobian hull, the vertex LMI and its
 //! certificate, the reference-in-domain check, ζ with f1(x1d, t), and the errors.
 
+use crate::design::common::riccati::lmi::{riccati_residual, RiccatiPoint};
 use crate::design::Design;
 use crate::{compile_str, CodegenOptions};
 use nalgebra::dmatrix;
-use solvers::lmi::riccati::{riccati_residual, RiccatiPoint};
 
 fn src(plant1: &str, reference: &str, domain: &str) -> String {
     format!(

@@ -7,15 +7,16 @@
 use super::schedule::{self, ScheduleError};
 use super::{bound, cascade::Cascade, domain_of, enclose, PMat};
 use crate::design::checks::{Check, CheckKind, Derived};
+use crate::design::common::riccati::care::{scalar_bound, solve_thesis_riccati};
+use crate::design::common::riccati::lmi::{
+    min_feasible_rho, riccati_inequality_lmi, riccati_residual, RhoSearch, RiccatiLmiOptions,
+    RiccatiPoint,
+};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::Id;
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
-use solvers::lmi::riccati::{
-    min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
-};
-use solvers::riccati::thesis::{scalar_bound, solve_thesis_riccati};
 
 /// What both designs of P read.
 pub struct Data<'a> {
@@ -128,7 +129,7 @@ pub fn static_p(
                 },
                 &RiccatiLmiOptions::default(),
             );
-            let at = solvers::lmi::riccati::riccati_inequality_lmi(
+            let at = riccati_inequality_lmi(
                 &g1,
                 &b1,
                 r1,

@@ -29,10 +29,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::bound::eig_upper;
+use crate::design::common::riccati::care::solve_thesis_riccati;
 use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
 use solvers::interval::Interval;
-use solvers::riccati::thesis::solve_thesis_riccati;
 
 /// Bisection depth of a cell during certification (2^6 = 64 sub-cells at most).
 pub const MAX_DEPTH: u32 = 6;

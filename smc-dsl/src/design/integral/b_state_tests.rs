@@ -2,10 +2,10 @@
 //! bound satisfies (4.15) with the true B(e) at sampled points, a P solved at the midpoint B0 only
 //! does not (so the bound is what makes it sound), and the design's κ uses B(e) per sample.
 
+use crate::design::common::riccati::lmi::{riccati_inequality_lmi, riccati_residual, RiccatiPoint};
 use crate::design::Design;
 use crate::{compile_str, CodegenOptions, Compiled};
 use nalgebra::{dmatrix, DMatrix};
-use solvers::lmi::riccati::{riccati_inequality_lmi, riccati_residual, RiccatiPoint};
 
 /// §4.4 with b(e) = [0, 1 + 0.1 sin e1]ᵀ.
 fn src(rho: f64, r: f64) -> String {

@@ -9,14 +9,14 @@ use super::nn::nn_bound;
 use super::nonlinear;
 use super::roles::err;
 use crate::design::checks::{Check, CheckKind, Derived};
+use crate::design::common::riccati::lmi::{
+    min_feasible_rho_points, riccati_inequality_lmi, riccati_inequality_lmi_points,
+    riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
+};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::sym::Id;
 use nalgebra::DMatrix;
-use solvers::lmi::riccati::{
-    min_feasible_rho_points, riccati_inequality_lmi, riccati_inequality_lmi_points,
-    riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
-};
 
 /// What the LMI step needs from the rest of the design.
 pub(super) struct LmiInput<'a> {

@@ -1,6 +1,7 @@
 //! Unit tests of the chapter-4 design: extraction of f, B, E and the roles, the NNᵀ bound, the
 //! LMI and its errors.
 
+use crate::design::common::riccati::lmi::{riccati_residual, RiccatiPoint};
 use crate::design::Design;
 use crate::{compile_str, CodegenOptions};
 
@@ -37,13 +38,13 @@ fn section_4_4_design_is_certified() {
     let p = d.p.clone().expect("P");
     // P satisfies (4.15) with the exact NNᵀ = [[1, −½], [−½, ¼]] too
     let w = nalgebra::dmatrix![1.0, -0.5; -0.5, 0.25];
-    let pt = solvers::lmi::riccati::RiccatiPoint {
+    let pt = RiccatiPoint {
         g: nalgebra::dmatrix![0.0, 1.0; -2.0, -4.0],
         b: nalgebra::dmatrix![0.0; 1.0],
         r: 0.1,
         w,
     };
-    let res = solvers::lmi::riccati::riccati_residual(&p, &pt, 1.2);
+    let res = riccati_residual(&p, &pt, 1.2);
     assert!(res.symmetric_eigen().eigenvalues.max() < 0.0);
 }
 

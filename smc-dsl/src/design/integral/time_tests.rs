@@ -2,10 +2,12 @@
 //! the time range, checked against (4.15) at sampled times with the true F(t); f(0, t) ≠ 0 and an
 //! unbounded hull are errors.
 
+use crate::design::common::riccati::lmi::{
+    riccati_inequality_lmi, riccati_residual, RiccatiLmiOptions, RiccatiPoint,
+};
 use crate::design::Design;
 use crate::{compile_str, CodegenOptions, Compiled};
 use nalgebra::dmatrix;
-use solvers::lmi::riccati::{riccati_residual, RiccatiPoint};
 
 fn src(f2: &str, domain_t: &str) -> String {
     format!(
@@ -73,10 +75,10 @@ fn time_varying_f_is_certified_at_every_sampled_time() {
         "(4.15) violated at a sampled t: λ_max = {worst}"
     );
     // the hull matters: a P solved at the centre F (sin t = 0) only violates (4.15) at some t
-    let opts = solvers::lmi::riccati::RiccatiLmiOptions::default();
+    let opts = RiccatiLmiOptions::default();
     let centre = dmatrix![0.0, 1.0; -2.0, -4.0];
     let b = dmatrix![0.0; 1.0];
-    let pc = solvers::lmi::riccati::riccati_inequality_lmi(
+    let pc = riccati_inequality_lmi(
         &centre,
         &b,
         0.1,

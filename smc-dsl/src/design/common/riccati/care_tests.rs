@@ -1,8 +1,8 @@
 //! The solved P matrices printed in the thesis, reproduced to the digits
-//! printed (see `solvers::riccati::thesis` for the scaling and the CCᵀ bound).
+//! printed (see [`super::care`] for the scaling and the CCᵀ bound).
 
+use super::care::{scalar_bound, solve_thesis_riccati, thesis_terms};
 use nalgebra::{dmatrix, DMatrix};
-use solvers::riccati::thesis::{scalar_bound, solve_thesis_riccati, thesis_terms};
 use solvers::riccati::{CareError, CareStatus};
 
 /// Each entry of `p` rounds to the printed value at the printed number of

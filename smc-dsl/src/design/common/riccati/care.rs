@@ -1,4 +1,6 @@
-//! The Riccati forms of thesis chapters 3 and 4 as CARE problems.
+//! The Riccati forms of thesis chapters 3 and 4 as CARE problems for the general solver
+//! [`solvers::riccati::solve_care`] (the thesis' scaling lives here, in the design layer; the
+//! solver knows nothing of it).
 //!
 //! Inequality (3.25) (chapter 3, with `Ṗ = 0`, `G = G₁`, `B = B₁`, `r = r₁`,
 //! `ρ = ρ₁`, `C = C₁`) and (4.15) (chapter 4, with `G = F`, `C = N`) read
@@ -20,7 +22,7 @@
 //! `CCᵀ` is state dependent in the thesis (`C₁(x)`, `N(e)`); the printed
 //! designs replace it by a constant bound `c̄·I` with `c̄ ≥ λ_max(CCᵀ)`
 //! ([`scalar_bound`]). Which bound the thesis used was established by
-//! reproducing its printed `P` (see the tests `tests/riccati_thesis.rs`):
+//! reproducing its printed `P` (see the unit tests in `riccati/care_tests.rs`):
 //!
 //! * §3.5 Example 1: `C₁ = [[cos x₁₂, sin x₁₂], [sin x₁₁, cos x₁₁]]` has
 //!   `C₁C₁ᵀ = [[1, sin(x₁₁+x₁₂)], [·, 1]]`, so `λ_max(C₁C₁ᵀ) ≤ 2`; the text's
@@ -35,8 +37,8 @@
 //! In all three the factor 2 on `S` *and* on `Q` is needed: the unscaled
 //! reading `S = BBᵀ/r − CCᵀ/(4ρ²)`, `Q = I` gives a different `P`.
 
-use super::{solve_care, CareError, CareSolution};
 use nalgebra::DMatrix;
+use solvers::riccati::{solve_care, CareError, CareSolution};
 
 /// `S = 2(BBᵀ/r − CCᵀ/(4ρ²))` and `Q = 2I` of (3.25)/(4.15).
 ///

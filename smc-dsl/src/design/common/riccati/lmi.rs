@@ -1,4 +1,6 @@
-//! The thesis' Riccati inequalities (3.25) and (4.15) as LMIs.
+//! The thesis' Riccati inequalities (3.25) and (4.15) as LMIs, built on the general LMI layer
+//! [`solvers::lmi`] (the Schur form, the objective and the ρ search are design choices of the
+//! thesis' schemes and live here).
 //!
 //! With `Ṗ = 0` both read
 //!
@@ -40,9 +42,10 @@
 //! Every solution is checked in the original coordinates: `P = X⁻¹` and
 //! `λ_max(R(P))` at every point (it must be negative).
 
-use super::certify::sym_eigs;
-use super::{LinExpr, LmiError, LmiProblem, LmiSolution, MatExpr, SolveOptions};
 use nalgebra::DMatrix;
+use solvers::lmi::{
+    sym_eigs, LinExpr, LmiError, LmiProblem, LmiSolution, LmiStatus, MatExpr, SolveOptions, SymVar,
+};
 
 /// One point at which the Riccati inequality is imposed.
 #[derive(Clone, Debug, PartialEq)]
@@ -151,7 +154,7 @@ pub fn riccati_residual(p: &DMatrix<f64>, pt: &RiccatiPoint, rho: f64) -> DMatri
 }
 
 /// The Schur-form LMI block `M(X)` at one point (see the module docs).
-fn schur_block(pt: &RiccatiPoint, x: super::SymVar, rho: f64) -> Result<MatExpr, LmiError> {
+fn schur_block(pt: &RiccatiPoint, x: SymVar, rho: f64) -> Result<MatExpr, LmiError> {
     let n = x.dim();
     let xe = MatExpr::var(x);
     let gx = xe.lmul(&pt.g)?;
@@ -312,7 +315,7 @@ pub struct RhoResult {
     /// The certified solution at `rho` (or the failed one at `hi`).
     pub solution: RiccatiLmiSolution,
     /// Every ρ tried, with its status and whether it was certified.
-    pub history: Vec<(f64, super::LmiStatus, bool)>,
+    pub history: Vec<(f64, LmiStatus, bool)>,
 }
 
 /// Smallest attenuation level ρ for which the (robust) Riccati LMI is

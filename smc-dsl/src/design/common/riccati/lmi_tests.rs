@@ -1,10 +1,10 @@
 //! The thesis' Riccati inequalities as LMIs: chapter 3 Example 1 and §4.4.
 
-use nalgebra::{dmatrix, DMatrix};
-use solvers::lmi::riccati::{
+use super::lmi::{
     min_feasible_rho, riccati_inequality_lmi, riccati_residual, RhoSearch, RiccatiLmiOptions,
     RiccatiObjective, RiccatiPoint,
 };
+use nalgebra::{dmatrix, DMatrix};
 use solvers::lmi::LmiStatus;
 
 fn g1() -> DMatrix<f64> {
