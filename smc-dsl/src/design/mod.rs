@@ -17,11 +17,14 @@ pub mod smoothing;
 use crate::diag::Diagnostics;
 use crate::ir::Model;
 pub use checks::{Check, CheckKind, DesignReport, Relation, Severity};
-pub use scheme::{schemes, Design, Designed, PlantForm, Scheme};
+pub use scheme::{schemes, Design, Designed, Parsed, PlantForm, Registered, Scheme};
 
-/// Design the scheme the model names. Hard check failures are errors at the construct's span.
+/// Design the scheme the model names: find it in the registry, parse its option block into the
+/// scheme's typed options (the one place options are read; "unknown option" is reported here,
+/// once), design. Hard check failures are errors at the construct's span.
 pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let name = m.scheme.name.as_str();
+    let name = m.scheme.name.clone();
+    let name = name.as_str();
     if name.is_empty() {
         return None;
     }
@@ -54,7 +57,11 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
         diags.error(m.scheme.span, msg);
         return None;
     }
-    let mut d = s.design(m, diags)?;
+    let tree = m.scheme.options.clone();
+    let opts = options::Options::new(&tree, m.scheme.span, &format!("scheme `{name}`"));
+    let parsed = s.parse_options(&opts, m, diags);
+    opts.finish(diags);
+    let mut d = parsed?.design(m, diags)?;
     if let Err(e) = m.arena.check() {
         diags.error(m.span, format!("deriving the control law: {e}"));
         return None;

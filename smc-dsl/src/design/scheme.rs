@@ -2,8 +2,16 @@
 //! Clarabel's solver loop knows no cone by name). A scheme is one `impl Scheme` in its own
 //! module, listed once in [`schemes`]; the "unknown scheme" and wrong-plant-form messages are
 //! built from that list.
+//!
+//! A scheme has two steps, and the pipeline ([`super::design`]) runs them in order: `parse`
+//! turns the whole option block into the scheme's typed options (every "missing", "unknown",
+//! range and type error of an option is reported there, with the option's span), then `design`
+//! works from those typed options and never looks at the option tree again. The option block's
+//! [`options::Options::finish`] ("unknown option …") is called once, by the pipeline, between
+//! the two.
 
 use super::checks::DesignReport;
+use super::options;
 use super::{classic, filtering, hinf, integral, nussbaum, robot};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
@@ -29,15 +37,90 @@ impl PlantForm {
     }
 }
 
-/// A sliding-mode design scheme: from the model to a designed controller with its checks.
+/// A sliding-mode design scheme: its typed options parsed from the option block, and from the
+/// model and those options a designed controller with its checks.
+///
+/// Not object-safe (the associated `Options`); the registry stores it through [`Registered`],
+/// which every `Scheme` implements.
 pub trait Scheme: Sync {
+    /// The scheme's options, parsed and checked: what [`Scheme::design`] reads.
+    type Options;
     /// The name a description gives in `scheme: name`.
     fn name(&self) -> &'static str;
     /// The plant form it designs for.
     fn form(&self) -> PlantForm;
-    /// Design the controller; hard check failures are left in the report for the pipeline to
-    /// turn into errors, other failures are diagnostics at their span.
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed>;
+    /// Parse the whole option block `o` (`m` for what the options refer to: the number of
+    /// joints, the states an option names). Every key the scheme knows is read even after an
+    /// error, so that the pipeline's one [`options::Options::finish`] reports exactly the
+    /// unknown ones; `None` only after an error was reported.
+    fn parse(
+        &self,
+        o: &options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<Self::Options>;
+    /// Design the controller from the parsed options; hard check failures are left in the
+    /// report for the pipeline to turn into errors, other failures are diagnostics at their
+    /// span. A condition that compares an option with a derived number is checked here.
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: Self::Options,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed>;
+}
+
+/// The object-safe face of a [`Scheme`], what the registry stores (blanket-implemented for
+/// every scheme): parsing yields a [`Parsed`] that holds the typed options and designs from
+/// them, so the options' type never has to be named outside the scheme.
+pub trait Registered: Sync {
+    /// [`Scheme::name`].
+    fn name(&self) -> &'static str;
+    /// [`Scheme::form`].
+    fn form(&self) -> PlantForm;
+    /// [`Scheme::parse`], the typed options kept inside the result.
+    fn parse_options<'s>(
+        &'s self,
+        o: &options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<Box<dyn Parsed + 's>>;
+}
+
+/// A scheme with its parsed options, ready to design.
+pub trait Parsed {
+    /// [`Scheme::design`] with the options parsed before.
+    fn design(self: Box<Self>, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed>;
+}
+
+/// A scheme and its typed options.
+struct WithOptions<'s, S: Scheme> {
+    scheme: &'s S,
+    opts: S::Options,
+}
+
+impl<S: Scheme> Parsed for WithOptions<'_, S> {
+    fn design(self: Box<Self>, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+        self.scheme.design(m, self.opts, diags)
+    }
+}
+
+impl<S: Scheme> Registered for S {
+    fn name(&self) -> &'static str {
+        Scheme::name(self)
+    }
+    fn form(&self) -> PlantForm {
+        Scheme::form(self)
+    }
+    fn parse_options<'s>(
+        &'s self,
+        o: &options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<Box<dyn Parsed + 's>> {
+        let opts = self.parse(o, m, diags)?;
+        Some(Box::new(WithOptions { scheme: self, opts }))
+    }
 }
 
 /// A designed controller of any scheme: what every consumer reads (the report, the program),
@@ -72,23 +155,23 @@ pub enum Design {
 
 /// Every scheme the toolkit knows, state-space ones first, each group in the order the error
 /// messages list them.
-static SCHEMES: &[&dyn Scheme] = &[
+static SCHEMES: &[&dyn Registered] = &[
     &classic::Classic,
     &filtering::Filtering,
     &hinf::Hinf,
     &integral::Integral,
     &nussbaum::Nussbaum,
-    &robot::GAIN_SHAPED,
-    &robot::ROBOT_CLASSIC,
+    &robot::GainShaped,
+    &robot::RobotClassic,
 ];
 
 /// The registry.
-pub fn schemes() -> &'static [&'static dyn Scheme] {
+pub fn schemes() -> &'static [&'static dyn Registered] {
     SCHEMES
 }
 
 /// The scheme of a name.
-pub fn find(name: &str) -> Option<&'static dyn Scheme> {
+pub fn find(name: &str) -> Option<&'static dyn Registered> {
     SCHEMES.iter().copied().find(|s| s.name() == name)
 }
 

@@ -6,13 +6,15 @@
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::{self, BoxedDynamics};
 use super::hurwitz::routh;
-use super::options::Options;
 use super::scheme::{Design, Designed, PlantForm, Scheme};
-use super::smoothing::{parse_switching, smoothing_checks, Switching};
+use super::smoothing::{smoothing_checks, Switching};
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
 use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Arena, Id};
+
+pub mod options;
+pub use options::{ClassicOptions, Gain};
 
 /// The remedy of a surface that is not Hurwitz.
 const HURWITZ_REMEDY: &str =
@@ -38,14 +40,28 @@ pub struct ClassicDesign {
 pub struct Classic;
 
 impl Scheme for Classic {
+    type Options = ClassicOptions;
     fn name(&self) -> &'static str {
         "classic"
     }
     fn form(&self) -> PlantForm {
         PlantForm::StateSpace
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_classic(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<ClassicOptions> {
+        options::parse(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: ClassicOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_classic(m, opts, diags)
     }
 }
 
@@ -295,15 +311,14 @@ fn linear_coefficients(a: &mut Arena, sigma: Id, errors: &[Id]) -> Option<Vec<f6
 }
 
 /// Design the classic scheme: `scheme: classic { k: …, switching: … }` or `eps: …` for k = β + ε.
-pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let scheme = m.scheme.clone();
-    let opts = Options::new(&scheme.options, scheme.span, "scheme `classic`");
-    let switching = parse_switching(opts.get("switching"), scheme.span, diags);
-    let k_given = opts.optional_positive("k", diags);
-    let eps_given = opts.optional_positive("eps", diags);
-    opts.finish(diags);
+pub fn design_classic(
+    m: &mut Model,
+    opts: ClassicOptions,
+    diags: &mut Diagnostics,
+) -> Option<Designed> {
+    let scheme_span = m.scheme.span;
+    let (switching, sw_span) = (opts.switching, opts.switching_span);
     let dynamics = surface_dynamics(m, diags)?;
-    let (switching, sw_span) = switching?;
     let u_c = compensation(m, &dynamics);
     let rho = match bounds::rho_range(m, &dynamics.boxed) {
         Ok(r) => r,
@@ -332,20 +347,9 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed
         }
     };
     let (beta, beta_kind) = (eff.beta.upper, eff.beta.kind);
-    let k = match (k_given, eps_given) {
-        (Some(k), None) => k,
-        (None, Some(eps)) => beta + eps,
-        (Some(_), Some(_)) => {
-            diags.error(
-                opts.span_of("eps"),
-                "give either `k` or `eps` (k = β + ε), not both",
-            );
-            return None;
-        }
-        (None, None) => {
-            diags.error(scheme.span, "scheme `classic` needs the switching gain: `k: value`, or `eps: value` for k = β + ε (6.2)");
-            return None;
-        }
+    let k = match opts.gain {
+        Gain::K(k) => k,
+        Gain::Eps(eps) => beta + eps,
     };
     let mut checks = Vec::new();
     if let Some(c) = super::common::reference::scheme_check(m) {
@@ -385,11 +389,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed
             .statement(&reaching_statement(m, &eff))
             .kind(beta_kind)
             .hard()
-            .span(if k_given.is_some() {
-                opts.span_of("k")
-            } else {
-                opts.span_of("eps")
-            }),
+            .span(opts.gain_span),
     );
     derived.push(Derived {
         name: "k".into(),
@@ -439,7 +439,7 @@ pub fn design_classic(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed
     let program = match classic_program(m, dynamics.sigma, u_c, k, &switching, &laws) {
         Ok(p) => p,
         Err(e) => {
-            diags.error(scheme.span, e);
+            diags.error(scheme_span, e);
             return None;
         }
     };

@@ -8,12 +8,14 @@
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::{compensation, surface_dynamics};
 use super::common::bounds;
-use super::options::Options;
 use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
-use crate::diag::{Diagnostics, SpanRange};
-use crate::ir::{Model, OptionValue};
+use crate::diag::Diagnostics;
+use crate::ir::Model;
 use crate::program::{ConstValue, Expr, Program, Stmt};
 use crate::sym::Id;
+
+pub mod options;
+pub use options::{FilteringOptions, Lpf1};
 
 /// How the reaching phase ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,94 +71,48 @@ pub struct FilteringDesign {
 pub struct Filtering;
 
 impl Scheme for Filtering {
+    type Options = FilteringOptions;
     fn name(&self) -> &'static str {
         "closed_loop_filtering"
     }
     fn form(&self) -> PlantForm {
         PlantForm::StateSpace
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_filtering(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<FilteringOptions> {
+        options::parse(o, m, diags)
     }
-}
-
-fn block<'a>(
-    o: &Options<'a>,
-    key: &str,
-    diags: &mut Diagnostics,
-) -> Option<(&'a [crate::ir::SchemeOption], SpanRange)> {
-    let opt = o.get(key)?;
-    match &opt.value {
-        OptionValue::Block(_, inner) => Some((inner.as_slice(), opt.span)),
-        OptionValue::Name(n) if n == "none" => None,
-        _ => {
-            diags.error(
-                opt.span,
-                format!("`{key}` takes a block `{{ tau: …, … }}` (or `none`)"),
-            );
-            None
-        }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: FilteringOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_filtering(m, opts, diags)
     }
 }
 
 /// Design `scheme: closed_loop_filtering { lpf1: { tau, gamma? }, lpf2: { tau, gamma, kg?, q? } | none,
 /// beta_k, alpha?, reaching: worst_case_bound | detect { eps } }`.
-pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let scheme = m.scheme.clone();
-    let o = Options::new(
-        &scheme.options,
-        scheme.span,
-        "scheme `closed_loop_filtering`",
+pub fn design_filtering(
+    m: &mut Model,
+    opts: FilteringOptions,
+    diags: &mut Diagnostics,
+) -> Option<Designed> {
+    let scheme_span = m.scheme.span;
+    let (tau1, gamma1_given, lpf1_span, g1_span) = (
+        opts.lpf1.tau,
+        opts.lpf1.gamma,
+        opts.lpf1.span,
+        opts.lpf1.gamma_span,
     );
-    let lpf1 = block(&o, "lpf1", diags);
-    let lpf2 = block(&o, "lpf2", diags);
-    let beta_k = o.positive("beta_k", diags);
-    let alpha_given = o.optional_positive("alpha", diags);
-    let reaching = match o.get("reaching") {
-        None => Some(Reaching::WorstCaseBound),
-        Some(opt) => match &opt.value {
-            OptionValue::Name(n) if n == "worst_case_bound" => Some(Reaching::WorstCaseBound),
-            OptionValue::Block(n, inner) if n == "detect" => {
-                let d = Options::new(inner, opt.span, "reaching rule `detect`");
-                let eps = d.positive("eps", diags);
-                d.finish(diags);
-                eps.map(|eps| Reaching::Detect { eps })
-            }
-            _ => {
-                diags.error(
-                    opt.span,
-                    "`reaching` is `worst_case_bound` or `detect { eps: … }`",
-                );
-                None
-            }
-        },
-    };
-    o.finish(diags);
-    let Some((lpf1, lpf1_span)) = lpf1 else {
-        diags.error(scheme.span, "scheme `closed_loop_filtering` needs `lpf1: { tau: τ1, gamma: γ1 }` (2.6); γ1 may be left out to get the smallest admissible value");
-        return None;
-    };
-    let l1 = Options::new(lpf1, lpf1_span, "`lpf1`");
-    let tau1 = l1.positive("tau", diags);
-    let gamma1_given = l1.optional_positive("gamma", diags);
-    l1.finish(diags);
-    let shaping = match lpf2 {
-        None => None,
-        Some((inner, span)) => {
-            let l2 = Options::new(inner, span, "`lpf2`");
-            let tau = l2.positive("tau", diags);
-            let gamma = l2.positive("gamma", diags);
-            let kg = l2.optional_positive("kg", diags).unwrap_or(1.0);
-            let q = l2.optional_positive("q", diags).unwrap_or(1.0);
-            l2.finish(diags);
-            match (tau, gamma) {
-                (Some(tau), Some(gamma)) => Some((GainShaping { tau, gamma, kg, q }, span)),
-                _ => return None,
-            }
-        }
-    };
+    let (beta_k, alpha_given, reaching, shaping) =
+        (opts.beta_k, opts.alpha, opts.reaching, opts.lpf2);
     let dynamics = surface_dynamics(m, diags)?;
-    let (tau1, beta_k, reaching) = (tau1?, beta_k?, reaching?);
     // β0 and βd (Assumption 2.1) of the effective disturbance η_eff of [`bounds`]: every
     // uncertainty with its coefficient, and the compensation error of the nominal u_c
     if m.uncertainties.is_empty() {
@@ -215,7 +171,6 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Design
                 .span(*span),
         );
     }
-    let g1_span = l1_span_of(lpf1, "gamma", lpf1_span);
     checks.push(
         Check::at_least(gamma1, gamma1_min)
             .id("thm2.1.gamma1")
@@ -234,7 +189,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Design
             .statement("βk ≥ αβ0 with α > 1: the largest admissible α = βk/β0 exceeds 1")
             .kind(bound_kind)
             .hard()
-            .span(o.span_of("beta_k")),
+            .span(opts.beta_k_span),
     );
     if alpha_given.is_some() {
         checks.push(
@@ -244,7 +199,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Design
                 .statement("βk ≥ αβ0 for the given α")
                 .kind(bound_kind)
                 .hard()
-                .span(o.span_of("beta_k")),
+                .span(opts.beta_k_span),
         );
         checks.push(
             Check::greater(alpha, 1.0)
@@ -253,7 +208,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Design
                 .statement("α > 1")
                 .kind(CheckKind::Exact)
                 .hard()
-                .span(o.span_of("alpha")),
+                .span(opts.alpha_span),
         );
     }
     checks.push(
@@ -416,7 +371,7 @@ pub fn design_filtering(m: &mut Model, diags: &mut Diagnostics) -> Option<Design
     let program = match filtering_program(m, &d, &report.laws) {
         Ok(p) => p,
         Err(e) => {
-            diags.error(scheme.span, e);
+            diags.error(scheme_span, e);
             return None;
         }
     };
@@ -624,10 +579,4 @@ fn filtering_program(
         Expr::reg(t_r),
     );
     mp.b.finish().map_err(|e| e.to_string())
-}
-
-fn l1_span_of(opts: &[crate::ir::SchemeOption], key: &str, default: SpanRange) -> SpanRange {
-    opts.iter()
-        .find(|o| o.key == key)
-        .map_or(default, |o| o.span)
 }

@@ -26,6 +26,7 @@ pub mod b1_state;
 pub mod bound;
 pub mod cascade;
 pub mod nonlinear;
+pub mod options;
 pub mod phi;
 pub mod program;
 pub mod riccati;
@@ -33,25 +34,16 @@ pub mod schedule;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::jacobian_hull;
-use super::options::Options;
 use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::{Diagnostics, SpanRange};
-use crate::ir::{Model, OptionValue};
+use crate::ir::Model;
 use crate::sym::{Arena, Id};
 use nalgebra::DMatrix;
+pub use options::{HinfOptions, HinfSpans, R1};
 use solvers::interval::Interval;
 
 /// Default κ of a scheduled P: the nodes solve (3.25) with (1 + κ)I ([`schedule`]).
 pub const DEFAULT_MARGIN: f64 = 0.01;
-
-/// The weight r1 of (3.9).
-#[derive(Clone, Copy, Debug)]
-enum R1 {
-    /// A constant.
-    Const(f64),
-    /// An expression in the scheduling state.
-    Expr(Id),
-}
 
 /// P of (3.25) as the laws use it.
 #[derive(Clone, Debug)]
@@ -107,14 +99,28 @@ pub struct HinfDesign {
 pub struct Hinf;
 
 impl Scheme for Hinf {
+    type Options = HinfOptions;
     fn name(&self) -> &'static str {
         "hinf"
     }
     fn form(&self) -> PlantForm {
         PlantForm::StateSpace
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_hinf(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<HinfOptions> {
+        options::parse(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: HinfOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_hinf(m, opts, diags)
     }
 }
 
@@ -151,95 +157,22 @@ pub(crate) fn enclose(m: &Model, e: Id, extra: &[(Id, Interval)]) -> Result<Inte
 }
 
 /// Design the `hinf` scheme.
-pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
+pub fn design_hinf(m: &mut Model, opts: HinfOptions, diags: &mut Diagnostics) -> Option<Designed> {
     let scheme_span = m.scheme.span;
-    let opts_owned = m.scheme.options.clone();
-    let o = Options::new(&opts_owned, scheme_span, "scheme `hinf`");
-    let r1_opt = o.get("r1");
-    let rho1 = o.positive("rho1", diags);
-    let rho0 = o.positive("rho0", diags);
-    let delta = o.positive("delta", diags);
-    let eps = o.positive("eps", diags);
-    let nu = o.positive("nu", diags);
-    let eps_b2_user = o.optional_num("eps_b2", diags);
-    let phi2_user = o.optional_positive("phi2", diags);
-    let schedule_opt = o.get("schedule");
-    let kappa = o
-        .optional_positive("margin", diags)
-        .unwrap_or(DEFAULT_MARGIN);
-    // r1: a constant, or (with `schedule: x`) an expression in the scheduling state (Example 2)
-    let r1 = match r1_opt.map(|o| &o.value) {
-        Some(OptionValue::Num(v)) if *v > 0.0 => Some(R1::Const(*v)),
-        Some(OptionValue::Num(v)) => {
-            diags.error(
-                o.span_of("r1"),
-                format!("`r1` of scheme `hinf` must be positive, found {v}"),
-            );
-            None
-        }
-        Some(OptionValue::Expr(e)) if schedule_opt.is_some() => Some(R1::Expr(*e)),
-        Some(OptionValue::Expr(_)) => {
-            diags.error(o.span_of("r1"), "a state-dependent `r1` needs a state-dependent P: add `schedule: x11` (the null-space state r1 and C1·C1ᵀ depend on; P(x11) is then solved on a grid and interpolated, thesis Example 2), or give a positive constant");
-            None
-        }
-        Some(_) => {
-            diags.error(
-                o.span_of("r1"),
-                "`r1` of scheme `hinf` must be a positive number or an expression in the scheduling state",
-            );
-            None
-        }
-        None => {
-            diags.error(
-                scheme_span,
-                "scheme `hinf` needs `r1: value` (the weight r1 > 0 of (3.9))",
-            );
-            None
-        }
-    };
-    let schedule = match schedule_opt.map(|s| (&s.value, s.span)) {
-        None => Some(None),
-        Some((OptionValue::Expr(e), sp)) => match m.states.iter().find(|s| s.id == *e) {
-            Some(st) => Some(Some((st.id, st.name.clone(), sp))),
-            None => {
-                diags.error(sp, "`schedule` of scheme `hinf` must name one null-space state (e.g. `schedule: x11`)");
-                None
-            }
-        },
-        Some((OptionValue::Name(n), sp)) => match m.states.iter().find(|s| &s.name == n) {
-            Some(st) => Some(Some((st.id, st.name.clone(), sp))),
-            None => {
-                diags.error(sp, format!("`schedule: {n}`: `{n}` is not a state; name the null-space state that r1 and C1·C1ᵀ depend on"));
-                None
-            }
-        },
-        Some((_, sp)) => {
-            diags.error(
-                sp,
-                "`schedule` of scheme `hinf` must name one null-space state (e.g. `schedule: x11`)",
-            );
-            None
-        }
-    };
-    // φ(x2) of (3.8): x2 unless declared ([`phi`])
-    let phi_opt = match o.get("phi").map(|p| (&p.value, p.span)) {
-        None => Some(None),
-        Some((OptionValue::Expr(e), sp)) => Some(Some((*e, sp))),
-        Some((OptionValue::Name(n), sp)) => match m.states.iter().find(|s| &s.name == n) {
-            Some(st) => Some(Some((st.id, sp))),
-            None => {
-                diags.error(sp, format!("`phi: {n}`: `{n}` is not a state; φ is a function of the range-space state x2, e.g. `phi: x2 + x2^3/3`"));
-                None
-            }
-        },
-        Some((_, sp)) => {
-            diags.error(sp, "`phi` of scheme `hinf` must be an expression in the range-space state, e.g. `phi: x2 + x2^3/3` (φ(x2) of (3.8)); a constant φ makes Γ = (D_x2φ)B2 singular");
-            None
-        }
-    };
-    o.finish(diags);
-    let (r1, rho1, rho0, delta, eps, nu, schedule, phi_opt) =
-        (r1?, rho1?, rho0?, delta?, eps?, nu?, schedule?, phi_opt?);
+    let HinfOptions {
+        r1,
+        rho1,
+        rho0,
+        delta,
+        eps,
+        nu,
+        eps_b2: eps_b2_user,
+        phi2: phi2_user,
+        kappa,
+        schedule,
+        phi: phi_opt,
+        spans,
+    } = opts;
     let c = cascade::extract(m, diags, phi_opt)?;
     let Some(reference) = m.reference.clone() else {
         diags.error(
@@ -321,7 +254,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
                     b1: &b1,
                     rho1,
                     span,
-                    rho1_span: o.span_of("rho1"),
+                    rho1_span: spans.rho1,
                 },
                 hull.as_ref()?,
                 r1v,
@@ -341,7 +274,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
                     b1: &b1,
                     rho1,
                     span,
-                    rho1_span: o.span_of("rho1"),
+                    rho1_span: spans.rho1,
                 },
                 r1v,
                 &mut checks,
@@ -363,14 +296,14 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
                     b1: &b1,
                     rho1,
                     span,
-                    rho1_span: o.span_of("rho1"),
+                    rho1_span: spans.rho1,
                 },
                 &riccati::Schedule {
                     var,
                     name,
                     span: sp,
                     r1: r1e,
-                    r1_span: o.span_of("r1"),
+                    r1_span: spans.r1,
                     kappa,
                 },
                 &c,
@@ -389,7 +322,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
             .statement("ρ0 > ρ1")
             .kind(CheckKind::Exact)
             .hard()
-            .span(o.span_of("rho0")),
+            .span(spans.rho0),
     );
     let rho_m = (rho0 * rho0 - rho1 * rho1).max(0.0).sqrt();
     derived.push(Derived {
@@ -458,7 +391,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
                     )
                     .kind(CheckKind::Interval)
                     .hard()
-                    .span(o.span_of("eps_b2")),
+                    .span(spans.eps_b2),
             );
             v
         }
@@ -496,7 +429,7 @@ pub fn design_hinf(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
                     .statement("φ2 ≥ ‖η2‖ (√Σ bound²)")
                     .kind(CheckKind::Interval)
                     .hard()
-                    .span(o.span_of("phi2")),
+                    .span(spans.phi2),
             );
             v
         }

@@ -30,6 +30,7 @@ pub mod hb;
 mod lmi;
 mod nn;
 pub mod nonlinear;
+pub mod options;
 mod plant;
 mod program;
 mod roles;
@@ -37,17 +38,17 @@ mod structure;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::eval_over_domain;
-use super::options::Options;
 use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
-use crate::ir::{Model, OptionValue};
+use crate::ir::Model;
 use crate::sym::Id;
 use lmi::{design_lmi, LmiInput};
 use nalgebra::DMatrix;
 use plant::{plant_parts, PlantParts};
-use roles::{bound_of, err, list, role, roles};
+use roles::{bound_of, err};
 
 pub use nn::nn_bound;
+pub use options::{IntegralOptions, IntegralSpans};
 
 /// Which sliding surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,73 +88,53 @@ pub struct IntegralDesign {
 pub struct Integral;
 
 impl Scheme for Integral {
+    type Options = IntegralOptions;
     fn name(&self) -> &'static str {
         "integral"
     }
     fn form(&self) -> PlantForm {
         PlantForm::StateSpace
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_integral(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<IntegralOptions> {
+        options::parse(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: IntegralOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_integral(m, opts, diags)
     }
 }
 
 /// Design `scheme: integral { r, rho, gamma3?, alpha, matched?, input_uncertainty?,
 /// boundary_layer?, surface: integral | linear }` with `surface: sigma = h1*e1 + … ` giving H.
-pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let scheme = m.scheme.clone();
-    let o = Options::new(&scheme.options, scheme.span, "scheme `integral`");
-    let form = match o.get("surface") {
-        None => Some(SurfaceForm::Integral),
-        Some(opt) => match &opt.value {
-            OptionValue::Name(n) if n == "integral" => Some(SurfaceForm::Integral),
-            OptionValue::Name(n) if n == "linear" => Some(SurfaceForm::Linear),
-            _ => err(
-                diags,
-                opt.span,
-                "`surface` is `integral` ((4.4), the default) or `linear` (σ = He, κ = −(HB)⁻¹Hf)",
-            ),
-        },
-    };
-    let r = o.optional_positive("r", diags);
-    let rho = o.optional_positive("rho", diags);
-    let q = o.optional_positive("gamma3", diags).unwrap_or(1.0);
-    let alpha = o.positive("alpha", diags);
-    let phi = o.optional_positive("boundary_layer", diags);
-    let matched = roles(&o, "matched", m, diags);
-    // one name: ΔB = δI; a list: the terms of a full ΔB(e, δ) (`delta_b`)
-    let input_unc = match o.get("input_uncertainty").map(|v| &v.value) {
-        Some(OptionValue::Names(_)) => {
-            roles(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (i, sp, true)))
-        }
-        _ => role(&o, "input_uncertainty", m, diags).map(|r| r.map(|(i, sp)| (vec![i], sp, false))),
-    };
-    let full_db = input_unc
-        .as_ref()
-        .and_then(|r| r.as_ref())
-        .is_some_and(|r| r.2);
-    let h_opt = list(&o, "H", diags);
-    let want = match o.get("bound_conditions") {
-        None => Some(None),
-        Some(opt) => match &opt.value {
-            OptionValue::Name(nm) => match bounds::Wanted::parse(nm) {
-                Some(w) => Some(Some((w, opt.span))),
-                None => err(
-                    diags,
-                    opt.span,
-                    "`bound_conditions` is `all`, `a`, `b` or `c` (the conditions after (4.8))",
-                ),
-            },
-            _ => err(
-                diags,
-                opt.span,
-                "`bound_conditions` is `all`, `a`, `b` or `c` (the conditions after (4.8))",
-            ),
-        },
-    };
-    o.finish(diags);
-    let want = want?;
-    let (form, alpha, matched, input_unc, h_opt) = (form?, alpha?, matched?, input_unc?, h_opt?);
+pub fn design_integral(
+    m: &mut Model,
+    opts: IntegralOptions,
+    diags: &mut Diagnostics,
+) -> Option<Designed> {
+    let scheme_span = m.scheme.span;
+    let IntegralOptions {
+        form,
+        r,
+        rho,
+        q,
+        alpha,
+        phi,
+        matched,
+        input_unc,
+        h: h_opt,
+        want,
+        spans,
+    } = opts;
+    let full_db = input_unc.as_ref().is_some_and(|r| r.2);
     let mi = m.inputs.len();
     if mi == 0 {
         return err(
@@ -165,20 +146,6 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
     if m.reference.is_some() {
         return err(diags, m.span, "scheme `integral` works in error coordinates as (4.1): declare the plant in the errors (the states are e) and leave out `reference`");
     }
-    if let (SurfaceForm::Linear, Some((_, sp))) = (form, want) {
-        return err(diags, sp, "`bound_conditions` ((4.8)(a)–(c)) are about V = ½eᵀPe of the integral surface: use them with `surface: integral`");
-    }
-    let (r, rho) = match (form, r, rho) {
-        (SurfaceForm::Integral, Some(r), Some(rho)) => (r, rho),
-        (SurfaceForm::Integral, _, _) => {
-            return err(
-                diags,
-                scheme.span,
-                "scheme `integral` needs `r: …` and `rho: …` of (4.10)/(4.15)",
-            )
-        }
-        (SurfaceForm::Linear, r, rho) => (r.unwrap_or(1.0), rho.unwrap_or(1.0)),
-    };
     let n = m.states.len();
     let xs: Vec<Id> = m.states.iter().map(|s| s.id).collect();
     // H: from `H: [...]` or the linear surface σ = Σ h_i e_i
@@ -187,7 +154,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
         None if mi > 1 => {
             return err(
                 diags,
-                scheme.span,
+                scheme_span,
                 format!("with {mi} inputs H is {mi}×{n}: give it as `H: [[h11, …, h1{n}], …]` (one row per input)"),
             )
         }
@@ -195,7 +162,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
             let Some(sf) = m.surface.clone() else {
                 return err(
                     diags,
-                    scheme.span,
+                    scheme_span,
                     "scheme `integral` needs H: `surface: sigma = e1 + 2*e2` or `H: [1, 2]`",
                 );
             };
@@ -219,7 +186,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
     if h.len() != mi * n {
         return err(
             diags,
-            o.span_of("H"),
+            spans.h,
             format!(
                 "H has {} entries; with {n} states and {mi} input(s) it is {mi}×{n} ({} entries, one row per input)",
                 h.len(),
@@ -263,16 +230,16 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 .statement("min |HB| over the domain > 0")
                 .kind(hb_kind)
                 .hard()
-                .span(scheme.span),
+                .span(scheme_span),
         );
         (vec![hb], None, hb_mig)
     } else {
-        match hb::hb_parts(m, &h, &b, mi, scheme.span) {
+        match hb::hb_parts(m, &h, &b, mi, scheme_span) {
             Ok(parts) => {
                 checks.push(parts.check.clone());
                 (parts.hb.clone(), Some(parts.clone()), parts.margin)
             }
-            Err(msg) => return err(diags, o.span_of("H"), msg),
+            Err(msg) => return err(diags, spans.h, msg),
         }
     };
     // bounds β_b, β_m, β_u
@@ -285,7 +252,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 .iter()
                 .map(|&i| bound_of(m, i, diags))
                 .collect::<Option<_>>()?;
-            let sp = o.span_of("input_uncertainty");
+            let sp = spans.input_uncertainty;
             match delta_b::full_delta_b(m, &plant, &b, idx, &bounds, sp) {
                 Ok(db) => {
                     checks.push(db.check);
@@ -340,7 +307,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
     if full_db && bb_hi.0 >= 1.0 {
         return err(
             diags,
-            o.span_of("input_uncertainty"),
+            spans.input_uncertainty,
             format!(
                 "Assumption 4.1 needs ‖ΔB‖ ≤ β_b < 1, but β_b = {} (the Frobenius norm of ΔB's entrywise bounds) reaches {} over the domain: lower the declared bounds of the terms or shrink the domain",
                 m.arena.display(beta_b),
@@ -355,7 +322,7 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
             .statement("1 > max β_b")
             .kind(bb_hi.1)
             .hard()
-            .span(scheme.span),
+            .span(scheme_span),
     );
     // κ, P
     let mut derived: Vec<Derived> = Vec::new();
@@ -414,9 +381,9 @@ pub fn design_integral(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                     beta_u,
                     want,
                     ps,
-                    scheme_span: scheme.span,
-                    h_span: o.span_of("H"),
-                    rho_span: o.span_of("rho"),
+                    scheme_span,
+                    h_span: spans.h,
+                    rho_span: spans.rho,
                 },
                 diags,
                 &mut checks,

@@ -45,14 +45,16 @@
 //! rule (k for the next sample uses only what was measured), and the one the applied u was
 //! computed with, so k and u stay consistent sample by sample.
 
+pub mod options;
+
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::classic::surface_dynamics;
-use super::options::Options;
 use crate::design::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
-use crate::ir::{Model, OptionValue};
+use crate::ir::Model;
 use crate::program::{Expr, Program, Stmt};
 use crate::sym::{Func, Id};
+pub use options::NussbaumOptions;
 
 /// The remedy of a Nussbaum function that is not even.
 const EVEN_REMEDY: &str =
@@ -86,14 +88,28 @@ pub struct NussbaumDesign {
 pub struct Nussbaum;
 
 impl Scheme for Nussbaum {
+    type Options = NussbaumOptions;
     fn name(&self) -> &'static str {
         "nussbaum"
     }
     fn form(&self) -> PlantForm {
         PlantForm::StateSpace
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_nussbaum(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<NussbaumOptions> {
+        options::parse(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: NussbaumOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_nussbaum(m, opts, diags)
     }
 }
 
@@ -192,72 +208,34 @@ fn input_gain(m: &mut Model, diags: &mut Diagnostics) -> Option<(usize, f64)> {
 }
 
 /// Design `scheme: nussbaum { eps: ε, v?: expression in k, k0?: k(0) }`.
-pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let scheme = m.scheme.clone();
-    let o = Options::new(&scheme.options, scheme.span, "scheme `nussbaum`");
-    let eps = o.optional_num("eps", diags);
-    let k0 = o.optional_num("k0", diags).unwrap_or(0.0);
-    let v_opt = o.get("v").cloned();
-    o.finish(diags);
-    let eps_span = o.span_of("eps");
-    let Some(eps) = eps else {
-        if o.get("eps").is_none() {
-            diags.error(
-                scheme.span,
-                "scheme `nussbaum` needs `eps: value` (ε > 0 of (5.3))",
-            );
-        }
-        return None;
-    };
-    if !k0.is_finite() {
-        diags.error(o.span_of("k0"), "`k0` must be finite");
-        return None;
-    }
+pub fn design_nussbaum(
+    m: &mut Model,
+    opts: NussbaumOptions,
+    diags: &mut Diagnostics,
+) -> Option<Designed> {
+    let scheme_span = m.scheme.span;
+    let NussbaumOptions {
+        eps,
+        eps_span,
+        k0,
+        v: v_opt,
+    } = opts;
     // the Nussbaum function v(k). `k` is the scheme's name for the gain; a description that
     // declares its own `k` gets the reserved `__k` for the default v (so the gain can never be
-    // confused with the user's k), and must rename its `k` to write `v` itself
-    let clash = m
-        .states
-        .iter()
-        .chain(&m.inputs)
-        .map(|s| &s.name)
-        .chain(m.params.iter().map(|p| &p.sym.name))
-        .chain(m.uncertainties.iter().map(|w| &w.sym.name))
-        .any(|n| n == GAIN);
-    let k = if clash && v_opt.is_none() {
+    // confused with the user's k); with a `k` declared, `v` was refused by the parser
+    let k = if v_opt.is_none() && options::declares_gain(m) {
         m.arena.sym("__k")
     } else {
         m.arena.sym(GAIN)
     };
-    let (v, v_span, v_default) = match &v_opt {
+    let (v, v_span, v_default) = match v_opt {
         None => {
             let a = &mut m.arena;
             let k2 = a.powi(k, 2);
             let c = a.call(Func::Cos, &[k]).ok()?;
-            (a.mul(k2, c), scheme.span, true)
+            (a.mul(k2, c), scheme_span, true)
         }
-        Some(opt) => {
-            if clash {
-                diags.error(
-                    opt.span,
-                    "`v` is a function of the adaptive gain `k`, but `k` is a declared name of this description; rename that declaration",
-                );
-                return None;
-            }
-            let id = match &opt.value {
-                OptionValue::Expr(id) => *id,
-                OptionValue::Num(_) => {
-                    diags.error(opt.span, "`v` is a function of the adaptive gain `k` (e.g. `k^2*cos(k)`), not a constant: a constant is not a Nussbaum function");
-                    return None;
-                }
-                _ => {
-                    diags.error(
-                        opt.span,
-                        "`v` is an expression in the adaptive gain `k`, e.g. `v: k^2*cos(k)`",
-                    );
-                    return None;
-                }
-            };
+        Some((id, v_span)) => {
             let others: Vec<String> = m
                 .arena
                 .free_syms(id)
@@ -267,7 +245,7 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 .collect();
             if !others.is_empty() {
                 diags.error(
-                    opt.span,
+                    v_span,
                     format!(
                         "`v` may only use the adaptive gain `k`; it also uses {}",
                         others.join(", ")
@@ -285,7 +263,7 @@ pub fn design_nussbaum(m: &mut Model, diags: &mut Diagnostics) -> Option<Designe
                 .ok()
                 .and_then(|r| a.as_const(r.0))
                 .is_some_and(|c| c == 0.0);
-            (id, opt.span, is_default)
+            (id, v_span, is_default)
         }
     };
     // the unknown-sign input gain b

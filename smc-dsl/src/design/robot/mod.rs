@@ -6,17 +6,17 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod model_checks;
+pub mod options;
 pub mod program;
 pub mod recovery;
 pub mod regressor;
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
-use super::options::{self, Options};
 use super::scheme::{Design, Designed, PlantForm, Scheme};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
-use crate::ir::OptionValue;
 use crate::sym::Id;
+pub use options::{GainShapedOptions, RobotClassicOptions, RobotCommon};
 
 /// The switching of the conventional baseline.
 #[derive(Clone, Debug)]
@@ -85,124 +85,92 @@ pub struct RobotDesign {
     pub lambda_max: f64,
 }
 
-/// A scheme of the robot form: both laws share the model checks and the regressor, the name
-/// picks the law.
-pub struct RobotScheme(&'static str);
+impl RobotLaw {
+    /// The scheme name of the law (`scheme:` of the description, the report's scheme).
+    pub fn scheme_name(&self) -> &'static str {
+        match self {
+            RobotLaw::GainShaped { .. } => "gain_shaped",
+            RobotLaw::Classic(_) => "robot_classic",
+        }
+    }
+}
 
-/// Gain-shaped MIMO SMC (7.7)–(7.11).
-pub static GAIN_SHAPED: RobotScheme = RobotScheme("gain_shaped");
-/// The conventional robot SMC baselines (7.34)–(7.36).
-pub static ROBOT_CLASSIC: RobotScheme = RobotScheme("robot_classic");
+/// Gain-shaped MIMO SMC (7.7)–(7.11): a scheme of the robot form. It shares the model checks
+/// and the regressor with [`RobotClassic`] ([`design_robot`]); the scheme value carries the law.
+pub struct GainShaped;
 
-impl Scheme for RobotScheme {
+/// The conventional robot SMC baselines (7.34)–(7.36), a scheme of the robot form.
+pub struct RobotClassic;
+
+impl Scheme for GainShaped {
+    type Options = GainShapedOptions;
     fn name(&self) -> &'static str {
-        self.0
+        "gain_shaped"
     }
     fn form(&self) -> PlantForm {
         PlantForm::Robot
     }
-    fn design(&self, m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-        design_robot(m, diags)
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<GainShapedOptions> {
+        options::parse_gain_shaped(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: GainShapedOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        let (common, law) = opts.law();
+        design_robot(m, common, law, diags)
     }
 }
 
-fn list(
-    opts: &Options,
-    key: &str,
-    n: usize,
-    default: Option<f64>,
+impl Scheme for RobotClassic {
+    type Options = RobotClassicOptions;
+    fn name(&self) -> &'static str {
+        "robot_classic"
+    }
+    fn form(&self) -> PlantForm {
+        PlantForm::Robot
+    }
+    fn parse(
+        &self,
+        o: &super::options::Options<'_>,
+        m: &Model,
+        diags: &mut Diagnostics,
+    ) -> Option<RobotClassicOptions> {
+        options::parse_robot_classic(o, m, diags)
+    }
+    fn design(
+        &self,
+        m: &mut Model,
+        opts: RobotClassicOptions,
+        diags: &mut Diagnostics,
+    ) -> Option<Designed> {
+        design_robot(m, opts.common, RobotLaw::Classic(opts.switching), diags)
+    }
+}
+
+/// Design a robot-form controller with the given law. Hard failures are spanned errors.
+pub fn design_robot(
+    m: &mut Model,
+    common: RobotCommon,
+    law: RobotLaw,
     diags: &mut Diagnostics,
-) -> Option<Vec<f64>> {
-    match opts.get(key).map(|o| &o.value) {
-        Some(OptionValue::List(v)) if v.len() == n => Some(v.clone()),
-        Some(OptionValue::Num(x)) => Some(vec![*x; n]),
-        Some(OptionValue::List(v)) => {
-            diags.error(
-                opts.span_of(key),
-                format!(
-                    "`{key}` has {} entries; give one per joint ({n}) or a single number",
-                    v.len()
-                ),
-            );
-            None
-        }
-        Some(_) => {
-            diags.error(
-                opts.span_of(key),
-                format!("`{key}` is a number or a list of {n} numbers"),
-            );
-            None
-        }
-        None => match default {
-            Some(d) => Some(vec![d; n]),
-            None => {
-                diags.error(
-                    opts.span_of(key),
-                    format!("missing `{key}: [..]` ({n} numbers, one per joint)"),
-                );
-                None
-            }
-        },
-    }
-}
-
-/// Design a robot-form controller. Hard failures are spanned errors.
-///
-/// Reached through the registry only, so `m.scheme.name` is one of the robot schemes.
-pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
-    let rp = m.robot_plant();
-    let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
-    let n = m.joints();
-    let scheme = m.scheme.name.clone();
-    let opts_vec = m.scheme.options.clone();
-    let opts = Options::new(&opts_vec, m.scheme.span, &format!("scheme `{scheme}`"));
-    let lambda = list(&opts, "lambda", n, None, diags)?;
-    let eps = list(&opts, "eps", n, None, diags)?;
-    let law = if scheme == "gain_shaped" {
-        let t1 = list(&opts, "T1", n, None, diags);
-        let t2 = list(&opts, "T2", n, None, diags);
-        let gamma2 = list(&opts, "Gamma2", n, Some(1.0), diags);
-        let kg = list(&opts, "Kg", n, Some(1.0), diags);
-        let rho = list(&opts, "rho", n, None, diags);
-        let alpha = opts.positive("alpha", diags);
-        RobotLaw::GainShaped {
-            t1: t1?,
-            t2: t2?,
-            gamma2: gamma2?,
-            kg: kg?,
-            alpha: alpha?,
-            rho: rho?,
-        }
-    } else {
-        let sw = match opts.get("switching").map(|o| &o.value) {
-            None => Switching::Sign,
-            Some(OptionValue::Name(s)) if s == "sign" => Switching::Sign,
-            Some(OptionValue::Block(s, inner)) if s == "sat" => {
-                let io = Options::new(inner, opts.span_of("switching"), "`sat`");
-                let phi = list(&io, "phi", n, None, diags)?;
-                let bad = phi
-                    .iter()
-                    .find_map(|&p| options::positive_range_error("boundary layer φ", p));
-                if let Some(msg) = bad {
-                    diags.error(opts.span_of("switching"), msg);
-                    return None;
-                }
-                Switching::Sat(phi)
-            }
-            Some(_) => {
-                diags.error(
-                    opts.span_of("switching"),
-                    "`switching` is `sign` or `sat { phi: [..] }`",
-                );
-                return None;
-            }
-        };
-        RobotLaw::Classic(sw)
-    };
-    opts.finish(diags);
+) -> Option<Designed> {
+    // the model checks assume a model and options without errors (as before the option
+    // parsing moved out: any error so far, an unknown option included, stops here)
     if diags.has_errors() {
         return None;
     }
+    let rp = m.robot_plant();
+    let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
+    let n = m.joints();
+    let RobotCommon { lambda, eps } = common;
     let (mut checks, lambda_max) = model_checks::model_checks(m);
     // regressor
     let a = &mut m.arena;
@@ -499,7 +467,7 @@ pub fn design_robot(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> 
     let report = DesignReport {
         name: m.name.clone(),
         chapter: 7,
-        scheme,
+        scheme: law.scheme_name().into(),
         checks,
         derived,
         laws: Vec::new(),
