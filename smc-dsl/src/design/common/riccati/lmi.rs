@@ -99,6 +99,8 @@ impl Default for RiccatiLmiOptions {
 }
 
 /// Result of a Riccati LMI.
+// `x` is read by the tests only (and shown by `Debug`): the point the LMI solved for.
+#[allow(dead_code)]
 #[derive(Clone, Debug)]
 pub struct RiccatiLmiSolution {
     /// The underlying LMI solution (status, residuals, certificate).
@@ -306,6 +308,9 @@ impl Default for RhoSearch {
 }
 
 /// Result of [`min_feasible_rho`].
+// The bracket's lower end, the solution and the history are read by the tests only (and shown
+// by `Debug`): the designs use the certified ρ.
+#[allow(dead_code)]
 #[derive(Clone, Debug)]
 pub struct RhoResult {
     /// Smallest ρ found feasible (certified), `None` if even `hi` is not.
