@@ -25,6 +25,9 @@ use proc_macro2::TokenStream;
 
 pub use codegen::print::print as print_program;
 pub use codegen::CodegenOptions;
+/// The thesis' Riccati inequalities (3.25)/(4.15) as CARE and LMI problems (what the `hinf` and
+/// `integral` designs solve), for reproducing a printed P by hand.
+pub use design::common::riccati;
 pub use design::{Check, CheckKind, Design, DesignReport, Designed, Relation, Severity};
 pub use ir::{Model, Scalar};
 

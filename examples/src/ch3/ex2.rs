@@ -8,7 +8,7 @@
 //! the same plant and disturbances as the VSC run (Fig. 3.4).
 
 use nalgebra::{dmatrix, DMatrix};
-use smc_dsl::design::common::riccati::care::solve_thesis_riccati;
+use smc_dsl::riccati::care::solve_thesis_riccati;
 use solvers::riccati::{solve_care, CareStatus};
 
 /// ρ1 of Example 2.

@@ -5,7 +5,6 @@
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::{self, BoxedDynamics};
-use super::hurwitz::routh;
 use super::scheme::{Design, Designed, PlantForm, Scheme};
 use super::smoothing::{smoothing_checks, Switching};
 use crate::diag::{Diagnostics, SpanRange};
@@ -16,9 +15,6 @@ use crate::sym::{Arena, Id};
 pub mod options;
 pub use options::{ClassicOptions, Gain};
 
-/// The remedy of a surface that is not Hurwitz.
-const HURWITZ_REMEDY: &str =
-    "choose surface coefficients that make the polynomial Hurwitz (for σ = e2 + c·e1: c > 0)";
 /// The remedy of an input that does not act on σ̇ with one sign (`control.rho`, shared with closed-loop filtering).
 pub(crate) const RHO_REMEDY: &str = "the input must act on σ̇ with one sign over the whole domain × parameter box: an input gain whose interval contains 0 or both signs needs `scheme: nussbaum` (unknown control direction, chapter 5); for `classic` a ρ < 0 everywhere needs σ written with the opposite sign";
 
@@ -78,6 +74,9 @@ pub struct SurfaceDynamics {
     pub eta_gain: Vec<f64>,
     /// ∂σ/∂e_i for linear surfaces (None when σ is nonlinear in e).
     pub linear_coeffs: Option<Vec<f64>>,
+    /// ∂σ/∂e_i at e = 0 for a nonlinear surface, when constant (the linearisation that
+    /// decides local stability of the sliding motion, [`common::surface`](super::common::surface)).
+    pub linearised: Option<Vec<f64>>,
     /// θ, ρ, ∂σ̇/∂η with the interval parameters symbolic: what the checks bound over the box.
     pub boxed: BoxedDynamics,
 }
@@ -161,11 +160,12 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
             return None;
         }
     }
-    let linear_coeffs = linear_coefficients(
-        a,
-        surface.in_errors,
-        &m.errors.iter().map(|e| e.id).collect::<Vec<_>>(),
-    );
+    let error_ids: Vec<Id> = m.errors.iter().map(|e| e.id).collect();
+    let linear_coeffs = linear_coefficients(a, surface.in_errors, &error_ids);
+    let linearised = match linear_coeffs {
+        Some(_) => None,
+        None => super::common::surface::linearised_coefficients(a, surface.in_errors, &error_ids),
+    };
     // σ(x, t): e_i = x_i − x_id(t)
     let mut subst = Vec::new();
     for i in 0..n {
@@ -267,6 +267,7 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         rho,
         eta_gain,
         linear_coeffs,
+        linearised,
         boxed,
     })
 }
@@ -357,29 +358,11 @@ pub fn design_classic(
     }
     let mut derived = Vec::new();
     let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
-    match &dynamics.linear_coeffs {
-        Some(cs) => {
-            let cn = cs[cs.len() - 1];
-            let poly: Vec<f64> = cs[..cs.len() - 1].iter().map(|c| c / cn).collect();
-            let r = routh(&poly);
-            checks.push(Check::greater(r.min_first_column, 0.0)
-                .id("surface.hurwitz")
-                .remedy(HURWITZ_REMEDY)
-                .reference("§6.2.1 / (2.1): Hurwitz surface")
-                .statement("λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)")
-                .kind(CheckKind::Exact)
-                .hard()
-                .span(surface_span));
-        }
-        None => checks.push(Check::decided(f64::NAN, 0.0, f64::NAN, false)
-            .id("surface.hurwitz")
-            .remedy(HURWITZ_REMEDY)
-            .reference("§6.2.1")
-            .statement("σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit")
-            .kind(CheckKind::Sampled)
-            .soft()
-            .span(surface_span)),
-    }
+    checks.push(super::common::surface::stability_check(
+        dynamics.linear_coeffs.as_deref(),
+        dynamics.linearised.as_deref(),
+        surface_span,
+    ));
     checks.push(rho_check(&rho, m.plant_span));
     checks.push(
         Check::greater(k, beta)

@@ -12,6 +12,7 @@ mod hostile_tests;
 pub mod program;
 pub mod reference;
 pub mod riccati;
+pub mod surface;
 
 #[cfg(test)]
 mod bounds_tests;

@@ -149,6 +149,11 @@ pub fn design_filtering(
     if let Some(c) = super::common::reference::scheme_check(m) {
         checks.push(c);
     }
+    checks.push(super::common::surface::stability_check(
+        dynamics.linear_coeffs.as_deref(),
+        dynamics.linearised.as_deref(),
+        m.surface.as_ref().map_or(m.span, |s| s.span),
+    ));
     let mut derived = Vec::new();
     checks.push(
         Check::greater(rho_min, 0.0)

@@ -336,6 +336,11 @@ pub fn design_nussbaum(
     if let Some(c) = super::common::reference::scheme_check(m) {
         checks.push(c);
     }
+    checks.push(super::common::surface::stability_check(
+        dynamics.linear_coeffs.as_deref(),
+        dynamics.linearised.as_deref(),
+        surface_span,
+    ));
     let mut derived = Vec::new();
     checks.push(
         Check::greater(eps, 0.0)
