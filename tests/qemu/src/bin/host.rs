@@ -155,7 +155,7 @@ fn compare(qemu_out: &str, plugin_log: &str) -> Result<(), String> {
         .first()
         .and_then(|g| g.iter().min().copied())
         .ok_or("no calibration bracket")?;
-    println!("instructions per step() on the Cortex-M4F (QEMU TCG count of everything step() executes, including the f32 math routines it calls and moving its inputs and outputs through memory; bracket overhead {base} subtracted):");
+    println!("instructions per step() on the Cortex-M4F (QEMU TCG count of everything step() executes in a function of its own (never inlined into the harness, so a count depends on that controller alone), including the call, the f32 math routines it calls and moving its inputs and outputs through memory; bracket overhead {base} subtracted):");
     println!(
         "{:<16} {:>8} {:>8} {:>8}",
         "controller", "min", "mean", "max"
