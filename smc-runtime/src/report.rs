@@ -21,6 +21,37 @@ pub enum Severity {
     Soft,
 }
 
+/// The relation a check's verdict decides: with it, `pass` follows from `lhs`, `rhs`, `margin`
+/// and `tolerance` ([`Check::verdict_follows`]), for the toolkit and for any reader of a report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    /// `lhs ≥ rhs`: pass ⇔ `margin ≥ −tolerance` (a rounding slack relative to the larger side,
+    /// for conditions that hold with equality in exact arithmetic).
+    AtLeast,
+    /// `lhs > rhs`: pass ⇔ `margin > 0` (tolerance 0).
+    Greater,
+    /// `lhs = rhs`: pass ⇔ `|lhs − rhs| = −margin ≤ tolerance`.
+    Equal,
+    /// Decided from more than the two numbers (a solver status, a search): the verdict is
+    /// `pass` itself, and the tolerance is NaN.
+    Decided,
+}
+
+impl Relation {
+    /// Whether a check with this margin and tolerance passes (`None` for
+    /// [`Relation::Decided`]): the one rule the toolkit's checks are built with. A non-finite
+    /// margin never passes.
+    pub fn holds(self, margin: f64, tolerance: f64) -> Option<bool> {
+        let finite = margin.is_finite();
+        match self {
+            Relation::AtLeast => Some(finite && margin >= -tolerance),
+            Relation::Greater => Some(finite && margin > 0.0),
+            Relation::Equal => Some(finite && -margin <= tolerance),
+            Relation::Decided => None,
+        }
+    }
+}
+
 /// One checked condition with its numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Check {
@@ -38,10 +69,24 @@ pub struct Check {
     pub margin: f64,
     /// Verdict.
     pub pass: bool,
+    /// The relation `pass` decides.
+    pub relation: Relation,
+    /// The absolute tolerance of that relation (NaN for [`Relation::Decided`]).
+    pub tolerance: f64,
     /// How it was established.
     pub kind: CheckKind,
     /// Whether failing it is fatal.
     pub severity: Severity,
+}
+
+impl Check {
+    /// Whether `pass` is what the relation gives for the numbers (always for a
+    /// [`Relation::Decided`] check): a report whose checks all satisfy this is self-consistent.
+    pub fn verdict_follows(&self) -> bool {
+        self.relation
+            .holds(self.margin, self.tolerance)
+            .is_none_or(|p| p == self.pass)
+    }
 }
 
 /// A derived design quantity (δ1, a precision bound, …).
@@ -87,5 +132,39 @@ impl DesignReport {
             .iter()
             .find(|d| d.name == name)
             .map(|d| d.value)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(relation: Relation, margin: f64, tolerance: f64, pass: bool) -> Check {
+        Check {
+            id: "t",
+            reference: "",
+            statement: "",
+            lhs: 0.0,
+            rhs: 0.0,
+            margin,
+            pass,
+            relation,
+            tolerance,
+            kind: CheckKind::Exact,
+            severity: Severity::Hard,
+        }
+    }
+
+    #[test]
+    fn a_verdict_follows_from_relation_margin_and_tolerance() {
+        assert!(check(Relation::AtLeast, -1e-13, 1e-12, true).verdict_follows());
+        assert!(!check(Relation::AtLeast, -1e-11, 1e-12, true).verdict_follows());
+        assert!(!check(Relation::Greater, 0.0, 0.0, true).verdict_follows());
+        assert!(check(Relation::Equal, -1e-10, 1e-9, true).verdict_follows());
+        // a non-finite margin never passes, whatever the tolerance
+        assert!(!check(Relation::AtLeast, f64::NAN, f64::INFINITY, true).verdict_follows());
+        assert!(check(Relation::AtLeast, f64::INFINITY, 0.0, false).verdict_follows());
+        // a decided check's verdict is its own
+        assert!(check(Relation::Decided, f64::NAN, f64::NAN, true).verdict_follows());
     }
 }

@@ -5,7 +5,7 @@ pub mod svg;
 
 use crate::run::Run;
 use serde_json::{json, Value};
-use smc_runtime::report::{CheckKind, DesignReport, Severity};
+use smc_runtime::report::{CheckKind, DesignReport, Relation, Severity};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -49,6 +49,15 @@ fn opt(v: Option<f64>) -> Value {
     v.map_or(Value::Null, num)
 }
 
+fn relation(r: Relation) -> &'static str {
+    match r {
+        Relation::AtLeast => "at_least",
+        Relation::Greater => "greater",
+        Relation::Equal => "equal",
+        Relation::Decided => "decided",
+    }
+}
+
 fn kind(k: CheckKind) -> &'static str {
     match k {
         CheckKind::Exact => "exact",
@@ -69,6 +78,7 @@ pub fn design_json(d: &DesignEntry, chapter: u32) -> Value {
             json!({
                 "id": c.id, "reference": c.reference, "statement": c.statement,
                 "lhs": num(c.lhs), "rhs": num(c.rhs), "margin": num(c.margin), "pass": c.pass,
+                "relation": relation(c.relation), "tolerance": num(c.tolerance),
                 "kind": kind(c.kind), "severity": if c.severity == Severity::Hard { "hard" } else { "soft" },
             })
         })

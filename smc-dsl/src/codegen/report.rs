@@ -1,7 +1,7 @@
 //! The design report as static data in the generated code (`Name::REPORT`), so that `cargo test`
 //! of the user's crate can assert it without the toolkit.
 
-use crate::design::{CheckKind, DesignReport, Severity};
+use crate::design::{CheckKind, DesignReport, Relation, Severity};
 use proc_macro2::TokenStream;
 use quote::quote;
 
@@ -36,6 +36,13 @@ pub fn report_tokens(r: &DesignReport) -> TokenStream {
         let (id, reference, statement) = (&c.id, &c.reference, &c.statement);
         let (lhs, rhs, margin) = (f64_tokens(c.lhs), f64_tokens(c.rhs), f64_tokens(c.margin));
         let pass = c.pass;
+        let tolerance = f64_tokens(c.tolerance);
+        let relation = match c.relation {
+            Relation::AtLeast => quote!(AtLeast),
+            Relation::Greater => quote!(Greater),
+            Relation::Equal => quote!(Equal),
+            Relation::Decided => quote!(Decided),
+        };
         let kind = match c.kind {
             CheckKind::Exact => quote!(Exact),
             CheckKind::Interval => quote!(Interval),
@@ -54,6 +61,8 @@ pub fn report_tokens(r: &DesignReport) -> TokenStream {
                 rhs: #rhs,
                 margin: #margin,
                 pass: #pass,
+                relation: ::smc_runtime::report::Relation::#relation,
+                tolerance: #tolerance,
                 kind: ::smc_runtime::report::CheckKind::#kind,
                 severity: ::smc_runtime::report::Severity::#severity,
             }

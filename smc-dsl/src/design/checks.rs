@@ -25,36 +25,20 @@ pub enum Severity {
     Soft,
 }
 
-/// The relation a check's verdict decides, so that a reader of `report.json` can recompute
-/// `pass` from `lhs`, `rhs`, `margin` and `tolerance`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Relation {
-    /// `lhs ≥ rhs`: pass ⇔ `margin ≥ −tolerance` (the tolerance is the rounding slack of
-    /// [`ROUNDING_SLACK`] relative to the larger side, for conditions that hold with equality in
-    /// exact arithmetic).
-    AtLeast,
-    /// `lhs > rhs`: pass ⇔ `margin > 0` (tolerance 0).
-    Greater,
-    /// `lhs = rhs`: pass ⇔ `|lhs − rhs| = −margin ≤ tolerance`.
-    Equal,
-    /// Decided by the scheme from more than the two numbers (a solver status, a search): the
-    /// verdict is `pass` itself and the tolerance is not defined.
-    Decided,
-}
+/// The relation a check's verdict decides, so that a reader of `report.json` (or of a generated
+/// `REPORT`) can recompute `pass` from `lhs`, `rhs`, `margin` and `tolerance`: the runtime's
+/// type, whose [`Relation::holds`] is the one rule (an `AtLeast` tolerance is the rounding slack
+/// of [`ROUNDING_SLACK`] relative to the larger side).
+pub use smc_runtime::report::Relation;
 
-impl Relation {
-    /// Whether a check with this margin and tolerance passes (`None` for [`Relation::Decided`]):
-    /// the one rule the constructors apply and a reader of the report can re-apply.
-    pub fn holds(self, margin: f64, tolerance: f64) -> Option<bool> {
-        let finite = margin.is_finite();
-        match self {
-            Relation::AtLeast => Some(finite && margin >= -tolerance),
-            Relation::Greater => Some(finite && margin > 0.0),
-            Relation::Equal => Some(finite && -margin <= tolerance),
-            Relation::Decided => None,
-        }
-    }
+/// `relation` in JSON: `at_least`, `greater`, `equal` or `decided`.
+fn relation_name<S: serde::Serializer>(r: &Relation, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(match r {
+        Relation::AtLeast => "at_least",
+        Relation::Greater => "greater",
+        Relation::Equal => "equal",
+        Relation::Decided => "decided",
+    })
 }
 
 /// One checked condition.
@@ -80,6 +64,7 @@ pub struct Check {
     /// Verdict.
     pub pass: bool,
     /// The relation `pass` decides.
+    #[serde(serialize_with = "relation_name")]
     pub relation: Relation,
     /// The absolute tolerance of that relation (see [`Relation`]); `null` in JSON when
     /// undefined.

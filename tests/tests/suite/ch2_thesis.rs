@@ -88,3 +88,15 @@ fn closed_loop_claims_of_section_2_5() {
         t21 + t32
     );
 }
+
+/// §2.3 A: the filters start at the worst-case t_r = |σ(0)|/(βk|ρ|min) = 1.5 · 0.05 = 0.075 s,
+/// i.e. at sample 75 of T_s = 1 ms, although 1.5 · 0.05 rounds to 0.07500000000000001 (issue 13:
+/// `t >= t_r` started them one sample late; the f32 rule is tested in `smc_runtime::time`).
+#[test]
+fn the_phase_switch_happens_at_the_sample_of_the_worst_case_reaching_time() {
+    let x0 = VdpFiltering::SIM_X0;
+    let mut c = VdpFiltering::new();
+    let first = (0..200u32).find(|&k| c.step(f64::from(k) * 1e-3, &x0).sliding);
+    assert!(c.reaching_time() > 0.075, "t_r = {:e}", c.reaching_time());
+    assert_eq!(first, Some(75), "t_r = {}", c.reaching_time());
+}

@@ -1,5 +1,21 @@
 //! The thesis report: valid JSON of the documented shape and a self-contained HTML page.
 
+/// `pass` recomputed from a check of `report.json` alone (its relation, margin and tolerance),
+/// by the rule of `smc_runtime::report::Relation`, written out again here as a reader of the
+/// JSON would; a `decided` check keeps its own verdict.
+fn recomputed_pass(c: &serde_json::Value) -> Option<bool> {
+    let margin = c["margin"].as_f64(); // null: not finite
+    let finite = margin.is_some();
+    let (m, tol) = (margin.unwrap_or(f64::NAN), c["tolerance"].as_f64());
+    match c["relation"].as_str().expect("a relation") {
+        "at_least" => Some(finite && m >= -tol.expect("a tolerance")),
+        "greater" => Some(finite && m > 0.0),
+        "equal" => Some(finite && -m <= tol.expect("a tolerance")),
+        "decided" => c["pass"].as_bool(),
+        other => panic!("unknown relation {other}"),
+    }
+}
+
 #[test]
 fn report_json_and_html_are_complete() {
     let runs = smc_examples::ch6::run_all();
@@ -19,6 +35,7 @@ fn report_json_and_html_are_complete() {
             }
             assert!(c["pass"].is_boolean());
             assert!(["exact", "interval", "sampled"].contains(&c["kind"].as_str().unwrap()));
+            assert_eq!(recomputed_pass(c), c["pass"].as_bool().or(None), "{c}");
         }
         let m = &d["metrics"];
         for k in [
