@@ -17,10 +17,12 @@ pub struct RouthResult {
 pub fn routh(coeffs: &[f64]) -> RouthResult {
     let m = coeffs.len();
     if m == 0 {
-        // σ = e_1 alone: the sliding dynamics has order zero, trivially stable.
+        // σ = e_1 alone: the sliding dynamics has order zero, trivially stable; the Routh
+        // array of the polynomial 1 is the one entry 1 (a finite margin, which a check's
+        // verdict requires: `Relation::holds`)
         return RouthResult {
             hurwitz: true,
-            min_first_column: f64::INFINITY,
+            min_first_column: 1.0,
         };
     }
     // descending coefficients p[0] = 1, p[1] = a_{m-1}, …, p[m] = a_0
@@ -63,6 +65,7 @@ mod tests {
 
     #[test]
     fn first_order() {
+        assert_eq!(routh(&[]).min_first_column, 1.0);
         assert!(routh(&[5.0]).hurwitz);
         assert!(!routh(&[-5.0]).hurwitz);
         assert!(!routh(&[0.0]).hurwitz);
