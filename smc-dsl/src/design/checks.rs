@@ -93,8 +93,9 @@ pub struct Check {
     pub span: SpanRange,
     /// What would satisfy the condition: the end of the compile error when a hard check fails.
     /// Set where the check is built, so the condition and its fix stay together.
+    /// A fixed text, or one that names the number that would pass (why a `Cow`).
     #[serde(skip)]
-    pub remedy: &'static str,
+    pub remedy: std::borrow::Cow<'static, str>,
 }
 
 /// Relative rounding slack for conditions that hold with equality in exact arithmetic.
@@ -120,7 +121,7 @@ impl Check {
             kind: CheckKind::Exact,
             severity: Severity::Hard,
             span: SpanRange::default(),
-            remedy: DEFAULT_REMEDY,
+            remedy: std::borrow::Cow::Borrowed(DEFAULT_REMEDY),
         }
     }
     /// A `lhs ≥ rhs` condition (pass when the margin is non-negative up to rounding slack).
@@ -190,8 +191,8 @@ impl Check {
         self
     }
     /// What would satisfy the condition when it fails.
-    pub fn remedy(mut self, remedy: &'static str) -> Check {
-        self.remedy = remedy;
+    pub fn remedy(mut self, remedy: impl Into<std::borrow::Cow<'static, str>>) -> Check {
+        self.remedy = remedy.into();
         self
     }
     /// The verdict as a word.

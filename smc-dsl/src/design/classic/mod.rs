@@ -356,30 +356,7 @@ pub fn design_classic(
         checks.push(c);
     }
     let mut derived = Vec::new();
-    let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
-    match &dynamics.linear_coeffs {
-        Some(cs) => {
-            let cn = cs[cs.len() - 1];
-            let poly: Vec<f64> = cs[..cs.len() - 1].iter().map(|c| c / cn).collect();
-            let r = routh(&poly);
-            checks.push(Check::greater(r.min_first_column, 0.0)
-                .id("surface.hurwitz")
-                .remedy(HURWITZ_REMEDY)
-                .reference("§6.2.1 / (2.1): Hurwitz surface")
-                .statement("λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)")
-                .kind(CheckKind::Exact)
-                .hard()
-                .span(surface_span));
-        }
-        None => checks.push(Check::decided(f64::NAN, 0.0, f64::NAN, false)
-            .id("surface.hurwitz")
-            .remedy(HURWITZ_REMEDY)
-            .reference("§6.2.1")
-            .statement("σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit")
-            .kind(CheckKind::Sampled)
-            .soft()
-            .span(surface_span)),
-    }
+    checks.push(surface_check(m, &dynamics));
     checks.push(rho_check(&rho, m.plant_span));
     checks.push(
         Check::greater(k, beta)
@@ -461,6 +438,36 @@ pub fn design_classic(
             switching,
         }),
     })
+}
+
+/// `surface.hurwitz`: the sliding motion σ = 0 of a linear surface is stable (Routh), or, for a
+/// σ nonlinear in e, a soft finding that the toolkit does not verify it. Shared by the schemes
+/// built on [`surface_dynamics`].
+pub(crate) fn surface_check(m: &Model, dynamics: &SurfaceDynamics) -> Check {
+    let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
+    match &dynamics.linear_coeffs {
+        Some(cs) => {
+            let cn = cs[cs.len() - 1];
+            let poly: Vec<f64> = cs[..cs.len() - 1].iter().map(|c| c / cn).collect();
+            let r = routh(&poly);
+            Check::greater(r.min_first_column, 0.0)
+                .id("surface.hurwitz")
+                .remedy(HURWITZ_REMEDY)
+                .reference("§6.2.1 / (2.1): Hurwitz surface")
+                .statement("λ^(n-1) + c_(n-1)λ^(n-2) + … + c_1 is Hurwitz (Routh: smallest first-column entry > 0)")
+                .kind(CheckKind::Exact)
+                .hard()
+                .span(surface_span)
+        }
+        None => Check::decided(f64::NAN, 0.0, f64::NAN, false)
+            .id("surface.hurwitz")
+            .remedy(HURWITZ_REMEDY)
+            .reference("§6.2.1")
+            .statement("σ is nonlinear in e: stability of the sliding motion is not verified by the toolkit")
+            .kind(CheckKind::Sampled)
+            .soft()
+            .span(surface_span),
+    }
 }
 
 /// `control.rho`: u = u_c − k·s(σ) drives σ to 0 only where ρ(p) > 0, for every p in the box.

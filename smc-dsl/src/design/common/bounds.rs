@@ -458,3 +458,42 @@ pub fn declared_bounds(
     }
     Some(out)
 }
+
+/// (β0, βd, kind) of η_eff = u_c(p̂) − u_c(p) + Σ c_j(p)η_j (the module docs) over the domain ×
+/// parameter box × t: β0 = sup |η_eff|, βd = sup |η̇_eff| ≤ sup |d/dt(u_c(p̂) − u_c(p))|
+/// ([`mismatch_rate`]) + Σ sup |c_j|·βd_j (c_j constant in time: it may depend on the
+/// parameters only). Closed-loop filtering's Assumption 2.1 and the super-twisting
+/// condition's L = |ρ|max·βd.
+pub fn effective_rate(
+    m: &mut Model,
+    d: &BoxedDynamics,
+    u_c: Id,
+    etas: &[Id],
+    rates: &[Id],
+) -> Result<(f64, f64, CheckKind), String> {
+    let eff = effective_bound(m, d, u_c, etas)?;
+    let moving: Vec<Id> = m.states.iter().map(|s| s.id).chain([m.t]).collect();
+    let a = &mut m.arena;
+    let mut rate = a.num(0.0);
+    for (&c, &r) in eff.coef.iter().zip(rates) {
+        if moving.iter().any(|&x| a.depends_on(c, x)) {
+            return Err(format!("the coefficient {} of an uncertainty in σ̇/ρ depends on the state or t: its rate is not bounded by βd", a.display(c)));
+        }
+        let ca = a.abs(c);
+        let t = a.mul(ca, r);
+        rate = a.add(rate, t);
+    }
+    let rate = a.simplify(rate).map(|r| r.0).unwrap_or(rate);
+    let mut beta_d = maximise(&m.arena, rate, &DesignBox::of(m))?;
+    if let Some(x) = eff.mismatch {
+        let r = mismatch_rate(m, x)?;
+        beta_d.upper += r.upper;
+        beta_d.kind = CheckKind::Interval;
+    }
+    let kind = if eff.beta.kind == CheckKind::Exact && beta_d.kind == CheckKind::Exact {
+        CheckKind::Exact
+    } else {
+        CheckKind::Interval
+    };
+    Ok((eff.beta.upper, beta_d.upper, kind))
+}

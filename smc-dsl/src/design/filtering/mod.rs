@@ -134,8 +134,13 @@ pub fn design_filtering(
         diags.error(m.plant_span, format!("design condition `control.rho` ((2.3): ρ ≠ 0) violated: ρ = ∂σ̇/∂u ranges over [{}, {}] on the domain × parameter box, so u_s = −sign(σρ̂) may push σ the wrong way; {}", rho.lo, rho.hi, super::classic::RHO_REMEDY));
         return None;
     }
-    let (beta0, beta_d, bound_kind) = match effective_bounds(m, &dynamics.boxed, u_c, &etas, &rates)
-    {
+    let (beta0, beta_d, bound_kind) = match bounds::effective_rate(
+        m,
+        &dynamics.boxed,
+        u_c,
+        &etas,
+        &rates,
+    ) {
         Ok(b) => b,
         Err(msg) => {
             diags.error(m.plant_span, format!("bounding the disturbance σ̇ sees over the domain × parameter box (β0, βd of Assumption 2.1): {msg}"));
@@ -380,43 +385,6 @@ pub fn design_filtering(
         program,
         detail: Design::Filtering(d),
     })
-}
-
-/// (β0, βd, kind) of η_eff = u_c(p̂) − u_c(p) + Σ c_j(p)η_j: β0 = sup |η_eff|, βd = sup
-/// |η̇_eff| ≤ sup |d/dt(u_c(p̂) − u_c(p))| + Σ sup |c_j|·βd_j (c_j constant in time: it may
-/// depend on the parameters only).
-fn effective_bounds(
-    m: &mut Model,
-    d: &bounds::BoxedDynamics,
-    u_c: Id,
-    etas: &[Id],
-    rates: &[Id],
-) -> Result<(f64, f64, CheckKind), String> {
-    let eff = bounds::effective_bound(m, d, u_c, etas)?;
-    let moving: Vec<Id> = m.states.iter().map(|s| s.id).chain([m.t]).collect();
-    let a = &mut m.arena;
-    let mut rate = a.num(0.0);
-    for (&c, &r) in eff.coef.iter().zip(rates) {
-        if moving.iter().any(|&x| a.depends_on(c, x)) {
-            return Err(format!("the coefficient {} of an uncertainty in σ̇/ρ depends on the state or t: its rate is not bounded by βd", a.display(c)));
-        }
-        let ca = a.abs(c);
-        let t = a.mul(ca, r);
-        rate = a.add(rate, t);
-    }
-    let rate = a.simplify(rate).map(|r| r.0).unwrap_or(rate);
-    let mut beta_d = bounds::maximise(&m.arena, rate, &bounds::DesignBox::of(m))?;
-    if let Some(x) = eff.mismatch {
-        let r = bounds::mismatch_rate(m, x)?;
-        beta_d.upper += r.upper;
-        beta_d.kind = CheckKind::Interval;
-    }
-    let kind = if eff.beta.kind == CheckKind::Exact && beta_d.kind == CheckKind::Exact {
-        CheckKind::Exact
-    } else {
-        CheckKind::Interval
-    };
-    Ok((eff.beta.upper, beta_d.upper, kind))
 }
 
 /// `(a, b)` of the exact ZOH discretisation of τẏ + y = γ·input: y ← a·y + b·input.
