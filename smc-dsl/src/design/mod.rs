@@ -13,6 +13,7 @@ pub mod options;
 pub mod robot;
 pub mod scheme;
 pub mod smoothing;
+pub mod super_twisting;
 
 use crate::diag::Diagnostics;
 use crate::ir::Model;

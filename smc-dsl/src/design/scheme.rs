@@ -12,7 +12,7 @@
 
 use super::checks::DesignReport;
 use super::options;
-use super::{classic, filtering, hinf, integral, nussbaum, robot};
+use super::{classic, filtering, hinf, integral, nussbaum, robot, super_twisting};
 use crate::diag::Diagnostics;
 use crate::ir::Model;
 use crate::program::Program;
@@ -151,6 +151,8 @@ pub enum Design {
     Nussbaum(nussbaum::NussbaumDesign),
     /// Gain-shaped (or conventional) SMC of the robot form (chapter 7).
     Robot(Box<robot::RobotDesign>),
+    /// Super-twisting SMC (Levant's second-order sliding algorithm; not in the thesis).
+    SuperTwisting(super_twisting::SuperTwistingDesign),
 }
 
 /// Every scheme the toolkit knows, state-space ones first, each group in the order the error
@@ -161,6 +163,7 @@ static SCHEMES: &[&dyn Registered] = &[
     &hinf::Hinf,
     &integral::Integral,
     &nussbaum::Nussbaum,
+    &super_twisting::SuperTwisting,
     &robot::GainShaped,
     &robot::RobotClassic,
 ];
@@ -200,7 +203,7 @@ mod tests {
         // the error messages list these, in this order (tests/ui compares them)
         assert_eq!(
             names(PlantForm::StateSpace),
-            "classic, closed_loop_filtering, hinf, integral, nussbaum"
+            "classic, closed_loop_filtering, hinf, integral, nussbaum, super_twisting"
         );
         assert_eq!(names(PlantForm::Robot), "gain_shaped, robot_classic");
     }

@@ -289,7 +289,11 @@ fn builder_writes_modules_and_reports_rendered_errors() {
 #[test]
 fn shipped_descriptions_work_with_every_command() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/smc");
-    for f in ["vdp_filtering.smc", "ch6_case1_new.smc"] {
+    for f in [
+        "vdp_filtering.smc",
+        "ch6_case1_new.smc",
+        "pendulum_super_twisting.smc",
+    ] {
         let path = format!("{dir}/{f}");
         for cmd in ["check", "gen", "sim"] {
             let (mut out, mut err) = (Vec::new(), Vec::new());

@@ -38,4 +38,5 @@ mod plus_minus_wrapper;
 mod program_toy;
 mod report;
 mod snapshots;
+mod super_twisting;
 mod ui_errors;
