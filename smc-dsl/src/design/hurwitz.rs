@@ -4,7 +4,7 @@
 #[derive(Clone, Debug)]
 pub struct RouthResult {
     /// The smallest entry of the first column: positive iff every root has negative real part
-    /// (+∞ for the empty polynomial, ≤ 0 for a zero or non-finite entry).
+    /// (1 for the empty polynomial, ≤ 0 for a zero or non-finite entry).
     pub min_first_column: f64,
 }
 
@@ -16,9 +16,11 @@ pub struct RouthResult {
 pub fn routh(coeffs: &[f64]) -> RouthResult {
     let m = coeffs.len();
     if m == 0 {
-        // σ = e_1 alone: the sliding dynamics has order zero, trivially stable.
+        // σ = e_1 alone: the sliding dynamics has order zero, trivially stable; the Routh
+        // array of the polynomial 1 is the one entry 1 (a finite margin, which a check's
+        // verdict requires: `Relation::holds`)
         return RouthResult {
-            min_first_column: f64::INFINITY,
+            min_first_column: 1.0,
         };
     }
     // descending coefficients p[0] = 1, p[1] = a_{m-1}, …, p[m] = a_0
@@ -68,6 +70,7 @@ mod tests {
 
     #[test]
     fn first_order() {
+        assert_eq!(routh(&[]).min_first_column, 1.0);
         assert!(hurwitz(&[5.0]));
         assert!(!hurwitz(&[-5.0]));
         assert!(!hurwitz(&[0.0]));

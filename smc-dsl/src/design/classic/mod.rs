@@ -357,12 +357,7 @@ pub fn design_classic(
         checks.push(c);
     }
     let mut derived = Vec::new();
-    let surface_span = m.surface.as_ref().map_or(m.span, |s| s.span);
-    checks.push(super::common::surface::stability_check(
-        dynamics.linear_coeffs.as_deref(),
-        dynamics.linearised.as_deref(),
-        surface_span,
-    ));
+    checks.push(surface_check(m, &dynamics));
     checks.push(rho_check(&rho, m.plant_span));
     checks.push(
         Check::greater(k, beta)
@@ -444,6 +439,18 @@ pub fn design_classic(
             switching,
         }),
     })
+}
+
+/// `surface.hurwitz` ([`common::surface`](super::common::surface)) for the surface of
+/// `dynamics`: the Routh test of a linear surface, the linearisation at e = 0 of a nonlinear one.
+/// Shared by the schemes built on [`surface_dynamics`].
+pub(crate) fn surface_check(m: &Model, dynamics: &SurfaceDynamics) -> Check {
+    let span = m.surface.as_ref().map_or(m.span, |s| s.span);
+    super::common::surface::stability_check(
+        dynamics.linear_coeffs.as_deref(),
+        dynamics.linearised.as_deref(),
+        span,
+    )
 }
 
 /// `control.rho`: u = u_c − k·s(σ) drives σ to 0 only where ρ(p) > 0, for every p in the box.
