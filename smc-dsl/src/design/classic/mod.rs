@@ -70,8 +70,9 @@ pub struct SurfaceDynamics {
     pub theta: Id,
     /// ρ = ∂σ̇/∂u.
     pub rho: Id,
-    /// ∂σ̇/∂η_j / ρ for each uncertainty (must be constant: matched uncertainty).
-    pub eta_gain: Vec<f64>,
+    /// ∂σ̇/∂η_j / ρ for each uncertainty when it is constant; `None` for a matched uncertainty
+    /// through a state-dependent input gain (the bound services bound it over the box).
+    pub eta_gain: Vec<Option<f64>>,
     /// ∂σ/∂e_i for linear surfaces (None when σ is nonlinear in e).
     pub linear_coeffs: Option<Vec<f64>>,
     /// ∂σ/∂e_i at e = 0 for a nonlinear surface, when constant (the linearisation that
@@ -188,7 +189,7 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
             return None;
         }
     };
-    for (state, f) in m.states.iter().zip(rhs) {
+    for (state, &f) in m.states.iter().zip(&rhs) {
         let d = a.diff(sigma, state.id).ok()?;
         let term = a.mul(d, f);
         sdot = a.add(sdot, term);
@@ -229,18 +230,23 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
     let mut zero_sub = vec![(u, zero)];
     zero_sub.extend(m.uncertainties.iter().map(|w| (w.sym.id, zero)));
     let theta = a.substitute(sdot, &zero_sub).ok()?;
+    let mut nominal_rhs = Vec::with_capacity(rhs.len());
+    for &f in &rhs {
+        nominal_rhs.push(a.substitute(f, &psub).ok()?);
+    }
     let mut eta_gain = Vec::new();
     for w in &m.uncertainties {
         let d = a.diff(sdot, w.sym.id).ok()?;
         let ratio = a.div(d, rho);
         let ratio = a.simplify(ratio).map(|r| r.0).unwrap_or(ratio);
         match a.as_const(ratio) {
-            Some(c) => eta_gain.push(c),
+            Some(c) => eta_gain.push(Some(c)),
+            None if matched_in_plant(a, &nominal_rhs, u, w.sym.id) => eta_gain.push(None),
             None => {
                 diags.error(
                     m.plant_span,
                     format!(
-                        "uncertainty `{}` is not matched: it must enter as b(x, t)·(u + c·{}) with a constant c (thesis (2.1)); here ∂σ̇/∂{} / ρ = {}",
+                        "uncertainty `{}` is not matched: it must enter as b(x, t)·(u + c(x, t)·{}) (thesis (2.1)), in the rows of the input only and parallel to it; here ∂σ̇/∂{} / ρ = {}",
                         w.sym.name,
                         w.sym.name,
                         w.sym.name,
@@ -270,6 +276,40 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         linearised,
         boxed,
     })
+}
+
+/// Whether `eta` enters the plant through the input channel: every row that contains `eta`
+/// contains `u`, with one common ratio c(x, t) = (∂f_i/∂η)/(∂f_i/∂u) (so f = f0 + b(u + c·η)).
+/// This admits a state-dependent input gain such as `(1 + 0.5*sin(x1))*(u + eta)`, whose σ̇
+/// ratio the simplifier may not cancel to a constant.
+fn matched_in_plant(a: &mut Arena, rhs: &[Id], u: Id, eta: Id) -> bool {
+    let simp = |a: &mut Arena, e: Id| a.simplify(e).map(|r| r.0).unwrap_or(e);
+    let mut common: Option<Id> = None;
+    for &f in rhs {
+        let (Ok(de), Ok(du)) = (a.diff(f, eta), a.diff(f, u)) else {
+            return false;
+        };
+        let (de, du) = (simp(a, de), simp(a, du));
+        if a.as_const(de) == Some(0.0) {
+            continue;
+        }
+        if a.as_const(du) == Some(0.0) {
+            return false;
+        }
+        let r = a.div(de, du);
+        let r = simp(a, r);
+        match common {
+            None => common = Some(r),
+            Some(c) => {
+                let d = a.sub(r, c);
+                let d = simp(a, d);
+                if a.as_const(d) != Some(0.0) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
 }
 
 /// θ, ρ and ∂σ̇/∂η_j of σ̇ with the interval parameters still symbolic.

@@ -62,7 +62,8 @@ impl DesignBox {
         DesignBox { vars }
     }
 
-    fn get(&self, s: Id) -> Option<Interval> {
+    /// The range of `s` in the box (`None`: not in it).
+    pub fn get(&self, s: Id) -> Option<Interval> {
         self.vars.iter().find(|v| v.0 == s).map(|v| v.1)
     }
 }

@@ -209,3 +209,35 @@ fn soft_findings_expand_to_deprecated_uses() {
     let out = crate::expand(quiet.parse().expect("tokens")).to_string();
     assert!(!out.contains("deprecated"));
 }
+
+/// Issue 13, also found: a matched disturbance through a state-dependent input gain was refused
+/// as "not matched"; its coefficient c(x) = 1/b(x) in σ̇/ρ is bounded over the domain instead.
+#[test]
+fn classic_matched_through_a_state_dependent_input_gain() {
+    let s = |plant: &str, k: f64| {
+        format!(
+            "name: S, sample_time: 0.001, states: [x1, x2], input: u, \
+             plant: {{ dot(x1) = x2, dot(x2) = {plant} }}, reference: {{ x1 = 0.2*sin(t) }}, \
+             uncertainty: {{ |eta| <= 1 }}, surface: sigma = e2 + 2*e1, \
+             domain: {{ x1 in [-1, 1], x2 in [-1, 1] }}, scheme: classic {{ k: {k}, switching: sign }},"
+        )
+    };
+    // η beside the gain: β = sup |η/b(x)| = 1/(1 − 0.5 sin 1)
+    let r = report(&s("-x1 + (1 + 0.5*sin(x1))*u + eta", 3.0));
+    let exact = 1.0 / (1.0 - 0.5 * f64::sin(1.0));
+    let beta = derived(&r, "beta");
+    assert!(
+        beta >= exact && beta < exact * (1.0 + 1e-6),
+        "{beta} vs {exact}"
+    );
+    let e = err_of(&s("-x1 + (1 + 0.5*sin(x1))*u + eta", 1.7));
+    assert!(e.contains("reaching.gain"), "{e}");
+    // η through the gain: β = 1
+    let r = report(&s("-x1 + (1 + 0.5*sin(x1))*(u + eta)", 1.05));
+    assert!((derived(&r, "beta") - 1.0).abs() < 1e-9);
+    // still refused: η in a row without the input (the chain form says so first)
+    let e = err_of(
+        &s("-x1 + (1 + 0.5*sin(x1))*u", 3.0).replace("dot(x1) = x2", "dot(x1) = x2 + sin(x1)*eta"),
+    );
+    assert!(e.contains("not a chain of integrators"), "{e}");
+}

@@ -9,6 +9,8 @@ pub mod defined;
 mod defined_tests;
 #[cfg(test)]
 mod hostile_tests;
+pub mod loewner;
+pub mod params;
 pub mod program;
 pub mod reference;
 pub mod riccati;

@@ -99,12 +99,18 @@ pub fn extract(
     let at: SpanRange = m.plant_span;
     let nx = m.states.len();
     let inputs: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
+    let rhs = m.rhs().to_vec();
+    crate::design::common::params::refuse_intervals(
+        m,
+        diags,
+        "hinf",
+        "declare its effect as an uncertainty term: C1·η1 in the null-space rows, a matched η2 or ΔB2 in the range-space rows",
+    )?;
     let psub: Vec<(Id, Id)> = m
         .params
         .iter()
         .map(|p| (p.sym.id, m.arena.num(p.nominal)))
         .collect();
-    let rhs = m.rhs().to_vec();
     let a = &mut m.arena;
     let mut rows = Vec::with_capacity(nx);
     for &r in &rhs {

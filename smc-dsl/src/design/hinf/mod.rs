@@ -4,7 +4,8 @@
 //! inequality (3.25) with Ṗ = 0 for a static P (Remark 3.1: g1 = G1 e1, V1 = ½e1ᵀPe1; for an f1
 //! nonlinear in x1, g1 = Ḡe1 with (3.25) solved at every vertex of the interval hull of
 //! ∂f1/∂x1, [`nonlinear`]), with the
-//! state-dependent C1C1ᵀ replaced by a sound bound w̄·I over the declared domain ([`bound`]) —
+//! state-dependent C1C1ᵀ replaced by a sound constant bound over the declared domain (the matrix
+//! bound W̄ or Remark 3.1's w̄·I, whichever certifies; C1C1ᵀ itself when constant) —
 //! or, with `schedule: x_s` (Example 2: r1(x_s), C1(x_s)), for a P̂(x_s) tabulated on a grid and
 //! certified between the nodes ([`schedule`]; P̂ and ∂P̂/∂x_s enter the laws as symbols that the
 //! generated code binds from the table, and S = D_x1σ1 gets the chain-rule term) — ([`riccati`]
@@ -52,7 +53,7 @@ pub enum PMat {
     Static {
         /// P.
         p: DMatrix<f64>,
-        /// C1C1ᵀ ⪯ w̄I over the domain.
+        /// λmax of the constant W ⪰ C1C1ᵀ (3.25) was certified with.
         w_bar: f64,
         /// r1.
         r1: f64,
@@ -85,7 +86,7 @@ pub struct HinfDesign {
     pub u_s: Vec<Id>,
     /// The static P of (3.25) (for a scheduled P: P̂ at the centre of the schedule range).
     pub p: DMatrix<f64>,
-    /// The bound w̄ with C1C1ᵀ ⪯ w̄I over the domain (NaN for a scheduled P).
+    /// λmax of the constant W ⪰ C1C1ᵀ over the domain that certified P (NaN for a scheduled P).
     pub w_bar: f64,
     /// The scheduled P̂(x_s), when r1/C1 depend on a state (Example 2).
     pub scheduled: Option<Scheduled>,
@@ -245,7 +246,7 @@ pub fn design_hinf(m: &mut Model, opts: HinfOptions, diags: &mut Diagnostics) ->
     let solver_start = std::time::Instant::now();
     let pm = match (r1, schedule) {
         (R1::Const(r1v), None) if hull.is_some() => {
-            let (p, w_bar) = nonlinear::vertex_p(
+            let (p, bound) = nonlinear::vertex_p(
                 m,
                 diags,
                 &riccati::Data {
@@ -262,10 +263,14 @@ pub fn design_hinf(m: &mut Model, opts: HinfOptions, diags: &mut Diagnostics) ->
                 &mut checks,
                 &mut derived,
             )?;
-            PMat::Static { p, w_bar, r1: r1v }
+            PMat::Static {
+                p,
+                w_bar: bound.lambda_max(),
+                r1: r1v,
+            }
         }
         (R1::Const(r1v), None) => {
-            let (p, w_bar) = riccati::static_p(
+            let (p, bound) = riccati::static_p(
                 m,
                 diags,
                 &riccati::Data {
@@ -280,7 +285,11 @@ pub fn design_hinf(m: &mut Model, opts: HinfOptions, diags: &mut Diagnostics) ->
                 &mut checks,
                 &mut derived,
             )?;
-            PMat::Static { p, w_bar, r1: r1v }
+            PMat::Static {
+                p,
+                w_bar: bound.lambda_max(),
+                r1: r1v,
+            }
         }
         (r1, Some((var, name, sp))) => {
             let r1e = match r1 {
@@ -900,5 +909,7 @@ pub fn design_hinf(m: &mut Model, opts: HinfOptions, diags: &mut Diagnostics) ->
     })
 }
 
+#[cfg(test)]
+mod bound_tests;
 #[cfg(test)]
 mod nonlinear_tests;

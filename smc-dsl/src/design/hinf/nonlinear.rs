@@ -18,10 +18,9 @@
 use super::b1_state::{Loewner, THETAS};
 use super::cascade::Cascade;
 use super::domain_of;
-use super::riccati::{w_bar, Data};
+use super::riccati::{c1_bounds, C1Bound, Data};
 use crate::design::checks::{Check, CheckKind, Derived};
 use crate::design::common::reference::{self, horizon};
-use crate::design::common::riccati::care::scalar_bound;
 use crate::design::common::riccati::lmi::{
     min_feasible_rho_points, riccati_inequality_lmi_points, riccati_residual, RhoSearch,
     RiccatiLmiOptions, RiccatiPoint,
@@ -109,8 +108,9 @@ fn vertices(k: usize) -> String {
     }
 }
 
-/// P ≻ 0 solving the LMI form of (3.25) with W = w̄I at every vertex of the hull of ∂f1/∂x1,
-/// certified by λmax of the residual at every vertex.
+/// P ≻ 0 solving the LMI form of (3.25) at every vertex of the hull of ∂f1/∂x1 with the first
+/// constant bound W ⪰ C1C1ᵀ ([`c1_bounds`]) that certifies, certified by λmax of the residual at
+/// every vertex.
 #[allow(clippy::too_many_arguments)] // as `riccati::scheduled_p`: model, sinks, the problem pieces
 pub fn vertex_p(
     m: &mut Model,
@@ -121,21 +121,20 @@ pub fn vertex_p(
     loewner: Option<&Loewner>,
     checks: &mut Vec<Check>,
     derived: &mut Vec<Derived>,
-) -> Option<(DMatrix<f64>, f64)> {
-    let w_bar = w_bar(m, diags, d, derived)?;
-    let n = d.b1.nrows();
+) -> Option<(DMatrix<f64>, C1Bound)> {
+    let (bounds, _) = c1_bounds(m, diags, d, derived)?;
     // a state-dependent B1(x1): B = √(1 − θ)B0, W = w̄I + 4ρ1²(1/θ − 1)D/r1 ([`super::b1_state`])
     let thetas: Vec<Option<f64>> = match loewner {
         Some(_) => THETAS.iter().map(|&t| Some(t)).collect(),
         None => vec![None],
     };
-    let points_for = |theta: Option<f64>| -> Vec<RiccatiPoint> {
+    let points_for = |bound: &C1Bound, theta: Option<f64>| -> Vec<RiccatiPoint> {
         let (b, w) = match (theta, loewner) {
             (Some(th), Some(l)) => (
                 &l.b0 * (1.0 - th).sqrt(),
-                scalar_bound(n, w_bar) + l.d() * (4.0 * d.rho1 * d.rho1 * (1.0 / th - 1.0) / r1),
+                &bound.w + l.d() * (4.0 * d.rho1 * d.rho1 * (1.0 / th - 1.0) / r1),
             ),
-            _ => (d.b1.clone(), scalar_bound(n, w_bar)),
+            _ => (d.b1.clone(), bound.w.clone()),
         };
         hull.vertices
             .iter()
@@ -150,21 +149,24 @@ pub fn vertex_p(
     let opts = RiccatiLmiOptions::default();
     let mut chosen = None;
     let mut last = None;
-    for &th in &thetas {
-        let points = points_for(th);
-        match riccati_inequality_lmi_points(&points, d.rho1, &opts) {
-            Ok(s) if s.certified => {
-                chosen = Some((th, points, s));
-                break;
+    'search: for bound in &bounds {
+        for &th in &thetas {
+            let points = points_for(bound, th);
+            match riccati_inequality_lmi_points(&points, d.rho1, &opts) {
+                Ok(s) if s.certified => {
+                    chosen = Some((bound.clone(), th, points, s));
+                    break 'search;
+                }
+                other => last = Some((bound.clone(), points, other)),
             }
-            other => last = Some((points, other)),
         }
     }
-    let (theta, points, sol) = match (chosen, last) {
-        (Some(c), _) => (c.0, c.1, Ok(c.2)),
-        (None, Some((pts, other))) => (None, pts, other),
+    let (bound, theta, points, sol) = match (chosen, last) {
+        (Some(c), _) => (c.0, c.1, c.2, Ok(c.3)),
+        (None, Some((b, pts, other))) => (b, None, pts, other),
         (None, None) => return None,
     };
+    let n = d.b1.nrows();
     let p = match sol {
         Ok(s) if s.certified => s.p?,
         other => {
@@ -193,7 +195,7 @@ pub fn vertex_p(
                 Err(e) => format!("the ρ1 bisection failed: {e}"),
             }
             };
-            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at {} of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: {status}; {hint}", vertices(hull.vertices.len()), d.rho1));
+            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no common P ≻ 0 at {} of the hull of ∂f1/∂x1 for ρ1 = {}, r1 = {r1}, {} (λmax {:.6}): {status}; {hint}", vertices(hull.vertices.len()), d.rho1, bound.kind.describe(), bound.lambda_max()));
             return None;
         }
     };
@@ -219,9 +221,9 @@ pub fn vertex_p(
         .id("riccati.3.25")
         .reference("(3.25) with Ṗ = 0, g1 = Ḡe1")
         .statement(&if loewner.is_some() {
-            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W/(4ρ1²))P + I) > 0 with W = w̄I + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower), and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
+            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P((1 − θ)B0B0ᵀ/r1 − W'/(4ρ1²))P + I) > 0 with W' = W + 4ρ1²(1/θ − 1)D/r1 (B1(x1), check riccati.b1_lower) and {}, so (3.25) holds there", vertices(points.len()), bound.kind.describe())
         } else {
-            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there", vertices(points.len()))
+            format!("−max over {} G of the interval hull of ∂f1/∂x1 of λmax(½(PG + GᵀP) − P(B1B1ᵀ/r1 − W/(4ρ1²))P + I) > 0 with {}, so (3.25) holds there", vertices(points.len()), bound.kind.describe())
         })
             .kind(CheckKind::Interval)
             .hard()
@@ -274,5 +276,5 @@ pub fn vertex_p(
             });
         }
     }
-    Some((p, w_bar))
+    Some((p, bound))
 }

@@ -7,10 +7,10 @@
 use super::schedule::{self, ScheduleError};
 use super::{bound, cascade::Cascade, domain_of, enclose, PMat};
 use crate::design::checks::{Check, CheckKind, Derived};
+use crate::design::common::loewner;
 use crate::design::common::riccati::care::{scalar_bound, solve_thesis_riccati};
 use crate::design::common::riccati::lmi::{
-    min_feasible_rho, riccati_inequality_lmi, riccati_residual, RhoSearch, RiccatiLmiOptions,
-    RiccatiPoint,
+    min_feasible_rho, riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
 };
 use crate::diag::{Diagnostics, SpanRange};
 use crate::ir::Model;
@@ -50,8 +50,134 @@ pub struct Schedule {
     pub kappa: f64,
 }
 
+/// How the constant W ⪰ C1(x)C1(x)ᵀ that (3.25) is solved with was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum C1BoundKind {
+    /// C1 is constant: W = C1C1ᵀ itself, nothing is bounded.
+    Exact,
+    /// The matrix bound W̄ ⪰ C1(x)C1(x)ᵀ over the domain ([`loewner::upper_bound`]).
+    Matrix,
+    /// Remark 3.1's scalar bound w̄I with w̄ ≥ λmax(C1(x)C1(x)ᵀ) over the domain.
+    Scalar,
+}
+
+impl C1BoundKind {
+    /// The words the checks and errors use.
+    pub fn describe(self) -> &'static str {
+        match self {
+            C1BoundKind::Exact => "W = C1C1ᵀ (constant)",
+            C1BoundKind::Matrix => "W = W̄ ⪰ C1C1ᵀ over the domain (matrix bound)",
+            C1BoundKind::Scalar => "W = w̄I ⪰ C1C1ᵀ over the domain (Remark 3.1's scalar bound)",
+        }
+    }
+    /// The kind of a check that rests on the bound.
+    pub fn check_kind(self) -> CheckKind {
+        match self {
+            C1BoundKind::Exact => CheckKind::Exact,
+            C1BoundKind::Matrix | C1BoundKind::Scalar => CheckKind::Interval,
+        }
+    }
+}
+
+/// One constant upper bound of C1C1ᵀ over the domain.
+#[derive(Clone, Debug)]
+pub struct C1Bound {
+    /// The matrix (3.25) is solved and certified with.
+    pub w: DMatrix<f64>,
+    /// How it was obtained.
+    pub kind: C1BoundKind,
+}
+
+impl C1Bound {
+    /// λmax(W).
+    pub fn lambda_max(&self) -> f64 {
+        self.w.clone().symmetric_eigenvalues().max()
+    }
+}
+
+/// The constant bounds of C1C1ᵀ over the domain to solve (3.25) with, best first: C1C1ᵀ itself
+/// when it is constant; otherwise the matrix bounds W̄ ([`loewner::upper_bound`]: W_c + λI and
+/// W_c + D) and the scalar bound w̄I, a bound ⪰ another dropped (the inequality is monotone in W),
+/// the rest tried smaller trace first. Records `w_bar` (λmax(C1C1ᵀ) for a constant C1, the
+/// scalar bound's w̄ otherwise) and the tightest matrix bound.
+pub fn c1_bounds(
+    m: &mut Model,
+    diags: &mut Diagnostics,
+    d: &Data,
+    derived: &mut Vec<Derived>,
+) -> Option<(Vec<C1Bound>, f64)> {
+    let matrix = match loewner::upper_bound(m, d.w, "C1·C1ᵀ") {
+        Ok(b) => b,
+        Err(e) => {
+            diags.error(m.plant_span, format!("{e}: the Riccati inequality (3.25) is certified over the domain with a constant bound of C1·C1ᵀ"));
+            return None;
+        }
+    };
+    if matrix.exact {
+        let exact = C1Bound {
+            w: matrix.matrix,
+            kind: C1BoundKind::Exact,
+        };
+        let w_bar = exact.lambda_max();
+        derived.push(Derived {
+            name: "w_bar".into(),
+            value: w_bar,
+            reference: "λmax(C1C1ᵀ), C1 constant: (3.25) is solved with C1C1ᵀ itself".into(),
+        });
+        return Some((vec![exact], w_bar));
+    }
+    let w_bar = scalar_w_bar(m, diags, d, derived)?;
+    let n = matrix.matrix.nrows();
+    let mut candidates = vec![
+        C1Bound {
+            w: scalar_bound(n, w_bar),
+            kind: C1BoundKind::Scalar,
+        },
+        C1Bound {
+            w: matrix.matrix,
+            kind: C1BoundKind::Matrix,
+        },
+    ];
+    if let Some(diagonal) = matrix.diagonal {
+        candidates.push(C1Bound {
+            w: diagonal,
+            kind: C1BoundKind::Matrix,
+        });
+    }
+    // drop every bound that is ⪰ another (the inequality is monotone in W), smaller trace first
+    let dominated = |a: &C1Bound, b: &C1Bound| (&a.w - &b.w).symmetric_eigenvalues().min() >= 0.0;
+    let mut kept: Vec<C1Bound> = Vec::new();
+    for (i, c) in candidates.iter().enumerate() {
+        let beaten = candidates
+            .iter()
+            .enumerate()
+            .any(|(j, o)| j != i && dominated(c, o) && (!dominated(o, c) || j < i));
+        if !beaten {
+            kept.push(c.clone());
+        }
+    }
+    kept.sort_by(|a, b| a.w.trace().total_cmp(&b.w.trace()));
+    if let Some(best) = kept.iter().find(|b| b.kind == C1BoundKind::Matrix) {
+        derived.push(Derived {
+            name: "c1_matrix_bound_lambda_max".into(),
+            value: best.lambda_max(),
+            reference: "λmax(W̄) of the tightest matrix bound W̄ ⪰ C1C1ᵀ over the domain (interval hull on a subdivision)".into(),
+        });
+        for i in 0..n {
+            for j in 0..n {
+                derived.push(Derived {
+                    name: format!("W_bar[{}][{}]", i + 1, j + 1),
+                    value: best.w[(i, j)],
+                    reference: "matrix bound W̄ ⪰ C1C1ᵀ over the domain".into(),
+                });
+            }
+        }
+    }
+    Some((kept, w_bar))
+}
+
 /// A sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain (branch and bound), recorded as `w_bar`.
-pub fn w_bar(
+fn scalar_w_bar(
     m: &mut Model,
     diags: &mut Diagnostics,
     d: &Data,
@@ -93,7 +219,75 @@ pub fn w_bar(
     Some(w_bar)
 }
 
-/// Static P: sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain, then (3.25) with Ṗ = 0 and w̄I.
+/// The smallest ρ1 for which (3.25) with Ṗ = 0 and the constant `w` has a stabilising P ≻ 0
+/// whose residual is negative definite (bisection on the CARE, relative 1e-4; `None` when even
+/// ρ1 = 1e4 fails). Monotone: a larger ρ1 shrinks the −PWP/(4ρ1²) term.
+pub fn rho1_min_care(
+    g1: &DMatrix<f64>,
+    b1: &DMatrix<f64>,
+    r1: f64,
+    w: &DMatrix<f64>,
+) -> Option<f64> {
+    let ok = |rho1: f64| static_solution(g1, b1, r1, rho1, w).is_ok();
+    let (mut lo, mut hi) = (1e-3, 1e4);
+    if !ok(hi) {
+        return None;
+    }
+    if ok(lo) {
+        return Some(lo);
+    }
+    while hi / lo > 1.0 + 1e-4 {
+        let mid = (lo * hi).sqrt();
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// P ≻ 0 of (3.25) with Ṗ = 0 for the constant bound `w`, and λmax of its residual (< 0): the
+/// stabilising solution of the equation with W = w + 1e-6·λmax(w)·I, so that
+/// R(P; w) = −(1e-6·λmax(w))P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w) on the domain.
+/// The error is the CARE status, or why P is not certified.
+fn static_solution(
+    g1: &DMatrix<f64>,
+    b1: &DMatrix<f64>,
+    r1: f64,
+    rho1: f64,
+    w: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, f64), String> {
+    let n = g1.nrows();
+    let pad = 1e-6 * w.clone().symmetric_eigenvalues().max().max(1e-9);
+    let w_design = w + scalar_bound(n, pad);
+    let p = match solve_thesis_riccati(g1, b1, r1, rho1, &w_design) {
+        Ok(s) if s.status.is_stabilising() => s.x,
+        Ok(s) => return Err(format!("{:?} (residual {:.2e})", s.status, s.residual)),
+        Err(e) => return Err(e.to_string()),
+    };
+    let point = RiccatiPoint {
+        g: g1.clone(),
+        b: b1.clone(),
+        r: r1,
+        w: w.clone(),
+    };
+    let lam = riccati_residual(&p, &point, rho1)
+        .symmetric_eigenvalues()
+        .max();
+    let pmin = p.clone().symmetric_eigenvalues().min();
+    if lam < 0.0 && pmin > 0.0 {
+        Ok((p, lam))
+    } else {
+        Err(format!(
+            "stabilising, but λmin(P) = {pmin:.3e}, λmax of the residual = {lam:.3e}"
+        ))
+    }
+}
+
+/// Static P: (3.25) with Ṗ = 0 and the first constant bound of C1C1ᵀ ([`c1_bounds`]) for which
+/// the CARE gives a certified P; the smallest certified ρ1 of every candidate bound is recorded
+/// (what the bound costs), and named in the error when none certifies.
 pub fn static_p(
     m: &mut Model,
     diags: &mut Diagnostics,
@@ -101,56 +295,64 @@ pub fn static_p(
     r1: f64,
     checks: &mut Vec<Check>,
     derived: &mut Vec<Derived>,
-) -> Option<(DMatrix<f64>, f64)> {
+) -> Option<(DMatrix<f64>, C1Bound)> {
     let (g1, b1, rho1, span) = (d.g1.clone(), d.b1.clone(), d.rho1, d.span);
     let n = g1.nrows();
-    let w_bar = w_bar(m, diags, d, derived)?;
-    // --- P from (3.25) with W = w̄(1 + 1e-6)·I: the stabilising solution of the equation, so
-    // R(P; w̄I) = −(1e-6·w̄)P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w̄I) on the domain.
-    let w_design = scalar_bound(n, w_bar * (1.0 + 1e-6));
-    let care = solve_thesis_riccati(&g1, &b1, r1, rho1, &w_design);
-    let p = match care {
-        Ok(s) if s.status.is_stabilising() => s.x,
-        other => {
-            let status = match &other {
-                Ok(s) => format!("{:?} (residual {:.2e})", s.status, s.residual),
-                Err(e) => e.to_string(),
-            };
-            let search = min_feasible_rho(
-                &g1,
-                &b1,
-                r1,
-                &[scalar_bound(n, w_bar)],
-                &RhoSearch {
-                    lo: 1e-3,
-                    hi: 1e4,
-                    rel_tol: 1e-3,
-                    max_steps: 40,
-                },
-                &RiccatiLmiOptions::default(),
-            );
-            let at = riccati_inequality_lmi(
-                &g1,
-                &b1,
-                r1,
-                rho1,
-                &[scalar_bound(n, w_bar)],
-                &RiccatiLmiOptions::default(),
-            )
-            .map_or_else(
-                |e| e.to_string(),
-                |s| format!("{:?}, certified {}", s.lmi.status, s.certified),
-            );
-            let hint = match search {
-                Ok(r) => match r.rho {
-                    Some(rho) => format!("LMI (X = P⁻¹) at ρ1 = {rho1}: {at}; the smallest ρ1 the LMI bisection certifies feasible for r1 = {r1} is {rho:.4}: raise `rho1` to at least that, or lower `r1`"),
-                    None => format!("no ρ1 ≤ 1e4 is feasible for r1 = {r1}: lower `r1`"),
-                },
-                Err(e) => format!("the ρ1 bisection failed: {e}"),
-            };
-            diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no solution P ≻ 0 for ρ1 = {rho1}, r1 = {r1}, C1C1ᵀ ⪯ {w_bar:.6}·I: CARE status {status}; {hint}"));
-            return None;
+    let (bounds, w_bar) = c1_bounds(m, diags, d, derived)?;
+    let mut failures = Vec::new();
+    let mut chosen = None;
+    for bound in &bounds {
+        match static_solution(&g1, &b1, r1, rho1, &bound.w) {
+            Ok((p, lam)) => {
+                chosen = Some((p, lam, bound.clone()));
+                break;
+            }
+            Err(status) => failures.push(format!("with {}: CARE {status}", bound.kind.describe())),
         }
+    }
+    let mut rho1_mins: Vec<(C1BoundKind, Option<f64>)> = bounds
+        .iter()
+        .map(|b| (b.kind, rho1_min_care(&g1, &b1, r1, &b.w)))
+        .collect();
+    if !bounds.iter().any(|b| b.kind == C1BoundKind::Scalar) {
+        // what Remark 3.1's scalar bound would cost (it is not tried: a tighter bound is ⪯ it)
+        let scalar = scalar_bound(n, w_bar);
+        rho1_mins.push((C1BoundKind::Scalar, rho1_min_care(&g1, &b1, r1, &scalar)));
+    }
+    let Some((p, lam, bound)) = chosen else {
+        let hint = match rho1_mins
+            .iter()
+            .filter_map(|(k, r)| r.map(|r| (k, r)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+        {
+            Some((k, rho)) => {
+                let w = &bounds.iter().find(|b| b.kind == *k)?.w;
+                let lmi = min_feasible_rho(
+                    &g1,
+                    &b1,
+                    r1,
+                    std::slice::from_ref(w),
+                    &RhoSearch {
+                        lo: 1e-3,
+                        hi: 1e4,
+                        rel_tol: 1e-3,
+                        max_steps: 40,
+                    },
+                    &RiccatiLmiOptions::default(),
+                );
+                let lmi = match lmi {
+                    Ok(r) => r.rho.map_or(
+                        "the LMI bisection finds no feasible ρ1 ≤ 1e4".to_string(),
+                        |r| format!("the LMI (X = P⁻¹) bisection certifies from ρ1 = {r:.4}"),
+                    ),
+                    Err(e) => format!("the LMI bisection failed: {e}"),
+                };
+                format!("the smallest ρ1 with a certified P for r1 = {r1} is {rho:.4} ({}; {lmi}): raise `rho1` to at least that, or lower `r1`", k.describe())
+            }
+            None => format!("no ρ1 ≤ 1e4 gives a certified P for r1 = {r1}: lower `r1`"),
+        };
+        diags.error(d.rho1_span, format!("the Riccati inequality (3.25) has no certified solution P ≻ 0 for ρ1 = {rho1}, r1 = {r1}: {}; {hint}", failures.join("; ")));
+        return None;
     };
     let ev = p.clone().symmetric_eigenvalues();
     checks.push(
@@ -162,24 +364,18 @@ pub fn static_p(
             .hard()
             .span(span),
     );
-    let res = riccati_residual(
-        &p,
-        &RiccatiPoint {
-            g: g1.clone(),
-            b: b1.clone(),
-            r: r1,
-            w: scalar_bound(n, w_bar),
-        },
-        rho1,
-    );
-    let lam = res.symmetric_eigenvalues().max();
     checks.push(Check::greater(-lam, 0.0)
         .id("riccati.3.25")
         .reference("(3.25) with Ṗ = 0")
-        .statement("−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − w̄I/(4ρ1²))P + I) > 0, and C1C1ᵀ ⪯ w̄I over the domain, so (3.25) holds there")
-        .kind(CheckKind::Interval)
+        .statement(&format!("−λmax(½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − W/(4ρ1²))P + I) > 0 with {}, so (3.25) holds there", bound.kind.describe()))
+        .kind(bound.kind.check_kind())
         .hard()
         .span(span));
+    let used = bounds
+        .iter()
+        .position(|b| b.w == bound.w)
+        .map_or((bound.kind, None), |k| rho1_mins[k]);
+    record_rho1_mins(&rho1_mins, used, derived);
     for i in 0..n {
         for j in 0..n {
             derived.push(Derived {
@@ -189,7 +385,43 @@ pub fn static_p(
             });
         }
     }
-    Some((p, w_bar))
+    Some((p, bound))
+}
+
+/// `rho1_min` (the bound used) and `rho1_min_<kind>` (the best bound of each kind): the
+/// smallest ρ1 with a certified P, so the report says what a bound costs.
+fn record_rho1_mins(
+    mins: &[(C1BoundKind, Option<f64>)],
+    used: (C1BoundKind, Option<f64>),
+    derived: &mut Vec<Derived>,
+) {
+    let what = "smallest ρ1 with a certified static P for this r1 (CARE bisection)";
+    // no ρ1 ≤ 1e4 certifies: nothing to record (a non-finite number never reaches REPORT)
+    if let (kind, Some(value)) = used {
+        derived.push(Derived {
+            name: "rho1_min".into(),
+            value,
+            reference: format!("{what}, {}: the bound used", kind.describe()),
+        });
+    }
+    for (kind, suffix) in [
+        (C1BoundKind::Exact, "exact"),
+        (C1BoundKind::Matrix, "matrix"),
+        (C1BoundKind::Scalar, "scalar"),
+    ] {
+        let best = mins
+            .iter()
+            .filter(|m| m.0 == kind)
+            .filter_map(|m| m.1)
+            .min_by(f64::total_cmp);
+        if let Some(value) = best {
+            derived.push(Derived {
+                name: format!("rho1_min_{suffix}"),
+                value,
+                reference: format!("{what}, {}", kind.describe()),
+            });
+        }
+    }
 }
 
 /// The symbols standing for P̂(x_s) and ∂P̂/∂x_s in the derived laws (upper triangle shared).

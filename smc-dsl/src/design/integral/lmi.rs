@@ -5,10 +5,10 @@
 
 use super::b_state;
 use super::bounds;
-use super::nn::nn_bound;
 use super::nonlinear;
 use super::roles::err;
 use crate::design::checks::{Check, CheckKind, Derived};
+use crate::design::common::loewner;
 use crate::design::common::riccati::lmi::{
     min_feasible_rho_points, riccati_inequality_lmi, riccati_inequality_lmi_points,
     riccati_residual, RhoSearch, RiccatiLmiOptions, RiccatiPoint,
@@ -181,8 +181,8 @@ pub(super) fn design_lmi(
             wsym[i][k] = s;
         }
     }
-    let (wbar, smax2, exact) = match nn_bound(m, &wsym) {
-        Ok(v) => v,
+    let (wbar, smax2, exact) = match loewner::upper_bound(m, &wsym, "N(e)N(e)ᵀ") {
+        Ok(b) => (b.matrix, b.sampled_lambda_max.max(0.0), b.exact),
         Err(msg) => return err(diags, ps, msg),
     };
     let w_kind = if exact {
@@ -349,21 +349,30 @@ pub(super) fn design_lmi(
             .kind(w_kind)
             .hard()
             .span(rho_span));
-    for (nm, v) in [
-        ("P11", p[(0, 0)]),
-        ("P12", p[(0, n - 1)]),
-        ("P22", p[(n - 1, n - 1)]),
-    ] {
-        derived.push(Derived {
-            name: nm.into(),
-            value: v,
-            reference: "(4.15) solved by the LMI layer (smallest-gain P)".into(),
-        });
+    for i in 0..n {
+        for j in 0..n {
+            derived.push(Derived {
+                name: format!("P[{}][{}]", i + 1, j + 1),
+                value: p[(i, j)],
+                reference: "(4.15) solved by the LMI layer (smallest-gain P)".into(),
+            });
+        }
     }
-    // the thesis' reading NNᵀ = I, for comparison with its printed P (single input: the
-    // §4.4 example)
+    if n == 2 {
+        // the thesis' names of §4.4 (a two-state plant)
+        for (nm, v) in [("P11", p[(0, 0)]), ("P12", p[(0, 1)]), ("P22", p[(1, 1)])] {
+            derived.push(Derived {
+                name: nm.into(),
+                value: v,
+                reference: "(4.15) solved by the LMI layer (smallest-gain P), the thesis' name"
+                    .into(),
+            });
+        }
+    }
+    // the thesis' reading NNᵀ = I, for comparison with its printed P (single input, two
+    // states: the §4.4 example)
     let t0 = std::time::Instant::now();
-    let th = (mi == 1 && fv.vertices.len() == 1 && !b_state)
+    let th = (n == 2 && mi == 1 && fv.vertices.len() == 1 && !b_state)
         .then(|| riccati_inequality_lmi(&fm, &bm, rs, rhos, &[DMatrix::identity(n, n)], &opts));
     *solver_seconds += t0.elapsed().as_secs_f64();
     if let Some(Ok(th)) = th {
@@ -376,12 +385,12 @@ pub(super) fn design_lmi(
             });
             derived.push(Derived {
                 name: "P12_thesis_reading".into(),
-                value: pth[(0, n - 1)],
+                value: pth[(0, 1)],
                 reference: "P of (4.15) with NNᵀ = I".into(),
             });
             derived.push(Derived {
                 name: "P22_thesis_reading".into(),
-                value: pth[(n - 1, n - 1)],
+                value: pth[(1, 1)],
                 reference: "P of (4.15) with NNᵀ = I".into(),
             });
             let rt = riccati_residual(&pth, &pt, rho);

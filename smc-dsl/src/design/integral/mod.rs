@@ -13,7 +13,7 @@
 //! (see `delta_b`).
 //!
 //! Design: N = (I − B(HB)⁻¹H)E, a sound constant Loewner bound W̄ ⪰ N(e)N(e)ᵀ over the domain
-//! (subdivided interval enclosure, see [`nn_bound`]), P from the Riccati LMI (4.15) with W̄, checked
+//! (subdivided interval enclosure, see [`upper_bound`](crate::design::common::loewner::upper_bound)), P from the Riccati LMI (4.15) with W̄, checked
 //! in the original coordinates; κ = −(1/r)BᵀPe (4.10); the per-sample gain β (4.5). The
 //! conventional linear surface σ = He with κ = −(HB)⁻¹Hf (§4.4's baseline) is `surface: linear`.
 //!
@@ -28,7 +28,6 @@ pub mod bounds;
 mod delta_b;
 pub mod hb;
 mod lmi;
-mod nn;
 pub mod nonlinear;
 pub mod options;
 mod plant;

@@ -44,6 +44,12 @@ pub(super) fn plant_parts(
     matched: Option<(Vec<usize>, SpanRange)>,
     diags: &mut crate::diag::Diagnostics,
 ) -> Option<PlantParts> {
+    crate::design::common::params::refuse_intervals(
+        m,
+        diags,
+        "integral",
+        "declare its effect as an uncertainty term (a matched η_m, an unmatched w with its bound, or ΔB)",
+    )?;
     let mi = m.inputs.len();
     let us: Vec<Id> = m.inputs.iter().map(|u| u.id).collect();
     let rhs = m.rhs().to_vec();

@@ -338,3 +338,46 @@ fn unsupported_nonlinear_forms_are_errors() {
     let lin = "H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db, surface: linear";
     compile_str(&src(&b_of_e, UNC, lin), CodegenOptions::default()).expect("linear with B(e)");
 }
+
+#[test]
+fn a_parameter_interval_is_refused_not_folded() {
+    // before: `a` ∈ [1, 3] became 2 in f, F and κ, and (4.15) was certified for that plant only
+    let plant = "dot(x1) = x2, dot(x2) = -a*x1 - 4*x2 + u + eta";
+    let scheme = "H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta";
+    let with = |params: &str| {
+        src(plant, "|eta| <= 1", scheme)
+            .replace("plant:", &format!("params: {{ {params} }}, plant:"))
+    };
+    let e = err_of(&with("a = 2 +- 50%"));
+    assert!(
+        e.contains("scheme `integral` designs for the nominal plant"),
+        "{e}"
+    );
+    assert!(
+        e.contains("parameter `a` ∈ [1, 3]") && e.contains("`a = 2`"),
+        "{e}"
+    );
+    compile_str(&with("a = 2"), CodegenOptions::default()).expect("a point value compiles");
+}
+
+#[test]
+fn a_three_state_design_reports_all_of_p() {
+    // before: P[0][2] was reported as `P12` and P[2][2] as `P22`, the rest not at all
+    let c = compile_str(&MIMO.replace("RHO", "1.5"), CodegenOptions::default()).expect("compiles");
+    let Design::Integral(d) = &c.design.detail else {
+        panic!("not integral")
+    };
+    let p = d.p.clone().expect("P");
+    let r = &c.design.report;
+    for i in 0..3 {
+        for j in 0..3 {
+            let name = format!("P[{}][{}]", i + 1, j + 1);
+            let v = r.derived.iter().find(|x| x.name == name).map(|x| x.value);
+            assert_eq!(v, Some(p[(i, j)]), "{name}");
+        }
+    }
+    assert!(r
+        .derived
+        .iter()
+        .all(|x| !["P11", "P12", "P22"].contains(&x.name.as_str())));
+}

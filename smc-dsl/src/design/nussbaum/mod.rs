@@ -291,6 +291,16 @@ pub fn design_nussbaum(
     // β_η(x, t)|c_η/a| summed over the uncertainties (Assumption 5.1), an expression used online
     let mut bound = m.arena.num(0.0);
     for (w, &g) in m.uncertainties.clone().iter().zip(&dynamics.eta_gain) {
+        let Some(g) = g else {
+            diags.error(
+                w.sym.span,
+                format!(
+                    "scheme `nussbaum`: `{}` must enter σ̇ with a constant coefficient relative to the input (ẋ_n = … + η + b·u, (5.1)); a state-dependent input gain on it is not covered by Assumption 5.1",
+                    w.sym.name
+                ),
+            );
+            return None;
+        };
         let Some((bnd, span)) = w.bound else {
             diags.error(
                 w.sym.span,
