@@ -75,7 +75,10 @@ impl HandVdpFiltering {
             self.started = true;
             self.t_r = t + Real::abs(sigma) * TR_FACTOR;
         }
-        if !self.sliding && t >= self.t_r {
+        // the filters start at the first sample at or after t_r; a threshold within a
+        // millionth of a sample counts as reached (t_r = 1.5·0.05 rounds to 0.07500000000000001,
+        // the sample at 0.075 is the thesis' switch), as GRAMMAR.md's time-threshold rule says
+        if !self.sliding && t >= self.t_r - 1e-6 * TS {
             self.sliding = true;
             self.u_v = 0.0;
             self.k = K0;

@@ -86,9 +86,9 @@ pub fn section(runs: &[Ch4Run]) -> Section<'_> {
             d("P22_thesis_reading"),
             d("sigma_max_N_bound"),
             d("thesis_P_residual_max_eig"),
-            d("P11"),
-            d("P12"),
-            d("P22"),
+            d("P[1][1]"),
+            d("P[1][2]"),
+            d("P[2][2]"),
         ));
     }
     if let (Some(i1), Some(l1), Some(i0)) = (

@@ -27,7 +27,7 @@ fn state_dependent_delta_b_design_numbers() {
     println!("max β_b = {} ({:?})", bb.rhs, bb.kind);
     assert!((bb.rhs - 0.2).abs() < 1e-12);
     // P does not depend on ΔB: the same as §4.4's
-    for n in ["P11", "P12", "P22"] {
+    for n in ["P[1][1]", "P[1][2]", "P[2][2]"] {
         let (a, b) = (r.derived(n).unwrap(), IsmcCase1::REPORT.derived(n).unwrap());
         println!("{n}: {a} (constant-β_b §4.4: {b})");
         assert!((a - b).abs() < 1e-12, "{n}");
@@ -80,7 +80,7 @@ fn time_varying_drift_design_numbers() {
     println!("{}: margin {} ({:?})", lmi.statement, lmi.lhs, lmi.kind);
     assert!(f0.pass && f0.statement.contains("t ∈ [0, ∞)"));
     assert!(lmi.pass && lmi.statement.contains("F(e, t)"));
-    for n in ["P11", "P12", "P22"] {
+    for n in ["P[1][1]", "P[1][2]", "P[2][2]"] {
         println!(
             "{n}: {} (time-invariant §4.4: {})",
             r.derived(n).unwrap(),
@@ -136,7 +136,7 @@ fn state_dependent_b_design_numbers() {
         lmi.lhs,
         lmi.kind
     );
-    for n in ["P11", "P12", "P22"] {
+    for n in ["P[1][1]", "P[1][2]", "P[2][2]"] {
         println!(
             "{n}: {} (constant b, ρ = 1.2: {})",
             d(n),

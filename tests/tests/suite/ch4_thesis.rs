@@ -39,7 +39,7 @@ fn design_numbers_of_section_4_4() {
         "{smax}"
     );
     assert!(derived("thesis_P_residual_max_eig") > 0.0);
-    let (p11, p12, p22) = (derived("P11"), derived("P12"), derived("P22"));
+    let (p11, p12, p22) = (derived("P[1][1]"), derived("P[1][2]"), derived("P[2][2]"));
     assert!((p11 - 6.557).abs() < 0.01 && (p12 - 0.778).abs() < 0.01 && (p22 - 0.274).abs() < 0.01);
     assert!(r.check("eq4.15").unwrap().lhs > 0.0);
     // the baseline has no LMI

@@ -106,6 +106,7 @@ pub fn c1_bounds(
     d: &Data,
     derived: &mut Vec<Derived>,
 ) -> Option<(Vec<C1Bound>, f64)> {
+    c1_vars(m, diags, d)?;
     let matrix = match loewner::upper_bound(m, d.w, "C1·C1ᵀ") {
         Ok(b) => b,
         Err(e) => {
@@ -176,13 +177,8 @@ pub fn c1_bounds(
     Some((kept, w_bar))
 }
 
-/// A sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain (branch and bound), recorded as `w_bar`.
-fn scalar_w_bar(
-    m: &mut Model,
-    diags: &mut Diagnostics,
-    d: &Data,
-    derived: &mut Vec<Derived>,
-) -> Option<f64> {
+/// The symbols C1C1ᵀ depends on and their domain boxes; an error naming the first without one.
+fn c1_vars(m: &Model, diags: &mut Diagnostics, d: &Data) -> Option<(Vec<Id>, Vec<Interval>)> {
     let mut vars: Vec<Id> = Vec::new();
     for row in d.w {
         for &e in row {
@@ -204,6 +200,17 @@ fn scalar_w_bar(
             }
         }
     }
+    Some((vars, boxes))
+}
+
+/// A sound bound w̄ ≥ λmax(C1C1ᵀ) over the domain (branch and bound), recorded as `w_bar`.
+fn scalar_w_bar(
+    m: &mut Model,
+    diags: &mut Diagnostics,
+    d: &Data,
+    derived: &mut Vec<Derived>,
+) -> Option<f64> {
+    let (vars, boxes) = c1_vars(m, diags, d)?;
     let eb = match bound::lambda_max_bound(&mut m.arena, d.w, &vars, &boxes, 2e-5, 40_000) {
         Ok(b) => b,
         Err(e) => {
@@ -248,8 +255,9 @@ pub fn rho1_min_care(
 }
 
 /// P ≻ 0 of (3.25) with Ṗ = 0 for the constant bound `w`, and λmax of its residual (< 0): the
-/// stabilising solution of the equation with W = w + 1e-6·λmax(w)·I, so that
-/// R(P; w) = −(1e-6·λmax(w))P²/(4ρ1²) ≺ 0 strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w) on the domain.
+/// stabilising solution of the equation with W = w + π·I, so that R(P; w) = −πP²/(4ρ1²) ≺ 0
+/// strictly, and R(P; C1C1ᵀ(x)) ⪯ R(P; w) on the domain. π = 1e-6·max(λmax(w), 4ρ1²) keeps
+/// that margin ≥ 1e-6·λmin(P)², above rounding, however large ρ1 is.
 /// The error is the CARE status, or why P is not certified.
 fn static_solution(
     g1: &DMatrix<f64>,
@@ -259,7 +267,8 @@ fn static_solution(
     w: &DMatrix<f64>,
 ) -> Result<(DMatrix<f64>, f64), String> {
     let n = g1.nrows();
-    let pad = 1e-6 * w.clone().symmetric_eigenvalues().max().max(1e-9);
+    let lam_w = w.clone().symmetric_eigenvalues().max();
+    let pad = 1e-6 * lam_w.max(4.0 * rho1 * rho1).max(1e-9);
     let w_design = w + scalar_bound(n, pad);
     let p = match solve_thesis_riccati(g1, b1, r1, rho1, &w_design) {
         Ok(s) if s.status.is_stabilising() => s.x,

@@ -358,17 +358,6 @@ pub(super) fn design_lmi(
             });
         }
     }
-    if n == 2 {
-        // the thesis' names of §4.4 (a two-state plant)
-        for (nm, v) in [("P11", p[(0, 0)]), ("P12", p[(0, 1)]), ("P22", p[(1, 1)])] {
-            derived.push(Derived {
-                name: nm.into(),
-                value: v,
-                reference: "(4.15) solved by the LMI layer (smallest-gain P), the thesis' name"
-                    .into(),
-            });
-        }
-    }
     // the thesis' reading NNᵀ = I, for comparison with its printed P (single input, two
     // states: the §4.4 example)
     let t0 = std::time::Instant::now();

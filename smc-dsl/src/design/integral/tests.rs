@@ -206,7 +206,7 @@ fn bound_conditions_of_4_8() {
     assert!(eta1 <= rb + 1e-3, "{eta1} {rb}");
     // independent: L = γ3 + γ4 − β_a > 0 at many points of η1 < ‖e‖ < 2, from P, M = I − bH/(Hb)
     // = [[1, 0], [−½, 0]], N = ME and β_u = ‖E‖_F·‖w̄‖ = √2·0.05·√2 = 0.1 written out here
-    let (p11, p12, p22) = (der("P11"), der("P12"), der("P22"));
+    let (p11, p12, p22) = (der("P[1][1]"), der("P[1][2]"), der("P[2][2]"));
     let mut worst = f64::INFINITY;
     let mut seed = 0x2545_F491_4F6C_DD1Du64;
     for _ in 0..200_000 {
