@@ -38,5 +38,6 @@ mod plus_minus_wrapper;
 mod program_toy;
 mod report;
 mod snapshots;
+mod soundness;
 mod super_twisting;
 mod ui_errors;
