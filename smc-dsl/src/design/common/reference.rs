@@ -120,9 +120,43 @@ pub fn reach(
     }
 }
 
+/// The enclosure of each explicit reference signal of `states` over t ∈ [from, ∞), the
+/// parameters at their nominal values (ENTIRE where it cannot be enclosed).
+fn tail_enclosure(m: &Model, r: &Reference, states: &[usize], from: f64) -> Vec<(f64, f64)> {
+    let iv = Interval::new(from, f64::INFINITY);
+    let env = |s: Id| {
+        if s == m.t {
+            Some(iv)
+        } else {
+            m.params
+                .iter()
+                .find(|p| p.sym.id == s)
+                .map(|p| Interval::point(p.nominal))
+        }
+    };
+    states
+        .iter()
+        .map(|&q| {
+            let v = r
+                .signals
+                .get(q)
+                .map_or(Ok(Interval::ENTIRE), |&e| m.arena.eval_interval(e, &env))
+                .unwrap_or(Interval::ENTIRE);
+            let lo = if v.lo.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                v.lo
+            };
+            let hi = if v.hi.is_nan() { f64::INFINITY } else { v.hi };
+            (lo, hi)
+        })
+        .collect()
+}
+
 /// The check `id` that the reference of each state in `states` stays inside that state's
-/// `domain` box over the horizon: lhs = the smallest distance to a box edge (negative: outside,
-/// by that much). Nothing when no listed state has a box.
+/// `domain` box over the horizon, and after it when no `t` box bounds the time: lhs = the
+/// smallest distance to a box edge (negative: outside, by that much). Nothing when no listed
+/// state has a box.
 pub fn in_domain_check(
     m: &Model,
     r: &Reference,
@@ -144,7 +178,25 @@ pub fn in_domain_check(
     }
     let (h, what) = horizon(m);
     let idx: Vec<usize> = boxed.iter().map(|b| b.0).collect();
-    let (reached, kind) = reach(m, r, &idx, h);
+    let (mut reached, kind) = reach(m, r, &idx, h);
+    // Without a `t` box the design bounds range over t ∈ [0, ∞) ([`DesignBox`]), so the
+    // reference must stay in its box after the horizon too: one enclosure over [h.hi, ∞) of
+    // an explicit reference (a reference model is only sampled on the horizon, and says so).
+    let t_boxed = m.domain.iter().any(|d| d.0 == m.t && d.1.is_finite());
+    let tail = !t_boxed && r.model.is_none();
+    if tail {
+        for (slot, lohi) in tail_enclosure(m, r, &idx, h.hi).into_iter().enumerate() {
+            reached[slot] = (reached[slot].0.min(lohi.0), reached[slot].1.max(lohi.1));
+        }
+    }
+    let after = if tail {
+        format!(
+            " and, by one interval enclosure, [{}, ∞) (no `t` box: the design bounds range over t ≥ 0)",
+            h.hi
+        )
+    } else {
+        String::new()
+    };
     let mut margin = f64::INFINITY;
     let mut worst = String::new();
     let mut names = Vec::new();
@@ -171,7 +223,7 @@ pub fn in_domain_check(
             .id(id)
             .reference(theorem)
             .statement(&format!(
-                "the reference of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0, {how}); closest: {worst}",
+                "the reference of [{}] stays inside the domain over {what} [{}, {}]{after} (distance to the box edge ≥ 0, {how}); closest: {worst}",
                 names.join(", "),
                 h.lo,
                 h.hi

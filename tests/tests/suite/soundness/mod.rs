@@ -318,3 +318,34 @@ fn soundness_random_designs() {
 fn soundness_long() {
     check(env_usize("SMC_SOUNDNESS_CASES").unwrap_or(400));
 }
+
+/// Regression (found by this harness, case seed 0x541c92cb5): without a `t` box the design
+/// bounds range over t ∈ [0, ∞), but `reference.in_domain` proved the reference inside its box
+/// on t ∈ [0, 1000] only, so a reference that leaves the box later passed. Here x1d = 0.5·t/(t +
+/// 300) is 0.385 at t = 1000 and leaves x1 ∈ [−1, 0.45] at t = 2700.
+#[test]
+fn reference_in_domain_covers_the_time_after_the_horizon() {
+    let desc = |domain: &str| {
+        format!(
+            "name: Drift, sample_time: 1e-3, states: [x1, x2], input: u,
+             plant: {{ dot(x1) = x2, dot(x2) = u + eta }},
+             reference: {{ x1 = 0.5*t/(t + 300) }},
+             uncertainty: {{ |eta| <= 1 }},
+             surface: sigma = e2 + 2*e1,
+             domain: {{ {domain} }},
+             scheme: classic {{ k: 1.5, switching: sign }},"
+        )
+    };
+    let leaves = desc("x1 in [-1, 0.45], x2 in [-1, 1]");
+    let r = partial_report(&leaves).expect("a report");
+    let c = r
+        .checks
+        .iter()
+        .find(|c| c.id == "reference.in_domain")
+        .expect("the check");
+    assert!(!c.pass, "x1d leaves x1 ∈ [−1, 0.45] at t ≈ 2700: {c:?}");
+    assert!(compile_str(&leaves, CodegenOptions::default()).is_err());
+    // on a declared time range that the reference stays in, it passes
+    let boxed = desc("x1 in [-1, 0.45], x2 in [-1, 1], t in [0, 1000]");
+    assert!(compile_str(&boxed, CodegenOptions::default()).is_ok());
+}
