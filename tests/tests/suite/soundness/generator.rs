@@ -509,9 +509,10 @@ fn param(rng: &mut Rng, name: &str, v: f64, point: bool) -> Param {
     }
 }
 
-/// Which scheme a case index gets (every scheme in every run of ≥ 4 cases).
+/// Which scheme a case index gets (every scheme in every run of ≥ 5 cases; classic, with its
+/// four switching functions, twice as often).
 pub fn scheme_of(i: usize) -> usize {
-    i % 4
+    [0, 1, 0, 2, 3][i % 5]
 }
 
 /// A random design of scheme family `family` (0 classic, 1 filtering, 2 super-twisting,
@@ -642,7 +643,7 @@ pub fn generate(seed: u64, family: usize) -> Case {
         c: (rng.range(-1.0, 1.0) * 100.0).round() / 100.0,
         a: (rng.range(0.1, 1.0) * 100.0).round() / 100.0,
         w: (rng.range(0.5, 2.0) * 100.0).round() / 100.0,
-        drift: if rng.below(4) == 0 {
+        drift: if rng.below(8) == 0 {
             (rng.range(0.2, 1.0) * 100.0).round() / 100.0
         } else {
             0.0

@@ -5,7 +5,7 @@
 //! prints the description.
 //!
 //! Seeded: the same designs every run. `cargo test -p smc-tests --test suite soundness` runs a
-//! few dozen designs; `SMC_SOUNDNESS_CASES=N` runs N, `SMC_SOUNDNESS_SEED=S` moves the seed, and
+//! few dozen designs (40); `SMC_SOUNDNESS_CASES=N` runs N, `SMC_SOUNDNESS_SEED=S` moves the seed, and
 //! the `#[ignore]`d `soundness_long` runs 400 (`… soundness_long -- --ignored`).
 //!
 //! Gains are placed at the boundary the design's own report computes: a first compile reads β
@@ -192,8 +192,17 @@ fn run_case(seed: u64, family: usize, runs: usize, samples: usize, s: &mut Summa
     s.by_scheme[slot].1 += 1;
     let passes = report.checks.iter().filter(|ch| ch.pass).count();
     s.pass_checks += passes;
-    let mut found: Vec<Refutation> =
-        refuters::refute_bounds(&c, &report, &mut rng, samples, &mut s.bounds);
+    let interp = compiled
+        .as_ref()
+        .and_then(|x| smc_dsl::interp::Interpreter::new(x).ok());
+    let mut found: Vec<Refutation> = refuters::refute_bounds(
+        &c,
+        &report,
+        interp.as_ref(),
+        &mut rng,
+        samples,
+        &mut s.bounds,
+    );
     if let Some(compiled) = &compiled {
         s.compiled += 1;
         s.by_scheme[slot].2 += 1;
@@ -310,7 +319,7 @@ fn check(cases: usize) {
 
 #[test]
 fn soundness_random_designs() {
-    check(env_usize("SMC_SOUNDNESS_CASES").unwrap_or(24));
+    check(env_usize("SMC_SOUNDNESS_CASES").unwrap_or(40));
 }
 
 #[test]

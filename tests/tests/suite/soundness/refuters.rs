@@ -18,7 +18,7 @@
 //! - `remark5.1.alpha`, `ass5.b.unknown_sign`, `def5.1.even` (Nussbaum): the constant a, the
 //!   sign change of b's interval, v(−k) = v(k) at sampled k.
 
-use super::generator::{Case, Scheme};
+use super::generator::{Case, Scheme, Switching};
 use super::Rng;
 use smc_dsl::DesignReport;
 
@@ -218,6 +218,7 @@ pub struct BoundStats {
 pub fn refute_bounds(
     c: &Case,
     report: &DesignReport,
+    interp: Option<&smc_dsl::interp::Interpreter>,
     rng: &mut Rng,
     samples: usize,
     stats: &mut BoundStats,
@@ -390,6 +391,172 @@ pub fn refute_bounds(
                     if (v(k) - v(-k)).abs() > 1e-12 * v(k).abs().max(1.0) {
                         refute(&ch.id, format!("v({k}) ≠ v(−{k})"));
                     }
+                }
+                true
+            }
+            ("program.defined", _) => {
+                // the claim covers every register value; fresh controllers are a subset of it
+                if let Some(ip) = interp {
+                    for _ in 0..200 {
+                        let pt = random_point(c, rng);
+                        match ip.control_vec(pt.t, &pt.x) {
+                            Ok(o) if !o.fault && o.u.iter().all(|u| u.is_finite()) => {}
+                            other => {
+                                refute(
+                                    &ch.id,
+                                    format!("u at t = {}, x = {:?}: {other:?}", pt.t, pt.x),
+                                );
+                                break;
+                            }
+                        }
+                    }
+                    true
+                } else {
+                    false
+                }
+            }
+            ("surface.hurwitz", _) => {
+                // λ_n s^(n−1) + … + λ_1: Hurwitz iff (n ≤ 3) every coefficient has λ_n's sign
+                let l = &c.lambda;
+                let hurwitz = l.iter().all(|v| v * l[c.n - 1] > 0.0);
+                if !hurwitz {
+                    refute(
+                        &ch.id,
+                        format!("σ = Σ λ_i e_i with λ = {l:?} is not Hurwitz"),
+                    );
+                }
+                true
+            }
+            ("sampling.boundary_layer", Scheme::Classic { k, switching }) => {
+                let slope = match *switching {
+                    Switching::Sign => f64::NAN,
+                    Switching::Sat { alpha } => 1.0 / alpha,
+                    Switching::Zinober { delta } => 1.0 / delta,
+                    Switching::NewFractional { delta, alpha } => {
+                        (2.0 * delta + delta * delta / alpha) / (delta * delta)
+                    }
+                };
+                let need = c.ts * s.rho_max.abs().max(s.rho_min.abs()) * k * slope;
+                if exceeds(need, ch.rhs) || !(need <= 2.0 * (1.0 + REL)) {
+                    refute(
+                        &ch.id,
+                        format!(
+                            "T_s·|ρ|·k·s′(0) = {need} with a sampled ρ (reported {})",
+                            ch.rhs
+                        ),
+                    );
+                }
+                true
+            }
+            (
+                "eq6.9" | "prop6.1.P1" | "prop6.1.P2" | "prop6.1.P2.slope" | "prop6.1.P3",
+                Scheme::Classic {
+                    k,
+                    switching: Switching::NewFractional { delta, alpha },
+                },
+            ) => {
+                let d1 = derived(report, "delta1").unwrap_or(f64::NAN);
+                let want = 2.0 * delta + delta * delta / alpha;
+                let unit = |s: f64| smc_runtime::switching::new_fractional_unit(s, *delta, d1);
+                match ch.id.as_str() {
+                    "eq6.9" => {
+                        if (d1 - want).abs() > 1e-9 * want {
+                            refute(&ch.id, format!("δ1 = {d1}, (6.9) gives {want}"));
+                        }
+                    }
+                    "prop6.1.P1" => {
+                        // k·|s(σ)| ≥ k for |σ| ≥ α, on the runtime function
+                        for _ in 0..2000 {
+                            let sg = alpha
+                                * 10f64.powf(rng.range(0.0, 8.0))
+                                * if rng.below(2) == 0 { 1.0 } else { -1.0 };
+                            if unit(sg).abs() < 1.0 - 1e-12 {
+                                refute(
+                                    &ch.id,
+                                    format!(
+                                        "|s({sg})| = {} < 1 outside α = {alpha}",
+                                        unit(sg).abs()
+                                    ),
+                                );
+                                break;
+                            }
+                        }
+                    }
+                    "prop6.1.P2" | "prop6.1.P2.slope" => {
+                        let h = 1e-7 * delta;
+                        let (l, r) = (
+                            (unit(0.0) - unit(-h)) / h * k,
+                            (unit(h) - unit(0.0)) / h * k,
+                        );
+                        let slope = k * d1 / (delta * delta);
+                        if (l - slope).abs() > 1e-5 * slope || (r - slope).abs() > 1e-5 * slope {
+                            refute(
+                                &ch.id,
+                                format!("one-sided slopes k·s′ = {l}, {r}, (6.13) gives {slope}"),
+                            );
+                        }
+                    }
+                    _ => {
+                        let far = unit(1e12);
+                        if (far - 1.0).abs() > 1e-9 {
+                            refute(&ch.id, format!("s(10¹²) = {far}, not → 1"));
+                        }
+                    }
+                }
+                true
+            }
+            (
+                "thm2.1.tau",
+                Scheme::Filtering {
+                    tau1,
+                    lpf2: Some((tau2, _)),
+                    ..
+                },
+            ) => {
+                if tau2 < tau1 {
+                    refute(&ch.id, format!("τ2 = {tau2} < τ1 = {tau1}"));
+                }
+                true
+            }
+            ("remark2.4.tau1" | "remark2.4.tau2", Scheme::Filtering { tau1, lpf2, .. }) => {
+                let tau = if ch.id.ends_with("tau1") {
+                    *tau1
+                } else {
+                    lpf2.map_or(f64::INFINITY, |l| l.0)
+                };
+                if tau < 10.0 * c.ts * (1.0 - REL) {
+                    refute(&ch.id, format!("τ = {tau} < 10·T_s"));
+                }
+                true
+            }
+            ("st.k1", Scheme::SuperTwisting { k1, .. }) => {
+                if *k1 <= 0.0 || s.rho_min <= 0.0 {
+                    refute(&ch.id, format!("k1 = {k1}, ρ_min sampled {}", s.rho_min));
+                }
+                true
+            }
+            ("thm5.1.eps", Scheme::Nussbaum { eps }) => {
+                if *eps <= 0.0 {
+                    refute(&ch.id, format!("ε = {eps}"));
+                }
+                true
+            }
+            ("def5.1.smooth", Scheme::Nussbaum { .. }) => true,
+            ("def5.1.limsup" | "def5.1.liminf", Scheme::Nussbaum { .. }) => {
+                // (1/s)∫₀ˢ k² cos k = s sin s + 2 cos s − 2 sin s / s, by quadrature at s_m
+                let up = ch.id.ends_with("limsup");
+                let s_m = if up { 0.5 } else { 1.5 } * std::f64::consts::PI
+                    + 2.0 * std::f64::consts::PI * 30.0;
+                let steps = 200_000;
+                let h = s_m / steps as f64;
+                let mut acc = 0.0;
+                for i in 0..steps {
+                    let k = (i as f64 + 0.5) * h;
+                    acc += k * k * k.cos() * h;
+                }
+                let mean = acc / s_m;
+                if (up && mean < 100.0) || (!up && mean > -100.0) {
+                    refute(&ch.id, format!("the running mean at s = {s_m} is {mean}"));
                 }
                 true
             }

@@ -95,7 +95,6 @@ pub fn run(
         });
         return out;
     };
-    stats.runs += 1;
     let ts = c.ts;
     let sub = 4;
     let h = ts / sub as f64;
@@ -125,6 +124,7 @@ pub fn run(
             }
         }
     }
+    stats.runs += 1;
     // x0: uniform in the box, or near the reference
     let near = rng.below(2) == 0;
     let mut x: Vec<f64> = (0..c.n)
@@ -166,6 +166,7 @@ pub fn run(
     let mut samples: Vec<(f64, f64)> = Vec::new();
     let steps = (t_end / ts).round() as usize;
     let mut t_r = f64::INFINITY;
+    let mut left = false;
     for k in 0..steps {
         let t = k as f64 * ts;
         if c.t_box.is_some_and(|tb| t > tb) {
@@ -279,9 +280,16 @@ pub fn run(
             for i in 0..c.n {
                 x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
-            if in_domain(c, &x) {
-                hold_max = hold_max.max((uc_k - uc_hat(&x, tj + h)).abs());
+            if !in_domain(c, &x) {
+                left = true;
+                break;
             }
+            hold_max = hold_max.max((uc_k - uc_hat(&x, tj + h)).abs());
+        }
+        if left {
+            // σ_k of this sample was measured in the domain, on a trajectory that stayed there
+            stats.left_domain += 1;
+            break;
         }
         for j in 0..c.etas.len() {
             eta_now[j] = eta_at(j, &x, t + ts);
