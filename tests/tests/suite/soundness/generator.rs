@@ -5,8 +5,8 @@
 //! design that the compiler's plant truth agrees with [`Case::plant`] (so a refutation is about
 //! the compiler's bounds, not a disagreement between the text and the model).
 //!
-//! Shapes covered: chains of 1–3 integrators, ẋ_n = Σ c_i·m_i(x, t) + b·(1 + g·x1²)·(u + c·η1)
-//! + d·η2, monomials m_i ∈ {x_i, sin x1, x1²·x2, sin(ωt)}, coefficients that are constants or
+//! Shapes covered: chains of 1–3 integrators,
+//! ẋ_n = Σ c_i·m_i(x, t) + b·(1 + g·x1²)·(u + c·η1) + d·η2, with monomials m_i ∈ {x_i, sin x1, x1²·x2, sin(ωt)}, coefficients that are constants or
 //! parameters in every interval syntax (`a in [lo, hi]`, `a = n +- p %`, `a = n in [lo, hi]`,
 //! `a = n +- d`), bounds |η| ≤ β0 (+ β1·x1²) and |η̇| ≤ βd, references C + A·sin(ωt) (+ a slow
 //! drift D·t/(t + T0)), and domain boxes built from the reference's own range with a margin that
@@ -126,7 +126,7 @@ impl Reference {
             self.drift * t / (t + self.t0)
         } else {
             let fact: f64 = (1..=k).map(|i| i as f64).product();
-            let sgn = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let sgn = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
             -self.drift * self.t0 * sgn * fact / (t + self.t0).powi(k as i32 + 1)
         };
         let c = if k == 0 { self.c } else { 0.0 };
@@ -574,10 +574,7 @@ pub fn generate(seed: u64, family: usize) -> Case {
     let b = if nussbaum {
         let lo = -rng.range(0.5, 3.0);
         let hi = rng.range(0.5, 3.0);
-        let (lo, hi) = (
-            ((lo * 100.0) as f64).round() / 100.0,
-            (hi * 100.0).round() / 100.0,
-        );
+        let (lo, hi) = ((lo * 100.0).round() / 100.0, (hi * 100.0).round() / 100.0);
         params.push(Param {
             name: "b".into(),
             nominal: 0.5 * (lo + hi),

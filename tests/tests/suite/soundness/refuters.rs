@@ -365,7 +365,7 @@ pub fn refute_bounds(
                 }
                 let l = s.rho_max.abs().max(s.rho_min.abs()) * s.beta_d;
                 let need = l / g_sampled + 2.0 * l * l / (g_sampled.powi(3) * k1 * k1);
-                if !(*k2 > need * (1.0 - REL)) {
+                if need.is_nan() || *k2 <= need * (1.0 - REL) {
                     refute(&ch.id, format!("k2 = {k2} ≤ {need}, the bound with the sampled L = {l}, γ_min = {g_sampled}"));
                 }
                 true
@@ -437,7 +437,7 @@ pub fn refute_bounds(
                     }
                 };
                 let need = c.ts * s.rho_max.abs().max(s.rho_min.abs()) * k * slope;
-                if exceeds(need, ch.rhs) || !(need <= 2.0 * (1.0 + REL)) {
+                if exceeds(need, ch.rhs) || need > 2.0 * (1.0 + REL) {
                     refute(
                         &ch.id,
                         format!(

@@ -19,6 +19,7 @@
 //!   ρ_min(βk − h); after t_r only finiteness is tested (Theorem 2.1's sliding is continuous-time);
 //! - super-twisting and Nussbaum: finiteness of u and σ = the description's surface (their
 //!   convergence is asymptotic or O(T_s²) without a stated constant; not refutable here).
+//!
 //! Every scheme: the controller's σ and u_c equal the description's σ(x, t) and −θ(x, t; p̂)/ρ
 //! (computed here), and u is finite with no fault, while the state is in the domain. A run that
 //! leaves the domain (or the `t` box) stops there and is counted, not judged.
@@ -291,8 +292,8 @@ pub fn run(
             stats.left_domain += 1;
             break;
         }
-        for j in 0..c.etas.len() {
-            eta_now[j] = eta_at(j, &x, t + ts);
+        for (j, e) in eta_now.iter_mut().enumerate() {
+            *e = eta_at(j, &x, t + ts);
         }
     }
     // judge the σ samples against the envelope of the scheme
