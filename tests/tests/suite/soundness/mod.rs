@@ -358,3 +358,36 @@ fn reference_in_domain_covers_the_time_after_the_horizon() {
     let boxed = desc("x1 in [-1, 0.45], x2 in [-1, 1], t in [0, 1000]");
     assert!(compile_str(&boxed, CodegenOptions::default()).is_ok());
 }
+
+/// Regression (found while writing this harness's Nussbaum refuters): `nussbaum` folds every
+/// parameter but b at its nominal value into θ, c_η and β_η, so a parameter with an interval
+/// there compiled with every check PASS although (5.4) does not hold over the box. It is now an
+/// error naming the parameter; as a point value it compiles.
+#[test]
+fn nussbaum_refuses_an_interval_it_would_use_at_the_nominal_value() {
+    let desc = |a: &str, d: &str| {
+        format!(
+            "name: NussbaumBox, sample_time: 1e-3, states: [x1], input: u,
+             params: {{ b in [-2, 2], {a}, {d} }},
+             plant: {{ dot(x1) = a*x1 + d*eta + b*u }},
+             reference: {{ x1 = 0.2 + 0.2*sin(pi*t)^2 }},
+             uncertainty: {{ |eta| <= 1 }},
+             surface: sigma = -e1,
+             scheme: nussbaum {{ eps: 0.5 }},"
+        )
+    };
+    for (a, d, culprit) in [
+        ("a = 1 +- 50 %", "d = 1", "`a`"),
+        ("a = 1", "d in [0.5, 1.5]", "`d`"),
+    ] {
+        let err = compile_str(&desc(a, d), CodegenOptions::default())
+            .err()
+            .unwrap_or_else(|| panic!("{a}, {d}: compiled"))
+            .to_string();
+        assert!(
+            err.contains("nominal value") && err.contains(culprit),
+            "{err}"
+        );
+    }
+    assert!(compile_str(&desc("a = 1", "d = 1"), CodegenOptions::default()).is_ok());
+}
