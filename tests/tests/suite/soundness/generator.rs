@@ -618,7 +618,8 @@ pub fn generate(seed: u64, family: usize) -> Case {
         let inside_gain = j == 0 && !nussbaum;
         let coef = if inside_gain {
             Coef::Const([1.0, 0.5, 2.0, -1.0][rng.below(4)])
-        } else if g == 0.0 && !rate_bounded && rng.below(2) == 0 {
+        } else if g == 0.0 && !rate_bounded && rng.below(if nussbaum { 8 } else { 2 }) == 0 {
+            // (for Nussbaum an interval here is refused: a just-outside case, kept rare)
             let v = rng.range(0.3, 2.0);
             params.push(param(&mut rng, &format!("d{j}"), v, false));
             Coef::Param(params.len() - 1)
