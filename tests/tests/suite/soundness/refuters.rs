@@ -15,8 +15,15 @@
 //!   sampled β0, βd, ρ; refuted when the sampled numbers flip the verdict.
 //! - `reference.in_domain`: x_id(t) for every boxed state over the declared time range (the
 //!   `t` box, else [0, ∞): dense on [0, 2000] plus times up to 10⁷).
-//! - `remark5.1.alpha`, `ass5.b.unknown_sign`, `def5.1.even` (Nussbaum): the constant a, the
-//!   sign change of b's interval, v(−k) = v(k) at sampled k.
+//! - `remark5.1.alpha`, `ass5.b.unknown_sign`, `def5.1.even`, `def5.1.limsup`/`liminf`
+//!   (Nussbaum): the constant a = λ_n, the sign change of b's interval, v(−k) = v(k) at sampled
+//!   k, the running mean of k²cos k by quadrature at s = π/2 (3π/2) + 60π.
+//! - `program.defined`: the interpreted law at 200 random points of domain × time (fresh
+//!   controller memory), u finite and no fault; `surface.hurwitz`: λ's signs; Proposition 6.1
+//!   and (6.9) on the runtime's `new_fractional_unit` with the reported δ1;
+//!   `sampling.boundary_layer` with the sampled ρ; the filter and Nussbaum constants.
+//! - Not tested (listed by the summary line): `def5.1.smooth`, and `program.defined` of a
+//!   design that did not compile (no interpreter).
 
 use super::generator::{Case, Scheme, Switching};
 use super::Rng;
@@ -376,7 +383,13 @@ pub fn refute_bounds(
                 }
                 true
             }
-            ("remark5.1.alpha", Scheme::Nussbaum { .. }) => true,
+            ("remark5.1.alpha", Scheme::Nussbaum { .. }) => {
+                // a = ∂σ̇/∂(b·u) = λ_n: a nonzero constant by construction of the surface
+                if c.lambda[c.n - 1] == 0.0 {
+                    refute(&ch.id, "λ_n = 0".into());
+                }
+                true
+            }
             ("ass5.b.unknown_sign", Scheme::Nussbaum { .. }) => {
                 let b = c.params.iter().find(|q| q.name == "b");
                 if !b.is_some_and(|b| b.lo < 0.0 && 0.0 < b.hi) {
@@ -541,7 +554,6 @@ pub fn refute_bounds(
                 }
                 true
             }
-            ("def5.1.smooth", Scheme::Nussbaum { .. }) => true,
             ("def5.1.limsup" | "def5.1.liminf", Scheme::Nussbaum { .. }) => {
                 // (1/s)∫₀ˢ k² cos k = s sin s + 2 cos s − 2 sin s / s, by quadrature at s_m
                 let up = ch.id.ends_with("limsup");
