@@ -1,25 +1,37 @@
 //! Parameter intervals a scheme's theorem does not cover.
 //!
-//! Schemes whose design solves a Riccati inequality for one nominal plant (chapters 3 and 4)
-//! fold the parameters to their nominal values. A declared interval would then vanish unseen and
+//! Schemes whose design solves a Riccati inequality for one nominal plant (chapters 3 and 4), and
+//! the Nussbaum law (chapter 5: only b may be unknown), fold the parameters to their nominal
+//! values. A declared interval would then vanish unseen and
 //! every check would pass for a plant that was never examined: such a scheme refuses it, and
 //! says how the same variation is expressed in what its theorem does cover.
 
 use crate::diag::Diagnostics;
 use crate::ir::Model;
+use crate::sym::Id;
 
 /// `None` (with an error at the parameter) when a parameter with a non-degenerate interval
-/// appears in the plant. `scheme` names the scheme, `instead` says what to declare instead.
+/// appears in the plant or in an uncertainty's bound, other than those in `except` (the ones the
+/// scheme's theorem does cover). `scheme` names the scheme, `instead` says what to declare
+/// instead.
 pub fn refuse_intervals(
     m: &Model,
     diags: &mut Diagnostics,
     scheme: &str,
+    except: &[Id],
     instead: &str,
 ) -> Option<()> {
     let rhs = m.rhs();
+    let bounds = m
+        .uncertainties
+        .iter()
+        .flat_map(|w| [w.bound, w.rate_bound])
+        .flatten()
+        .map(|(e, _)| e);
+    let used: Vec<Id> = rhs.iter().copied().chain(bounds).collect();
     for p in &m.params {
-        let varies = p.interval.lo < p.interval.hi;
-        if varies && rhs.iter().any(|&r| m.arena.depends_on(r, p.sym.id)) {
+        let varies = p.interval.lo < p.interval.hi && !except.contains(&p.sym.id);
+        if varies && used.iter().any(|&r| m.arena.depends_on(r, p.sym.id)) {
             diags.error(
                 p.sym.span,
                 format!(

@@ -153,6 +153,38 @@ fn tail_enclosure(m: &Model, r: &Reference, states: &[usize], from: f64) -> Vec<
         .collect()
 }
 
+/// (lowest, highest) value the reference of each state in `states` takes over the time range the
+/// design bounds cover, how that was established, and that range in words: the horizon
+/// ([`horizon`]) and, without a `t` box (the bounds then range over t ∈ [0, ∞), [`DesignBox`]),
+/// [h.hi, ∞) by one interval enclosure of an explicit reference (a reference model is only
+/// sampled on the horizon, and says so).
+///
+/// [`DesignBox`]: super::bounds::DesignBox
+pub fn covered_reach(
+    m: &Model,
+    r: &Reference,
+    states: &[usize],
+) -> (Vec<(f64, f64)>, CheckKind, String) {
+    let (h, what) = horizon(m);
+    let (mut reached, kind) = reach(m, r, states, h);
+    let t_boxed = m.domain.iter().any(|d| d.0 == m.t && d.1.is_finite());
+    let tail = !t_boxed && r.model.is_none();
+    if tail {
+        for (slot, lohi) in tail_enclosure(m, r, states, h.hi).into_iter().enumerate() {
+            reached[slot] = (reached[slot].0.min(lohi.0), reached[slot].1.max(lohi.1));
+        }
+    }
+    let after = if tail {
+        format!(
+            " and, by one interval enclosure, [{}, ∞) (no `t` box: the design bounds range over t ≥ 0)",
+            h.hi
+        )
+    } else {
+        String::new()
+    };
+    (reached, kind, format!("{what} [{}, {}]{after}", h.lo, h.hi))
+}
+
 /// The check `id` that the reference of each state in `states` stays inside that state's
 /// `domain` box over the horizon, and after it when no `t` box bounds the time: lhs = the
 /// smallest distance to a box edge (negative: outside, by that much). Nothing when no listed
@@ -176,27 +208,8 @@ pub fn in_domain_check(
     if boxed.is_empty() {
         return None;
     }
-    let (h, what) = horizon(m);
     let idx: Vec<usize> = boxed.iter().map(|b| b.0).collect();
-    let (mut reached, kind) = reach(m, r, &idx, h);
-    // Without a `t` box the design bounds range over t ∈ [0, ∞) ([`DesignBox`]), so the
-    // reference must stay in its box after the horizon too: one enclosure over [h.hi, ∞) of
-    // an explicit reference (a reference model is only sampled on the horizon, and says so).
-    let t_boxed = m.domain.iter().any(|d| d.0 == m.t && d.1.is_finite());
-    let tail = !t_boxed && r.model.is_none();
-    if tail {
-        for (slot, lohi) in tail_enclosure(m, r, &idx, h.hi).into_iter().enumerate() {
-            reached[slot] = (reached[slot].0.min(lohi.0), reached[slot].1.max(lohi.1));
-        }
-    }
-    let after = if tail {
-        format!(
-            " and, by one interval enclosure, [{}, ∞) (no `t` box: the design bounds range over t ≥ 0)",
-            h.hi
-        )
-    } else {
-        String::new()
-    };
+    let (reached, kind, range) = covered_reach(m, r, &idx);
     let mut margin = f64::INFINITY;
     let mut worst = String::new();
     let mut names = Vec::new();
@@ -223,10 +236,8 @@ pub fn in_domain_check(
             .id(id)
             .reference(theorem)
             .statement(&format!(
-                "the reference of [{}] stays inside the domain over {what} [{}, {}]{after} (distance to the box edge ≥ 0, {how}); closest: {worst}",
+                "the reference of [{}] stays inside the domain over {range} (distance to the box edge ≥ 0, {how}); closest: {worst}",
                 names.join(", "),
-                h.lo,
-                h.hi
             ))
             .kind(kind)
             .hard()

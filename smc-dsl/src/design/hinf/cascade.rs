@@ -104,6 +104,7 @@ pub fn extract(
         m,
         diags,
         "hinf",
+        &[],
         "declare its effect as an uncertainty term: C1·η1 in the null-space rows, a matched η2 or ΔB2 in the range-space rows",
     )?;
     let psub: Vec<(Id, Id)> = m

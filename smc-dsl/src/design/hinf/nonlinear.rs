@@ -20,7 +20,7 @@ use super::cascade::Cascade;
 use super::domain_of;
 use super::riccati::{c1_bounds, C1Bound, Data};
 use crate::design::checks::{Check, CheckKind, Derived};
-use crate::design::common::reference::{self, horizon};
+use crate::design::common::reference;
 use crate::design::common::riccati::lmi::{
     min_feasible_rho_points, riccati_inequality_lmi_points, riccati_residual, RhoSearch,
     RiccatiLmiOptions, RiccatiPoint,
@@ -52,8 +52,9 @@ pub fn g1_hull(m: &mut Model, diags: &mut Diagnostics, c: &Cascade) -> Option<Hu
 }
 
 /// x1d stays inside the domain of every x1 state the Jacobian depends on (the segment from x1d
-/// to x1 must lie in the box): interval arithmetic over the horizon for an explicit x1d(t),
-/// RK4 samples of the reference model (3.2) otherwise ("Sampled").
+/// to x1 must lie in the box) over the time range the bounds cover
+/// ([`reference::covered_reach`]): interval arithmetic for an explicit x1d(t), RK4 samples of
+/// the reference model (3.2) on the horizon otherwise ("Sampled").
 pub fn reference_in_domain(
     m: &mut Model,
     reference: &Reference,
@@ -68,9 +69,8 @@ pub fn reference_in_domain(
             hull.varying.iter().any(|v| m.arena.depends_on(v.expr, s))
         })
         .collect();
-    let (h, what) = horizon(m);
     let states: Vec<usize> = used.iter().map(|&q| x1[q]).collect();
-    let (reach, kind) = reference::reach(m, reference, &states, h);
+    let (reach, kind, range) = reference::covered_reach(m, reference, &states);
     let mut margin = f64::INFINITY;
     let mut names = Vec::new();
     for (slot, &q) in used.iter().enumerate() {
@@ -88,10 +88,8 @@ pub fn reference_in_domain(
         .remedy("widen `domain` for the x1 states ∂f1/∂x1 depends on until it contains the reference x1d over the whole time range (declare `t in [0, T]` in `domain` to shorten the range checked), or keep the reference inside the box")
         .reference("Assumption 3.4 (g1 = Ḡe1)")
         .statement(&format!(
-            "x1d of [{}] stays inside the domain over {what} [{}, {}] (distance to the box edge ≥ 0{})",
+            "x1d of [{}] stays inside the domain over {range} (distance to the box edge ≥ 0{})",
             names.join(", "),
-            h.lo,
-            h.hi,
             if kind == CheckKind::Sampled { ", RK4 samples (step max(T_s, range/20000))" } else { ", interval arithmetic on 4096 pieces" }
         ))
             .kind(kind)

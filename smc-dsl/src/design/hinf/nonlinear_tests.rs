@@ -280,3 +280,21 @@ fn b1_vanishing_in_the_domain_fails_the_rank_check() {
     let m = err_of(&src(plant, EX1_REF, "x11 in [-pi, pi], x12 in [-pi, pi]"));
     assert!(m.contains("ass3.4.b1_rank") || m.contains("(3.25)"), "{m}");
 }
+
+/// Found by the soundness harness: without a `t` box the Jacobian hull ranges over t ≥ 0, but
+/// Assumption 3.4's reference check covered [0, 1000] only; x11d → 1.1 leaves x11 ∈ [−1, 1] at
+/// t ≈ 2300, and the check passed.
+#[test]
+fn the_reference_check_covers_the_time_after_the_horizon() {
+    let drift = "x11 = 0.2*sin(pi*t) + 0.9*t/(t + 300), \
+                 x12 = 0.2*pi*cos(pi*t) + 270/(t + 300)^2 + (0.2*sin(pi*t) + 0.9*t/(t + 300))^3";
+    let e = err_of(&src(CUBIC, drift, "x11 in [-1, 1], x12 in [-2, 2]"));
+    assert!(e.contains("ass3.4.reference_in_domain"), "{e}");
+    // with a t box the horizon is the box, and the reference stays inside there
+    let boxed = src(
+        CUBIC,
+        drift,
+        "x11 in [-1, 1], x12 in [-2, 2], t in [0, 100]",
+    );
+    assert!(compile_str(&boxed, CodegenOptions::default()).is_ok());
+}

@@ -48,6 +48,7 @@ pub(super) fn plant_parts(
         m,
         diags,
         "integral",
+        &[],
         "declare its effect as an uncertainty term (a matched η_m, an unmatched w with its bound, or ΔB)",
     )?;
     let mi = m.inputs.len();

@@ -277,33 +277,15 @@ pub fn design_nussbaum(
     m.params[bi].nominal = saved;
     let dynamics = dynamics?;
     // The law uses every other parameter at its nominal value (θ, c_η and β_η are folded), and
-    // (5.4) needs them exact: σθ(p) − σθ(p̂) has no term to absorb it. A parameter with an
-    // interval there would pass every check while the proof does not apply to the box.
-    let in_law = |m: &Model, s: Id| {
-        m.arena.depends_on(dynamics.boxed.theta, s)
-            || dynamics.boxed.eta.iter().any(|&e| m.arena.depends_on(e, s))
-            || m.uncertainties
-                .iter()
-                .any(|w| w.bound.is_some_and(|(e, _)| m.arena.depends_on(e, s)))
-    };
-    let interval: Vec<String> = m
-        .params
-        .iter()
-        .enumerate()
-        .filter(|&(i, p)| i != bi && p.interval.lo < p.interval.hi && in_law(m, p.sym.id))
-        .map(|(_, p)| format!("`{}`", p.sym.name))
-        .collect();
-    if !interval.is_empty() {
-        diags.error(
-            m.plant_span,
-            format!(
-                "scheme `nussbaum` uses {} at the nominal value in θ, the uncertainty gains and their bounds, but the parameter has an interval: (5.4) needs them exact (only `{}` may be unknown); declare a point value, or move the uncertain part into a bounded uncertainty `|eta| <= β(x, t)`",
-                interval.join(", "),
-                b.sym.name
-            ),
-        );
-        return None;
-    }
+    // (5.4) needs them exact: σθ(p) − σθ(p̂) has no term to absorb it.
+    let b_id = b.sym.id;
+    super::common::params::refuse_intervals(
+        m,
+        diags,
+        "nussbaum",
+        &[b_id],
+        &format!("move the uncertain part into a bounded uncertainty `|eta| <= β(x, t)` ((5.4) needs θ, the uncertainty gains and their bounds exact; only `{}` may be unknown)", b.sym.name),
+    )?;
     let Some(a_const) = m.arena.as_const(dynamics.rho) else {
         diags.error(
             m.plant_span,
