@@ -94,16 +94,19 @@ fn short_t_end(src: &str) -> Option<String> {
 }
 
 /// Run `smc <args>` in-process: `Ok((code, stdout if the code is 0))`, or why the run broke a
-/// promise.
+/// promise. A failing exit must say why on stderr, or on stdout for `smc check --json` (whose
+/// diagnostics and failed checks are in the JSON) and `smc check` (a failed hard check is a row
+/// of the report table).
 fn smc(args: &[&str]) -> Result<(i32, Option<String>), String> {
     let (mut out, mut err) = (Vec::new(), Vec::new());
     let argv = std::iter::once("smc").chain(args.iter().copied());
     let code = smc_dsl::cli::run(argv, &mut out, &mut err);
-    let err = String::from_utf8_lossy(&err);
+    let (out, err) = (String::from_utf8_lossy(&out), String::from_utf8_lossy(&err));
+    let said = !err.trim().is_empty() || (args[0] == "check" && !out.trim().is_empty());
     match code {
-        0 => Ok((0, Some(String::from_utf8_lossy(&out).into_owned()))),
+        0 => Ok((0, Some(out.into_owned()))),
         101 => Err(format!("`smc {}` panicked: {err}", args.join(" "))),
-        _ if err.trim().is_empty() => Err(format!(
+        _ if !said => Err(format!(
             "`smc {}` exited {code} without a message",
             args.join(" ")
         )),
