@@ -36,7 +36,10 @@ pub fn compile_text(src: &str) -> Result<(), String> {
 }
 
 fn messages_present(e: &syn::Error, what: &str) -> Result<(), String> {
-    if e.clone().into_iter().any(|m| m.to_string().trim().is_empty()) {
+    if e.clone()
+        .into_iter()
+        .any(|m| m.to_string().trim().is_empty())
+    {
         return Err(format!("{what} returned an error with an empty message"));
     }
     Ok(())

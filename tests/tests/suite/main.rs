@@ -25,6 +25,7 @@ mod cli_interp;
 mod cli_schemes;
 mod compile_fail;
 mod counting_alloc;
+mod fuzz_corpus;
 mod fuzz_parser;
 mod hygiene;
 mod interp_filtering;
