@@ -28,7 +28,7 @@ pub enum Severity {
 /// The relation a check's verdict decides, so that a reader of `report.json` (or of a generated
 /// `REPORT`) can recompute `pass` from `lhs`, `rhs`, `margin` and `tolerance`: the runtime's
 /// type, whose [`Relation::holds`] is the one rule (an `AtLeast` tolerance is the rounding slack
-/// of [`ROUNDING_SLACK`] relative to the larger side).
+/// of `ROUNDING_SLACK` (1e-12) relative to the larger side).
 pub use smc_runtime::report::Relation;
 
 /// `relation` in JSON: `at_least`, `greater`, `equal` or `decided`.

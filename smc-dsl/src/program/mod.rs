@@ -3,7 +3,7 @@
 //!
 //! A design lowers its control law into a [`Program`]: typed state registers with their initial
 //! values, per-rate [`Task`]s of statements, the outputs of one sample and the calls of
-//! `smc-runtime` blocks. [`crate::codegen`] *prints* it as a `no_std` Rust struct with
+//! `smc-runtime` blocks. The code generator (`codegen`) *prints* it as a `no_std` Rust struct with
 //! `new`/`reset`/`step`; [`crate::interp`] *evaluates* it in f64 for `smc sim`. Neither knows a
 //! scheme's law by name, so a law is written once, here, and a scheme contributes its theorem
 //! and this program, never its own copy of the plumbing.
