@@ -28,6 +28,17 @@ pub struct LoewnerBound {
     pub diagonal: Option<DMatrix<f64>>,
 }
 
+impl LoewnerBound {
+    /// `diagonal` where it is ⪯ `matrix` (then it is the tighter bound in every direction), else
+    /// `matrix`: one bound for a design that solves one LMI.
+    pub fn tightest(&self) -> DMatrix<f64> {
+        match &self.diagonal {
+            Some(d) if (&self.matrix - d).symmetric_eigenvalues().min() >= 0.0 => d.clone(),
+            _ => self.matrix.clone(),
+        }
+    }
+}
+
 /// A sound constant bound W̄ ⪰ W(x) for every x in the domain. `what` names W in errors
 /// ("C1·C1ᵀ", "N(e)N(e)ᵀ").
 ///

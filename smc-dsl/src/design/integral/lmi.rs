@@ -182,7 +182,7 @@ pub(super) fn design_lmi(
         }
     }
     let (wbar, smax2, exact) = match loewner::upper_bound(m, &wsym, "N(e)N(e)ᵀ") {
-        Ok(b) => (b.matrix, b.sampled_lambda_max.max(0.0), b.exact),
+        Ok(b) => (b.tightest(), b.sampled_lambda_max.max(0.0), b.exact),
         Err(msg) => return err(diags, ps, msg),
     };
     let w_kind = if exact {
