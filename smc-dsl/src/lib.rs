@@ -20,6 +20,8 @@ pub(crate) mod ir;
 pub mod program;
 pub mod sym;
 pub(crate) mod syntax;
+#[cfg(test)]
+mod test_support;
 
 use proc_macro2::TokenStream;
 

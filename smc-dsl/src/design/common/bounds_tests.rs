@@ -1,33 +1,8 @@
 //! Regression tests of issue 13's false passes 1–4 and 7: each description passed before the
 //! shared bounds (domain × parameter box × t) and the reference-in-domain check.
 
-use crate::design::{CheckKind, DesignReport};
-use crate::{compile_str, CodegenOptions};
-
-fn report(s: &str) -> DesignReport {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => c.design.report.clone(),
-        Err(e) => panic!("expected a design: {e}"),
-    }
-}
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => panic!("expected an error; report:\n{}", c.design.report.table()),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
-}
-
-fn derived(r: &DesignReport, name: &str) -> f64 {
-    r.derived
-        .iter()
-        .find(|d| d.name == name)
-        .map_or(f64::NAN, |d| d.value)
-}
+use crate::design::CheckKind;
+use crate::test_support::{derived, err_of, report};
 
 fn filtering(plant: &str, params: &str, unc: &str, beta_k: f64) -> String {
     format!(

@@ -4,7 +4,7 @@
 //! intervals the nominal design would fold away (issue 13, conservatism and false passes).
 
 use crate::design::DesignReport;
-use crate::{compile_str, CodegenOptions};
+use crate::test_support::{derived, err_of, report};
 
 /// A 3-state cascade whose unmatched disturbance enters x11 strongly and x12 weakly:
 /// C1 = diag(3·c(x11), 0.1), so C1C1ᵀ is far from a multiple of I.
@@ -18,31 +18,6 @@ fn src(c11: &str, rho1: f64, params: &str, a: &str) -> String {
          scheme: hinf {{ r1: 0.5, rho1: {rho1}, rho0: 40, delta: 0.5, eps: 1, nu: 0.1 }}, \
          domain: {{ x11 in [-1, 1], x12 in [-pi, pi] }},"
     )
-}
-
-fn report(s: &str) -> DesignReport {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => c.design.report,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
-}
-
-fn derived(r: &DesignReport, name: &str) -> f64 {
-    r.derived
-        .iter()
-        .find(|x| x.name == name)
-        .map_or(f64::NAN, |x| x.value)
 }
 
 fn riccati_statement(r: &DesignReport) -> String {

@@ -3,6 +3,7 @@
 
 use crate::design::common::riccati::lmi::{riccati_residual, RiccatiPoint};
 use crate::design::Design;
+use crate::test_support::{derived, err_of};
 use crate::{compile_str, CodegenOptions};
 use nalgebra::dmatrix;
 
@@ -19,24 +20,6 @@ fn src(plant1: &str, reference: &str, domain: &str) -> String {
 
 const CUBIC: &str = "dot(x11) = x12 - x11^3 + eta11, dot(x12) = -2*x11 - 4*x12 + x2 + eta12";
 const CUBIC_REF: &str = "x11 = 0.2*sin(pi*t), x12 = 0.2*pi*cos(pi*t) + (0.2*sin(pi*t))^3";
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
-}
-
-fn derived(r: &crate::design::DesignReport, name: &str) -> f64 {
-    r.derived
-        .iter()
-        .find(|x| x.name == name)
-        .map_or(f64::NAN, |x| x.value)
-}
 
 #[test]
 fn cubic_f1_is_certified_at_every_point_of_the_hull() {

@@ -3,7 +3,8 @@
 //! wrong way), the Assumption 4.1 check, and the structural errors.
 
 use crate::design::Design;
-use crate::{compile_str, CodegenOptions, Compiled};
+use crate::test_support::{err_of, ok};
+use crate::Compiled;
 use nalgebra::DMatrix;
 
 fn src1(dterm: &str, unc: &str, extra: &str) -> String {
@@ -25,24 +26,6 @@ fn src2(plant23: &str, unc: &str, names: &str) -> String {
          scheme: integral {{ H: [[0, 1, 0], [0, 0, 1]], r: 0.1, rho: 1.5, alpha: 0.5, \
                              input_uncertainty: [{names}] }},"
     )
-}
-
-fn ok(s: &str) -> Compiled {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => c,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
 }
 
 fn beta_b_at(c: &Compiled, x: &[f64]) -> f64 {

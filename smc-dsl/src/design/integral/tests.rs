@@ -3,6 +3,7 @@
 
 use crate::design::common::riccati::lmi::{riccati_residual, RiccatiPoint};
 use crate::design::Design;
+use crate::test_support::err_of;
 use crate::{compile_str, CodegenOptions};
 
 fn src(plant: &str, unc: &str, scheme: &str) -> String {
@@ -16,17 +17,6 @@ const PLANT: &str = "dot(x1) = x2 + cos(x2)*w1 + sin(x2)*w2, \
                      dot(x2) = -2*x1 - 4*x2 + (1 + db)*u + eta + sin(x1)*w1 + cos(x1)*w2";
 const UNC: &str = "|db| <= 0.2, |eta| <= 1, |w1| <= 1, |w2| <= 1";
 const SCHEME: &str = "H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta, input_uncertainty: db";
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
-}
 
 #[test]
 fn section_4_4_design_is_certified() {

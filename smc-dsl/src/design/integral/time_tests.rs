@@ -6,7 +6,7 @@ use crate::design::common::riccati::lmi::{
     riccati_inequality_lmi, riccati_residual, RiccatiLmiOptions, RiccatiPoint,
 };
 use crate::design::Design;
-use crate::{compile_str, CodegenOptions, Compiled};
+use crate::test_support::{err_of, ok};
 use nalgebra::dmatrix;
 
 fn src(f2: &str, domain_t: &str) -> String {
@@ -18,24 +18,6 @@ fn src(f2: &str, domain_t: &str) -> String {
          scheme: integral {{ H: [1, 2], r: 0.1, rho: 1.2, alpha: 0.5, matched: eta, \
                              input_uncertainty: db }},"
     )
-}
-
-fn ok(s: &str) -> Compiled {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(c) => c,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn err_of(s: &str) -> String {
-    match compile_str(s, CodegenOptions::default()) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e
-            .into_iter()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join("\n"),
-    }
 }
 
 #[test]
