@@ -15,6 +15,7 @@
 //! are refuted like any other.
 
 mod generator;
+mod hinf;
 mod refuters;
 mod simulation;
 

@@ -1,0 +1,241 @@
+//! `hinf` designs refuted on the inequality they certify: random two-state null-space parts
+//! (ẋ1 = G1 x1 + B1 x2 + C1(x1) η1, B1 = [0, 1]ᵀ, a reference with ẋ11d = (G1 x1d)_1 as
+//! Assumption 3.4 needs) with a constant or a state-dependent C1, ρ1
+//! placed at the design's own smallest certified value `rho1_min` (10⁻³ below it, just and well
+//! above), and for every PASS of `riccati.3.25` the thesis' (3.25) with Ṗ = 0,
+//! ½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − C1C1ᵀ/(4ρ1²))P + I ⪯ 0, evaluated with the reported P at dense
+//! samples of the domain with C1(x) itself — not with the bound W the design used.
+
+use super::Rng;
+use smc_dsl::{compile_str, partial_report, CodegenOptions, DesignReport};
+
+/// One entry of C1: c·(1 + a·f(x)) with f one of 1 (constant), sin x11, cos x12.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    c: f64,
+    a: f64,
+    f: usize,
+}
+
+impl Entry {
+    fn text(&self) -> String {
+        match self.f {
+            0 => format!("{}", self.c),
+            1 => format!("{}*(1 + {}*sin(x11))", self.c, self.a),
+            _ => format!("{}*(1 + {}*cos(x12))", self.c, self.a),
+        }
+    }
+    fn at(&self, x11: f64, x12: f64) -> f64 {
+        self.c
+            * match self.f {
+                0 => 1.0,
+                1 => 1.0 + self.a * x11.sin(),
+                _ => 1.0 + self.a * x12.cos(),
+            }
+    }
+}
+
+/// A random cascade.
+#[derive(Clone, Debug)]
+struct Cascade {
+    g: [[f64; 2]; 2],
+    c1: [[Entry; 2]; 2],
+    r1: f64,
+    dom: f64,
+}
+
+impl Cascade {
+    fn random(rng: &mut Rng) -> Cascade {
+        let entry = |rng: &mut Rng| Entry {
+            c: (rng.range(0.02, 3.0) * 100.0).round() / 100.0,
+            a: (rng.range(0.05, 0.5) * 100.0).round() / 100.0,
+            f: if rng.unit() < 0.5 {
+                0
+            } else {
+                1 + rng.below(2)
+            },
+        };
+        let round = |v: f64| (v * 100.0).round() / 100.0;
+        Cascade {
+            g: [
+                [round(rng.range(-2.0, 1.0)), round(rng.range(0.2, 2.0))],
+                [round(rng.range(-3.0, 1.0)), round(rng.range(-4.0, 0.5))],
+            ],
+            c1: [[entry(rng), entry(rng)], [entry(rng), entry(rng)]],
+            r1: [0.1, 0.5, 1.0][rng.below(3)],
+            dom: [1.0, 2.0, 3.0][rng.below(3)],
+        }
+    }
+
+    fn source(&self, rho1: f64) -> String {
+        let [[g11, g12], [g21, g22]] = self.g;
+        let c = |i: usize, j: usize| self.c1[i][j].text();
+        format!(
+            "name: H, sample_time: 1e-3, states: [x11, x12, x2], input: u, \
+             plant: {{ dot(x11) = {g11}*x11 + {g12}*x12 + {}*eta11 + {}*eta12, \
+                      dot(x12) = {g21}*x11 + {g22}*x12 + x2 + {}*eta11 + {}*eta12, \
+                      dot(x2) = x11 + u + eta2 }}, \
+             reference: {{ x11 = 0.2*sin(t), x12 = (0.2*cos(t) - ({g11})*0.2*sin(t))/{g12} }}, \
+             uncertainty: {{ |eta11| <= 1, |eta12| <= 1, |eta2| <= 1 }}, \
+             scheme: hinf {{ r1: {}, rho1: {rho1}, rho0: {}, delta: 0.5, eps: 1, nu: 0.1 }}, \
+             domain: {{ x11 in [-{d}, {d}], x12 in [-{d}, {d}] }},",
+            c(0, 0),
+            c(0, 1),
+            c(1, 0),
+            c(1, 1),
+            self.r1,
+            rho1 + 1.0,
+            d = self.dom
+        )
+    }
+
+    /// λmax of the (3.25) residual at (x11, x12) for P.
+    fn residual(&self, p: [[f64; 2]; 2], rho1: f64, x11: f64, x12: f64) -> f64 {
+        let c: Vec<Vec<f64>> = (0..2)
+            .map(|i| (0..2).map(|j| self.c1[i][j].at(x11, x12)).collect())
+            .collect();
+        let w = |i: usize, j: usize| c[i][0] * c[j][0] + c[i][1] * c[j][1];
+        // M = B1B1ᵀ/r1 − W/(4ρ1²), B1 = [0, 1]ᵀ
+        let k = 1.0 / (4.0 * rho1 * rho1);
+        let m = [
+            [-k * w(0, 0), -k * w(0, 1)],
+            [-k * w(1, 0), 1.0 / self.r1 - k * w(1, 1)],
+        ];
+        let mut r = [[0.0; 2]; 2];
+        for i in 0..2 {
+            for j in 0..2 {
+                let pg: f64 = (0..2).map(|l| p[i][l] * self.g[l][j]).sum();
+                let gp: f64 = (0..2).map(|l| self.g[l][i] * p[l][j]).sum();
+                let pmp: f64 = (0..2)
+                    .flat_map(|a| (0..2).map(move |b| (a, b)))
+                    .map(|(a, b)| p[i][a] * m[a][b] * p[b][j])
+                    .sum();
+                r[i][j] = 0.5 * (pg + gp) - pmp + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let (a, b, d) = (r[0][0], 0.5 * (r[0][1] + r[1][0]), r[1][1]);
+        0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
+    }
+}
+
+fn derived(r: &DesignReport, name: &str) -> Option<f64> {
+    r.derived.iter().find(|d| d.name == name).map(|d| d.value)
+}
+
+/// What a run of `cases` designs did.
+#[derive(Debug, Default)]
+pub struct HinfStats {
+    pub tried: usize,
+    pub compiled: usize,
+    pub attacked: usize,
+    pub samples: usize,
+    pub failures: Vec<String>,
+}
+
+/// Generate, compile at the boundary, and refute `riccati.3.25` / `riccati.P_pos`.
+pub fn run(cases: usize, seed: u64) -> HinfStats {
+    let mut s = HinfStats::default();
+    for k in 0..cases {
+        let mut rng = Rng::new(seed ^ (0x4_1F00 + k as u64));
+        let c = Cascade::random(&mut rng);
+        s.tried += 1;
+        let probe = match compile_str(&c.source(50.0), CodegenOptions::default()) {
+            Ok(x) => x.design.report,
+            Err(_) => continue,
+        };
+        let Some(rho_min) = derived(&probe, "rho1_min") else {
+            continue;
+        };
+        let rho1 = rho_min * (1.0 + [-1e-3, 1e-4, 1e-2, 0.3][rng.below(4)]);
+        let src = c.source(rho1);
+        let report = match compile_str(&src, CodegenOptions::default()) {
+            Ok(x) => {
+                s.compiled += 1;
+                x.design.report
+            }
+            Err(_) => match partial_report(&src) {
+                Some(r) => r,
+                None => continue,
+            },
+        };
+        let passed = |id: &str| report.checks.iter().any(|c| c.id == id && c.pass);
+        if !passed("riccati.3.25") {
+            continue;
+        }
+        let p = |i: usize, j: usize| derived(&report, &format!("P[{i}][{j}]")).unwrap_or(f64::NAN);
+        let pm = [[p(1, 1), p(1, 2)], [p(2, 1), p(2, 2)]];
+        s.attacked += 1;
+        let det = pm[0][0] * pm[1][1] - pm[0][1] * pm[1][0];
+        if passed("riccati.P_pos") && !(pm[0][0] > 0.0 && det > 0.0) {
+            s.failures
+                .push(format!("riccati.P_pos refuted: P = {pm:?}\n{src}"));
+        }
+        let scale = pm.iter().flatten().map(|v| v * v).sum::<f64>().max(1.0) * 1e-9;
+        let mut worst = (f64::NEG_INFINITY, 0.0, 0.0);
+        for q in 0..=2000 {
+            let (x11, x12) = if q < 4 {
+                // the corners
+                let sgn = |b: bool| if b { c.dom } else { -c.dom };
+                (sgn(q & 1 == 1), sgn(q & 2 == 2))
+            } else {
+                (rng.range(-c.dom, c.dom), rng.range(-c.dom, c.dom))
+            };
+            s.samples += 1;
+            let l = c.residual(pm, rho1, x11, x12);
+            if l > worst.0 {
+                worst = (l, x11, x12);
+            }
+        }
+        if !(worst.0 <= scale) {
+            s.failures.push(format!(
+                "riccati.3.25 refuted: λmax of (3.25) = {:.3e} at x11 = {}, x12 = {} (ρ1 = {rho1}, P = {pm:?})\n{src}",
+                worst.0, worst.1, worst.2
+            ));
+        }
+    }
+    s
+}
+
+/// The refuter catches what it must: the design's P at a ρ1 far below the one it was certified
+/// for violates (3.25) somewhere.
+#[test]
+fn the_riccati_refuter_catches_a_p_used_below_its_rho1() {
+    let mut rng = Rng::new(7);
+    for _ in 0..50 {
+        let c = Cascade::random(&mut rng);
+        let Ok(x) = compile_str(&c.source(50.0), CodegenOptions::default()) else {
+            continue;
+        };
+        let r = x.design.report;
+        let p = |i: usize, j: usize| derived(&r, &format!("P[{i}][{j}]")).unwrap();
+        let pm = [[p(1, 1), p(1, 2)], [p(2, 1), p(2, 2)]];
+        assert!(c.residual(pm, 50.0, 0.0, 0.0) < 0.0);
+        // the same P at ρ1 = 0.01 cannot attenuate: the −P W P/(4ρ1²) term dominates
+        let worst = (0..200)
+            .map(|q| q as f64 / 100.0 - 1.0)
+            .map(|x| c.residual(pm, 0.01, x * c.dom, -x * c.dom))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(worst > 0.0, "{worst}");
+        return;
+    }
+    panic!("no random cascade compiled");
+}
+
+#[test]
+fn hinf_designs_at_their_rho1_boundary_hold_3_25() {
+    let cases = super::env_usize("SMC_SOUNDNESS_HINF_CASES").unwrap_or(12);
+    let s = run(cases, 0x5EED_0003);
+    println!(
+        "soundness hinf: {} designs tried, {} compiled, {} riccati.3.25 PASS attacked with {} samples of C1(x)C1(x)ᵀ, {} refuted",
+        s.tried,
+        s.compiled,
+        s.attacked,
+        s.samples,
+        s.failures.len()
+    );
+    assert!(
+        s.attacked > 0,
+        "no design to attack: the generator is broken"
+    );
+    assert!(s.failures.is_empty(), "{}", s.failures.join("\n\n"));
+}
