@@ -186,7 +186,7 @@ pub fn run(cases: usize, seed: u64) -> HinfStats {
                 worst = (l, x11, x12);
             }
         }
-        if !(worst.0 <= scale) {
+        if worst.0.is_nan() || worst.0 > scale {
             s.failures.push(format!(
                 "riccati.3.25 refuted: λmax of (3.25) = {:.3e} at x11 = {}, x12 = {} (ρ1 = {rho1}, P = {pm:?})\n{src}",
                 worst.0, worst.1, worst.2
