@@ -19,8 +19,10 @@
 //!
 //! for every θ ∈ (0, 1), because (√θB0 + Δ/√θ)(√θB0 + Δ/√θ)ᵀ ⪰ 0 and ΔΔᵀ ⪯ ‖Δ‖²I ⪯ δ̄²I with
 //! δ̄ = ‖[rad_ij]‖_F ≥ ‖Δ(e)‖_F ≥ ‖Δ(e)‖ (each |Δ_ij(e)| ≤ rad_ij, the radius of the entry's
-//! interval enclosure over the domain). The LMI layer takes B and W: L/r − W̄/(4ρ²) is exactly
-//! B′B′ᵀ/r − W′/(4ρ²) with B′ = √(1 − θ)·B0 and W′ = W̄ + (4ρ²/r)(1/θ − 1)δ̄²·I, so (4.15) is
+//! interval enclosure over the domain); where B varies in a few rows only, the diagonal
+//! D = diag(Σ_k (RRᵀ)_ik) ⪰ ΔΔᵀ (R the radii) is ⪯ δ̄²I and replaces it. The LMI layer takes B and
+//! W: L/r − W̄/(4ρ²) is exactly B′B′ᵀ/r − W′/(4ρ²) with B′ = √(1 − θ)·B0 and
+//! W′ = W̄ + (4ρ²/r)(1/θ − 1)·D (D = δ̄²I or the diagonal one), so (4.15) is
 //! solved and certified at B′, W′ (at every vertex of F's hull), θ scanned over 0.05, 0.10, …,
 //! 0.95 and the certified θ with the largest margin kept. The price of the bound is the extra
 //! (1/θ − 1)δ̄²/r in the unmatched-disturbance term: it works when B varies little over the domain.
@@ -36,6 +38,27 @@ pub(super) struct BHull {
     pub b0: DMatrix<f64>,
     /// δ̄ = ‖entrywise radii‖_F.
     pub delta: f64,
+    /// The entrywise radii R ≥ |B(e) − B0|.
+    pub radii: DMatrix<f64>,
+}
+
+impl BHull {
+    /// A constant D ⪰ ΔBΔBᵀ for every ΔB = B(e) − B0: with S = RRᵀ ≥ |ΔBΔBᵀ| entrywise,
+    /// D = diag(Σ_k S_ik) (D − ΔBΔBᵀ is diagonally dominant), where that is ⪯ δ̄²I (B varies in a
+    /// few rows only), else δ̄²I.
+    pub fn variation_bound(&self) -> DMatrix<f64> {
+        let n = self.b0.nrows();
+        let s = &self.radii * self.radii.transpose();
+        let rows: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|k| s[(i, k)]).sum::<f64>() * (1.0 + 1e-12))
+            .collect();
+        let d2 = self.delta * self.delta;
+        if rows.iter().all(|&r| r <= d2) {
+            DMatrix::from_diagonal(&nalgebra::DVector::from_vec(rows))
+        } else {
+            DMatrix::identity(n, n) * d2
+        }
+    }
 }
 
 /// The θ scanned for the Loewner lower bound.
@@ -49,6 +72,7 @@ pub(super) fn b_hull(m: &Model, b: &[Vec<Id>]) -> Result<BHull, String> {
     let n = b.len();
     let mi = b.first().map_or(0, Vec::len);
     let mut b0 = DMatrix::zeros(n, mi);
+    let mut radii = DMatrix::zeros(n, mi);
     let mut d2 = 0.0;
     for (i, row) in b.iter().enumerate() {
         for (k, &e) in row.iter().enumerate() {
@@ -60,6 +84,7 @@ pub(super) fn b_hull(m: &Model, b: &[Vec<Id>]) -> Result<BHull, String> {
                     // the radius about the rounded midpoint, padded for its rounding
                     let rad = (iv.hi - b0[(i, k)]).max(b0[(i, k)] - iv.lo) * (1.0 + 1e-12)
                         + 1e-15 * b0[(i, k)].abs();
+                    radii[(i, k)] = rad;
                     d2 += rad * rad;
                 }
             }
@@ -68,10 +93,12 @@ pub(super) fn b_hull(m: &Model, b: &[Vec<Id>]) -> Result<BHull, String> {
     Ok(BHull {
         b0,
         delta: d2.sqrt() * (1.0 + 1e-12),
+        radii,
     })
 }
 
-/// B′ = √(1 − θ)·B0 and W′ = W̄ + (4ρ²/r)(1/θ − 1)δ̄²·I: (4.15) at B′, W′ implies it at B(e).
+/// B′ = √(1 − θ)·B0 and W′ = W̄ + (4ρ²/r)(1/θ − 1)·D with D ⪰ ΔBΔBᵀ
+/// ([`BHull::variation_bound`], at most δ̄²I): (4.15) at B′, W′ implies it at B(e).
 pub(super) fn loewner_b_w(
     hull: &BHull,
     wbar: &DMatrix<f64>,
@@ -79,13 +106,12 @@ pub(super) fn loewner_b_w(
     rho: f64,
     theta: f64,
 ) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = wbar.nrows();
-    let extra = 4.0 * rho * rho / r * (1.0 / theta - 1.0) * hull.delta * hull.delta;
+    let scale = 4.0 * rho * rho / r * (1.0 / theta - 1.0);
     // pad upwards: W′ only needs to dominate
-    let extra = extra * (1.0 + 1e-12);
+    let extra = hull.variation_bound() * (scale * (1.0 + 1e-12));
     (
         &hull.b0 * (1.0 - theta).sqrt() * (1.0 - 1e-15),
-        wbar + DMatrix::identity(n, n) * extra,
+        wbar + extra,
     )
 }
 

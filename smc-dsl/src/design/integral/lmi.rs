@@ -237,7 +237,7 @@ pub(super) fn design_lmi(
                 diags,
                 rho_span,
                 format!(
-                    "B(e) depends on the states and (4.15) with its Loewner lower bound B(e)B(e)ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I (B0 = the midpoint of B's interval hull, δ̄ = {:.4} ≥ ‖B(e) − B0‖ over the domain) is not certified for any θ in 0.05, 0.10, …, 0.95 with r = {r}, ρ = {rho}: raise `rho`, lower `r`, or shrink the domain so that B(e) varies less",
+                    "B(e) depends on the states and (4.15) with its Loewner lower bound B(e)B(e)ᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D (B0 = the midpoint of B's interval hull, D ⪰ (B(e) − B0)(B(e) − B0)ᵀ over the domain: diagonal, or δ̄²I with δ̄ = {:.4} ≥ ‖B(e) − B0‖) is not certified for any θ in 0.05, 0.10, …, 0.95 with r = {r}, ρ = {rho}: raise `rho`, lower `r`, or shrink the domain so that B(e) varies less",
                     b_hull.delta
                 ),
             );
@@ -251,7 +251,7 @@ pub(super) fn design_lmi(
         derived.push(Derived {
             name: "b_loewner_theta".into(),
             value: th,
-            reference: "θ of BBᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I (scanned, largest margin)".into(),
+            reference: "θ of BBᵀ ⪰ (1 − θ)B0B0ᵀ − (1/θ − 1)D, D ⪰ ΔBΔBᵀ diagonal or δ̄²I (scanned, largest margin)".into(),
         });
         b_state::loewner_b_w(&b_hull, &wbar, r, rho, th)
     } else {
@@ -341,7 +341,7 @@ pub(super) fn design_lmi(
         .id("eq4.15")
         .reference("(4.15) with Ṗ = 0: ½(PF + FᵀP) − P(BBᵀ/r − W̄/(4ρ²))P + γ3·I ≺ 0")
         .statement(&match (&fv.time, fv.vertices.len() > 1) {
-            _ if b_state => format!("−max_v λ_max(R(P)) > 0 over {} of F's interval hull{}, BBᵀ replaced by its Loewner lower bound (1 − θ)B0B0ᵀ − (1/θ − 1)δ̄²I ⪯ B(e)B(e)ᵀ and W̄ ⪰ N(e)N(e)ᵀ on the domain", vertices(fv.vertices.len()), fv.time.as_ref().map_or(String::new(), |tt| format!(" on the domain × {tt}"))),
+            _ if b_state => format!("−max_v λ_max(R(P)) > 0 over {} of F's interval hull{}, BBᵀ replaced by its Loewner lower bound (1 − θ)B0B0ᵀ − (1/θ − 1)D ⪯ B(e)B(e)ᵀ (D ⪰ ΔBΔBᵀ diagonal or δ̄²I) and W̄ ⪰ N(e)N(e)ᵀ on the domain", vertices(fv.vertices.len()), fv.time.as_ref().map_or(String::new(), |tt| format!(" on the domain × {tt}"))),
             (Some(tt), _) => format!("−max_v λ_max(R(P)) > 0 over the {} vertices of F(e, t)'s interval hull on the domain × {tt}, W̄ ⪰ N(e)N(e)ᵀ on the domain", fv.vertices.len()),
             (None, true) => format!("−max_v λ_max(R(P)) > 0 over the {} vertices of F(e)'s interval hull, W̄ ⪰ N(e)N(e)ᵀ on the domain", fv.vertices.len()),
             (None, false) => "−λ_max(R(P)) > 0, W̄ ⪰ N(e)N(e)ᵀ on the domain".to_string(),

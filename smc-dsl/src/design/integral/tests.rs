@@ -318,10 +318,15 @@ fn unsupported_nonlinear_forms_are_errors() {
     let offset = NL_PLANT.replace("- 0.5*sin(x1)", "- 0.5*cos(x1)");
     let e = err_of(&src(&offset, UNC, SCHEME));
     assert!(e.contains("f(0) ≠ 0"), "{e}");
-    let b_of_e = PLANT.replace(
-        "(1 + db)*u + eta",
-        "(2 + cos(x1))*(1 + db)*u + (2 + cos(x1))*eta",
-    );
+    let b_of = |g: &str| PLANT.replace("(1 + db)*u + eta", &format!("{g}*(1 + db)*u + {g}*eta"));
+    // B varies in its second row only: D = diag(0, rad²) ⪰ ΔBΔBᵀ certifies (4.15); with
+    // δ̄²I (before) it was refused
+    compile_str(
+        &src(&b_of("(2 + cos(x1))"), UNC, SCHEME),
+        CodegenOptions::default(),
+    )
+    .expect("B(e) with a diagonal variation bound");
+    let b_of_e = b_of("(1 + 0.9*cos(x1))");
     let e = err_of(&src(&b_of_e, UNC, SCHEME));
     assert!(e.contains("B(e) depends on the states"), "{e}");
     // the linear surface accepts B(e)
