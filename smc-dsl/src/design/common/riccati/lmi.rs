@@ -271,16 +271,7 @@ pub fn riccati_inequality_lmi(
     cc_t: &[DMatrix<f64>],
     opts: &RiccatiLmiOptions,
 ) -> Result<RiccatiLmiSolution, LmiError> {
-    let points: Vec<RiccatiPoint> = cc_t
-        .iter()
-        .map(|w| RiccatiPoint {
-            g: a.clone(),
-            b: b.clone(),
-            r,
-            w: w.clone(),
-        })
-        .collect();
-    riccati_inequality_lmi_points(&points, rho, opts)
+    riccati_inequality_lmi_points(&points_of(a, b, r, cc_t), rho, opts)
 }
 
 /// Bisection settings for [`min_feasible_rho`].
@@ -395,14 +386,22 @@ pub fn min_feasible_rho(
     search: &RhoSearch,
     opts: &RiccatiLmiOptions,
 ) -> Result<RhoResult, LmiError> {
-    let points: Vec<RiccatiPoint> = cc_t
-        .iter()
+    min_feasible_rho_points(&points_of(a, b, r, cc_t), search, opts)
+}
+
+/// One Riccati point per C1C1ᵀ bound of a single (G, B, r).
+fn points_of(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    r: f64,
+    cc_t: &[DMatrix<f64>],
+) -> Vec<RiccatiPoint> {
+    cc_t.iter()
         .map(|w| RiccatiPoint {
             g: a.clone(),
             b: b.clone(),
             r,
             w: w.clone(),
         })
-        .collect();
-    min_feasible_rho_points(&points, search, opts)
+        .collect()
 }
