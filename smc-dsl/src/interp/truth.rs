@@ -2,8 +2,8 @@
 //!
 //! One type for both plant forms: the state-space form is ẋ = f(x, u, η, t) with the true
 //! parameters and the declared disturbance substituted (one right-hand side per surge phase);
-//! the robot form is q̇ = q̇, q̈ = M(q)⁻¹(ψ(u) − C(q, q̇)q̇ − g(q)) with the true physical
-//! parameters of each phase (M solved numerically per evaluation).
+//! the robot form is q̇ = q̇, q̈ = M(q)⁻¹(ψ(u) + τ_d − C(q, q̇)q̇ − g(q)) with the true physical
+//! parameters and disturbance torques of each phase (M solved numerically per evaluation).
 
 use super::InterpError;
 use crate::codegen::sim::true_plant;
@@ -17,11 +17,13 @@ pub(crate) enum Truth {
     None,
     /// ẋ = f per phase, parameters and disturbance substituted.
     Ode(Vec<(f64, Vec<Id>)>),
-    /// The robot form: C(q, q̇)q̇ + g(q) per joint in the physical parameters, and the true
-    /// parameters per phase.
+    /// The robot form: C(q, q̇)q̇ + g(q) per joint in the physical parameters, the true
+    /// parameters per phase, and the true disturbance torques τ_d per phase (in t, q, q̇ and the
+    /// parameters).
     Robot {
         bias: Vec<Id>,
         phases: Vec<(f64, Vec<f64>)>,
+        torques: Vec<(f64, Vec<Id>)>,
     },
 }
 
@@ -65,21 +67,49 @@ impl Truth {
                     bias.push(s);
                 }
                 // without `simulate:` the truth is the nominal model (M, C, g stay usable)
-                let base = spec.map_or_else(
+                let base = spec.as_ref().map_or_else(
                     || model.params.iter().map(|p| p.nominal).collect(),
                     |s| s.params.clone(),
                 );
                 let mut phases = vec![(f64::NEG_INFINITY, base.clone())];
+                let zero = a.num(0.0);
+                let mut signals: Vec<Id> = spec.as_ref().map_or_else(
+                    || vec![zero; model.uncertainties.len()],
+                    |s| s.disturbance.clone(),
+                );
+                let ws: Vec<Id> = model.uncertainties.iter().map(|u| u.sym.id).collect();
+                let torques_with = |a: &mut crate::sym::Arena, signals: &[Id]| {
+                    let map: Vec<(Id, Id)> =
+                        ws.iter().copied().zip(signals.iter().copied()).collect();
+                    r.disturbance
+                        .iter()
+                        .map(|&tau| a.substitute(tau, &map))
+                        .collect::<Result<Vec<Id>, _>>()
+                        .map_err(|e| InterpError::Eval(e.to_string()))
+                };
+                let mut torques = vec![(f64::NEG_INFINITY, torques_with(a, &signals)?)];
+                // surges change parameters and signals from their onset on, cumulatively
                 for sg in &surges {
+                    let at = smc_runtime::time::onset(sg.at, model.sample_time);
                     let mut p = phases.last().map_or(base.clone(), |x| x.1.clone());
                     for &(i, v) in &sg.params {
                         if let Some(slot) = p.get_mut(i) {
                             *slot = v;
                         }
                     }
-                    phases.push((smc_runtime::time::onset(sg.at, model.sample_time), p));
+                    phases.push((at, p));
+                    for &(i, e) in &sg.disturbance {
+                        if let Some(slot) = signals.get_mut(i) {
+                            *slot = e;
+                        }
+                    }
+                    torques.push((at, torques_with(a, &signals)?));
                 }
-                Ok(Truth::Robot { bias, phases })
+                Ok(Truth::Robot {
+                    bias,
+                    phases,
+                    torques,
+                })
             }
         }
     }
@@ -126,16 +156,25 @@ impl Truth {
                 out.iter_mut().zip(vals).for_each(|(o, v)| *o = v);
                 Ok(())
             }
-            Truth::Robot { bias, .. } => {
+            Truth::Robot { bias, torques, .. } => {
                 let n = model.joints();
                 let p = self.params(model, t);
                 let (q, dq) = x.split_at(n.min(x.len()));
                 let (mass, b) = mass_and_bias(model, bias, &p, q, dq)?;
+                let tau = torques
+                    .iter()
+                    .rev()
+                    .find(|ph| t >= ph.0)
+                    .or(torques.first())
+                    .map_or(Ok(Vec::new()), |ph| {
+                        eval_at(model, &ph.1, t, x, &[], Some(&p))
+                    })?;
                 let sat = &model.robot_plant().saturation;
                 let rhs: Vec<f64> = (0..n)
                     .map(|i| {
                         let s = sat.get(i).copied().unwrap_or(f64::INFINITY);
-                        u.get(i).copied().unwrap_or(0.0).max(-s).min(s) - b[i]
+                        let d = tau.get(i).copied().unwrap_or(0.0);
+                        u.get(i).copied().unwrap_or(0.0).max(-s).min(s) + d - b[i]
                     })
                     .collect();
                 let ddq = solve(mass, rhs);

@@ -181,6 +181,11 @@ pub struct RobotPlant {
     pub coriolis: Vec<Vec<Id>>,
     /// Gravity torques g(q).
     pub gravity: Vec<Id>,
+    /// Disturbance torques τ_d per joint, M q̈ + C q̇ + g = ψ(u) + τ_d, in the uncertainties (and
+    /// parameters); zero when none is declared (empty only in a default-built plant).
+    pub disturbance: Vec<Id>,
+    /// Where each disturbance torque was written (the `robot:` entry for an implicit zero).
+    pub disturbance_spans: Vec<SpanRange>,
     /// Actuator limits u*_i of ψ (infinite when not declared).
     pub saturation: Vec<f64>,
     /// Where `robot:` was written.

@@ -103,3 +103,29 @@ fn controllers_with_upper_case_names_compile_warning_free_and_run() {
     let o = s.step(0.0, &[0.1, 0.0]);
     assert!(!o.fault && o.u.is_finite());
 }
+
+// A disturbance torque with a state-dependent bound (issue 13: the robot form takes an
+// `uncertainty`), in f32, gain-shaped: the bound's code is generated warning-free too.
+smc_macros::controller! {
+    name: LintRobotDisturbed,
+    scalar: f32,
+    sample_time: 1e-3,
+    params: { m1 = 1, l1 = 0.5, g0 = 9.8 },
+    robot: {
+        q: [q1], dq: [dq1], inputs: [u1],
+        M: [[m1*l1^2]], C: [[0]], g: [m1*g0*l1*cos(q1)],
+        disturbance: [0.5*Dist],
+        saturation: [100],
+    },
+    uncertainty: { |Dist| <= 2*(1 + q1^2), |dot(Dist)| <= 10 },
+    reference: { q1 = 0.5*sin(t) },
+    scheme: gain_shaped { lambda: [5], eps: [1], T1: [0.1], T2: [0.1], alpha: 1.1, rho: [1] },
+}
+
+#[test]
+fn a_disturbed_robot_compiles_warning_free_and_takes_the_bound_per_sample() {
+    let mut r = LintRobotDisturbed::new();
+    // reaching gain (7.9): k = 0.5·2·(1 + q1²) + ε at q1 = 1, r̄ = 0
+    let o = r.step(0.0, &[1.0], &[0.0]);
+    assert!(!o.fault && (o.k[0] - 3.0).abs() < 1e-5, "{:?}", o.k);
+}

@@ -38,6 +38,7 @@ mod no_alloc;
 mod plus_minus_wrapper;
 mod program_toy;
 mod report;
+mod robot_disturbance;
 mod snapshots;
 mod soundness;
 mod super_twisting;

@@ -5,6 +5,7 @@
 // Matrix algebra over joints reads as the thesis' index notation.
 #![allow(clippy::needless_range_loop)]
 
+pub mod disturbance;
 pub mod model_checks;
 pub mod options;
 pub mod program;
@@ -83,6 +84,8 @@ pub struct RobotDesign {
     pub qr_syms: [Vec<Id>; 3],
     /// λ̄_max(M) over the domain (for (7.19) and Theorem 7.3).
     pub lambda_max: f64,
+    /// Bounds of the disturbance torques per joint (zero without `disturbance:`).
+    pub disturbance: Vec<disturbance::TorqueBound>,
 }
 
 impl RobotLaw {
@@ -171,6 +174,8 @@ pub fn design_robot(
     let (q_syms, dq_syms) = (m.q().to_vec(), m.dq().to_vec());
     let n = m.joints();
     let RobotCommon { lambda, eps } = common;
+    let gain_shaped = matches!(law, RobotLaw::GainShaped { .. });
+    let torques = disturbance::torque_bounds(m, gain_shaped, diags)?;
     let (mut checks, lambda_max) = model_checks::model_checks(m);
     // regressor
     let a = &mut m.arena;
@@ -352,7 +357,11 @@ pub fn design_robot(
             Check::greater(x, 0.0)
                 .id(&format!("eq7.9.eps{}", i + 1))
                 .reference("(7.9)")
-                .statement("ε_i > 0: k_i = [|E| r̄]_i + ε_i in the reaching phase")
+                .statement(if m.uncertainties.is_empty() {
+                    "ε_i > 0: k_i = [|E| r̄]_i + ε_i in the reaching phase"
+                } else {
+                    "ε_i > 0: k_i = [|E| r̄]_i + β_d,i + ε_i in the reaching phase (β_d ≥ |τ_d|)"
+                })
                 .kind(CheckKind::Exact)
                 .hard()
                 .span(sspan),
@@ -383,6 +392,7 @@ pub fn design_robot(
             reference: "(7.19) t_r ≤ (λ_max/ε_min)·‖σ(0)‖".into(),
         },
     ];
+    derived.extend(disturbance::derived(&m.arena, &torques));
     for (j, l) in lumped.iter().enumerate() {
         derived.push(Derived {
             name: format!("r0_{}", j + 1),
@@ -418,7 +428,11 @@ pub fn design_robot(
             checks.push(Check::greater(rho[i], 0.0)
                 .id(&format!("thm7.2.rho{}", i + 1))
                 .reference("Theorem 7.2 (7.20)")
-                .statement("ρ_i > 0; Γ1 = α|E|r̄ + T1|E_d|r̄ + ρ per sample then meets (7.20) with margin ρ_i")
+                .statement(if m.uncertainties.is_empty() {
+                    "ρ_i > 0; Γ1 = α|E|r̄ + T1|E_d|r̄ + ρ per sample then meets (7.20) with margin ρ_i"
+                } else {
+                    "ρ_i > 0; Γ1 = α(|E|r̄ + β_d) + T1(|E_d|r̄ + β_ḋ) + ρ per sample then meets (7.20), with the disturbance torque's bounds added to η's, with margin ρ_i"
+                })
                 .kind(CheckKind::Exact)
                 .hard()
                 .span(sspan));
@@ -482,6 +496,7 @@ pub fn design_robot(
         uc,
         qr_syms: qr,
         lambda_max,
+        disturbance: torques,
     };
     let mut arena = m.arena.clone();
     let program = match program::robot_program(m, &d, &report.laws, &mut arena) {

@@ -16,17 +16,17 @@ use crate::program::{
 };
 use crate::sym::{Arena, Id};
 
-/// The per-sample expressions of the robot law, per joint: σ_i, u_c,i, [|E| r̄]_i and (gain-shaped
-/// only) [|E_d| r̄]_i, in q, q̇ and t.
+/// The per-sample expressions of the robot law, per joint: σ_i, u_c,i, the bound [|E| r̄]_i + β_d,i
+/// of |η_i| and (gain-shaped only) [|E_d| r̄]_i + β_ḋ,i of |η̇_i|, in q, q̇ and t.
 #[derive(Clone, Debug)]
 pub struct StepExprs {
     /// σ = ė + Λe.
     pub sigma: Vec<Id>,
     /// u_c = E r0 (7.6).
     pub uc: Vec<Id>,
-    /// [|E| r̄]_i.
+    /// [|E| r̄]_i + β_d,i (the disturbance torque's bound, 0 without one).
     pub eb: Vec<Id>,
-    /// [|E_d| r̄]_i (empty for the conventional law).
+    /// [|E_d| r̄]_i + β_ḋ,i (empty for the conventional law).
     pub edb: Vec<Id>,
 }
 
@@ -87,6 +87,13 @@ pub fn step_exprs(m: &Model, d: &RobotDesign, a: &mut Arena) -> Result<StepExprs
                 let ax = a.abs(xd);
                 let t = a.mul(ax, rb);
                 edb = a.add(edb, t);
+            }
+        }
+        // the disturbance torque's bounds add to the parametric ones (see `disturbance`)
+        if let Some(w) = d.disturbance.get(i) {
+            eb = a.add(eb, w.bound);
+            if let Some(r) = w.rate {
+                edb = a.add(edb, r);
             }
         }
         x.eb.push(eb);

@@ -79,6 +79,29 @@ impl Cx {
         out
     }
 
+    /// Declare the names of `uncertainty: { |eta| <= …, … }` (each once, in order), so that the
+    /// plant may use them before their bounds are lowered.
+    pub(super) fn declare_uncertainties(
+        &mut self,
+        decls: Option<&Vec<ast::BoundDecl>>,
+    ) -> Vec<Uncertainty> {
+        let mut out: Vec<Uncertainty> = Vec::new();
+        for b in decls.into_iter().flatten() {
+            if out.iter().any(|u| b.name == u.sym.name) {
+                continue;
+            }
+            let n = b.name.to_string();
+            let span = SpanRange::single(b.name.span());
+            let id = self.declare_one(&n, NameKind::Uncertainty, span);
+            out.push(Uncertainty {
+                sym: Symbol { name: n, id, span },
+                bound: None,
+                rate_bound: None,
+            });
+        }
+        out
+    }
+
     pub(super) fn lower_bounds(
         &mut self,
         decls: Option<&Vec<ast::BoundDecl>>,

@@ -136,26 +136,7 @@ impl Cx {
             .surface
             .map_or(SpanRange::single(name.span()), |s| s.1);
         self.declare_one("sigma", NameKind::Sigma, sigma_span);
-        let uncertainties: Vec<Uncertainty> = slots
-            .uncertainty
-            .map(|bs| {
-                let mut out: Vec<Uncertainty> = Vec::new();
-                for b in bs {
-                    if out.iter().any(|u| b.name == u.sym.name) {
-                        continue;
-                    }
-                    let n = b.name.to_string();
-                    let span = SpanRange::single(b.name.span());
-                    let id = self.declare_one(&n, NameKind::Uncertainty, span);
-                    out.push(Uncertainty {
-                        sym: Symbol { name: n, id, span },
-                        bound: None,
-                        rate_bound: None,
-                    });
-                }
-                out
-            })
-            .unwrap_or_default();
+        let uncertainties = self.declare_uncertainties(slots.uncertainty);
         let params = self.lower_params(slots.params);
         let ref_syms: Vec<Symbol> = states
             .iter()

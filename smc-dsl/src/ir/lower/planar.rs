@@ -20,13 +20,22 @@ impl Cx {
         _params: &[Param],
     ) -> Option<RobotBody> {
         for o in opts {
-            if !["links", "m", "l", "lc", "I", "gravity", "saturation"]
-                .contains(&o.key.to_string().as_str())
+            if ![
+                "links",
+                "m",
+                "l",
+                "lc",
+                "I",
+                "gravity",
+                "disturbance",
+                "saturation",
+            ]
+            .contains(&o.key.to_string().as_str())
             {
                 self.diags.error(
                     o.span,
                     format!(
-                        "unknown `planar_revolute` key `{}`; expected links, m, l, lc, I, gravity, saturation",
+                        "unknown `planar_revolute` key `{}`; expected links, m, l, lc, I, gravity, disturbance, saturation",
                         o.key
                     ),
                 );
@@ -61,6 +70,7 @@ impl Cx {
             .robot_opt_pub(opts, "gravity", span)
             .and_then(|e| self.expr(e, &[NameKind::Param], "`gravity`"));
         let saturation = self.saturation_pub(opts, n);
+        let disturbance = self.disturbance(opts, n, span)?;
         let [Some(m), Some(l), Some(lc), Some(inertia)] =
             <[Option<Vec<Id>>; 4]>::try_from(lists).ok()?
         else {
@@ -164,6 +174,7 @@ impl Cx {
             mass,
             coriolis,
             gravity,
+            disturbance,
             saturation,
         })
     }

@@ -29,6 +29,7 @@ const ROBOT_KEYS: &[&str] = &[
     "sample_time",
     "params",
     "robot",
+    "uncertainty",
     "reference",
     "scheme",
     "simulate",
@@ -41,6 +42,7 @@ impl Cx {
         let mut sample = None;
         let mut params = None;
         let mut robot = None;
+        let mut uncertainty = None;
         let mut reference = None;
         let mut scheme = None;
         let mut simulate = None;
@@ -58,6 +60,7 @@ impl Cx {
                 Item::SampleTime(x) => sample = Some(x),
                 Item::Params(v) => params = Some(v),
                 Item::Robot(v) => robot = Some((v, e.span)),
+                Item::Uncertainty(v) => uncertainty = Some((v, e.span)),
                 Item::Reference(r) => reference = Some((r, e.span)),
                 Item::Scheme(n, o) => scheme = Some((n, o, e.span)),
                 Item::Simulate(o) => simulate = Some(o),
@@ -107,7 +110,12 @@ impl Cx {
             );
             return None;
         };
+        // the disturbance torques name the uncertainties (declared before the robot body), whose
+        // bounds may name the joint states (lowered after it)
+        let uncertainties = self.declare_uncertainties(uncertainty.map(|u| u.0));
         let body = self.lower_robot_body(robot, robot_span, &params)?;
+        let uncertainties = self.lower_bounds(uncertainty.map(|u| u.0), uncertainties);
+        self.uncertainties_act(&uncertainties, &body.disturbance);
         let reference = match reference {
             Some((ast::ReferenceDecl::Explicit(eqs), span)) => {
                 self.lower_joint_reference(eqs, span, &body.q)?
@@ -142,7 +150,7 @@ impl Cx {
             }
         };
         let n = body.q.len();
-        let simulate = simulate.map(|o| self.lower_robot_simulate(o, n, &params));
+        let simulate = simulate.map(|o| self.lower_robot_simulate(o, n, &params, &uncertainties));
         let reference = Reference {
             syms: Vec::new(),
             signals: reference,
@@ -163,12 +171,14 @@ impl Cx {
             states,
             inputs: body.inputs,
             params,
-            uncertainties: Vec::new(),
+            uncertainties,
             plant: Plant::Robot(RobotPlant {
                 joints: n,
                 mass: body.mass,
                 coriolis: body.coriolis,
                 gravity: body.gravity,
+                disturbance: body.disturbance.iter().map(|t| t.0).collect(),
+                disturbance_spans: body.disturbance.iter().map(|t| t.1).collect(),
                 saturation: body.saturation,
                 span: robot_span,
             }),
@@ -183,18 +193,26 @@ impl Cx {
         })
     }
 
-    /// `simulate: { q0: […], dq0: […], t_end, substeps, band, m2: 4.2, surge: { at: 2.5, m2: 3.75 } }`
-    /// of a robot description: the initial joint state (x0 = q0 then q̇0), the true physical
-    /// parameters (the nominal ones unless given) and parametric surges (thesis §7.5: the link-2
+    /// `simulate: { q0: […], dq0: […], t_end, substeps, band, m2: 4.2, d1: 2*sin(10*t),
+    /// surge: { at: 2.5, m2: 3.75 } }` of a robot description: the initial joint state (x0 = q0
+    /// then q̇0), the true physical parameters (the nominal ones unless given), the true
+    /// disturbance signals (0 unless given) and surges of either (thesis §7.5: the link-2
     /// deviation changes at 2.5 s).
-    fn lower_robot_simulate(&mut self, opts: &[ast::Opt], n: usize, params: &[Param]) -> SimSpec {
+    fn lower_robot_simulate(
+        &mut self,
+        opts: &[ast::Opt],
+        n: usize,
+        params: &[Param],
+        us: &[Uncertainty],
+    ) -> SimSpec {
+        let zero = self.arena.num(0.0);
         let mut spec = SimSpec {
             x0: vec![0.0; 2 * n],
             t_end: 5.0,
             substeps: 4,
             band: None,
             params: params.iter().map(|p| p.nominal).collect(),
-            disturbance: Vec::new(),
+            disturbance: vec![zero; us.len()],
             surges: Vec::new(),
         };
         for o in opts {
@@ -243,9 +261,14 @@ impl Cx {
                     }
                 }
                 ("band", Some(e)) => spec.band = self.constant(e, "`band`"),
+                (k, Some(e)) if us.iter().any(|u| u.sym.name == k) => {
+                    if let Some((i, signal)) = self.true_disturbance(k, e, us) {
+                        spec.disturbance[i] = signal;
+                    }
+                }
                 ("surge", None) => {
                     if let OptValue::Bare(inner) = &o.value {
-                        if let Some(s) = self.lower_robot_surge(inner, params) {
+                        if let Some(s) = self.lower_robot_surge(inner, params, us) {
                             spec.surges.push(s);
                         }
                     } else {
@@ -258,7 +281,7 @@ impl Cx {
                     None if params.iter().any(|p| p.sym.name == k) => {}
                     None => self.diags.error(
                         o.span,
-                        format!("unknown simulation setting `{k}` of a robot description; expected q0, dq0, t_end, substeps, band, surge or a parameter name ({})", params.iter().map(|p| format!("`{}`", p.sym.name)).collect::<Vec<_>>().join(", ")),
+                        format!("unknown simulation setting `{k}` of a robot description; expected q0, dq0, t_end, substeps, band, surge{}", named_settings(params, us)),
                     ),
                 },
                 (k, None) => self
@@ -281,9 +304,29 @@ impl Cx {
         Some((i, v))
     }
 
-    fn lower_robot_surge(&mut self, opts: &[ast::Opt], params: &[Param]) -> Option<Surge> {
+    /// `name: signal` as the true disturbance `name` (in `t`, the joint states and the
+    /// parameters), by uncertainty index.
+    fn true_disturbance(
+        &mut self,
+        k: &str,
+        e: &ast::Expr,
+        us: &[Uncertainty],
+    ) -> Option<(usize, Id)> {
+        let i = us.iter().position(|u| u.sym.name == k)?;
+        let allowed = [NameKind::Time, NameKind::State, NameKind::Param];
+        let signal = self.expr(e, &allowed, &format!("the true disturbance `{k}`"))?;
+        Some((i, signal))
+    }
+
+    fn lower_robot_surge(
+        &mut self,
+        opts: &[ast::Opt],
+        params: &[Param],
+        us: &[Uncertainty],
+    ) -> Option<Surge> {
         let mut at = None;
         let mut changes = Vec::new();
+        let mut disturbance = Vec::new();
         for o in opts {
             let k = o.key.to_string();
             let OptValue::Expr(e) = &o.value else {
@@ -292,19 +335,21 @@ impl Cx {
             };
             if k == "at" {
                 at = self.constant(e, "the surge time");
+            } else if us.iter().any(|u| u.sym.name == k) {
+                disturbance.extend(self.true_disturbance(&k, e, us));
             } else if let Some(c) = self.true_param(&k, e, params) {
                 changes.push(c);
             } else if !params.iter().any(|p| p.sym.name == k) {
                 self.diags.error(
                     o.span,
-                    format!("unknown surge setting `{k}`; expected `at` or a parameter name"),
+                    format!("unknown surge setting `{k}`; expected `at`, a parameter name or an uncertainty name"),
                 );
             }
         }
         match at {
             Some(at) => Some(Surge {
                 at,
-                disturbance: Vec::new(),
+                disturbance,
                 params: changes,
             }),
             None => {
@@ -370,6 +415,7 @@ pub(super) struct RobotBody {
     pub mass: Vec<Vec<Id>>,
     pub coriolis: Vec<Vec<Id>>,
     pub gravity: Vec<Id>,
+    pub disturbance: Vec<(Id, SpanRange)>,
     pub saturation: Vec<f64>,
 }
 
@@ -545,15 +591,87 @@ impl Cx {
             .collect()
     }
 
+    /// `disturbance: [τ_d1, …]`: the disturbance torque on each joint, M q̈ + C q̇ + g = ψ(u) + τ_d,
+    /// in the declared uncertainties (and parameters); zero torques when absent. Whether each
+    /// entry is linear in the uncertainties is the design's check (it needs the coefficients).
+    pub(super) fn disturbance(
+        &mut self,
+        opts: &[ast::Opt],
+        n: usize,
+        robot: SpanRange,
+    ) -> Option<Vec<(Id, SpanRange)>> {
+        let Some(o) = opts.iter().find(|o| o.key == "disturbance") else {
+            let zero = self.arena.num(0.0);
+            return Some(vec![(zero, robot); n]);
+        };
+        let OptValue::Expr(e) = &o.value else {
+            self.diags.error(
+                o.span,
+                "`disturbance` is a list `[τ_d1, …]` of torques in the uncertainties, one per joint",
+            );
+            return None;
+        };
+        let ExprKind::List(items) = &e.kind else {
+            self.diags.error(
+                e.span,
+                format!("`disturbance` is a list `[τ_d1, …]` of {n} torques, one per joint"),
+            );
+            return None;
+        };
+        if items.len() != n {
+            self.diags.error(
+                e.span,
+                format!(
+                    "`disturbance` lists {} torque(s); the robot has {n} joints, so it needs {n} (write 0 for a joint without one)",
+                    items.len()
+                ),
+            );
+            return None;
+        }
+        let allowed = [NameKind::Uncertainty, NameKind::Param];
+        items
+            .iter()
+            .map(|it| {
+                let id = self.expr(it, &allowed, "a disturbance torque")?;
+                Some((id, it.span))
+            })
+            .collect()
+    }
+
+    /// Every declared uncertainty acts on some joint: a bound on a signal that enters nowhere is
+    /// a mistake (the design would silently ignore it).
+    fn uncertainties_act(&mut self, us: &[Uncertainty], torques: &[(Id, SpanRange)]) {
+        for u in us {
+            if !torques.iter().any(|t| self.arena.depends_on(t.0, u.sym.id)) {
+                self.diags.error(
+                    u.sym.span,
+                    format!(
+                        "the uncertainty `{}` acts on no joint; a robot's uncertainties are disturbance torques: add it to `robot: {{ …, disturbance: [{}, …] }}` (M q̈ + C q̇ + g = ψ(u) + τ_d), or remove its bound",
+                        u.sym.name, u.sym.name
+                    ),
+                );
+            }
+        }
+    }
+
     fn lower_explicit_robot(&mut self, opts: &[ast::Opt], span: SpanRange) -> Option<RobotBody> {
         for o in opts {
-            if !["q", "dq", "inputs", "M", "C", "g", "saturation"]
-                .contains(&o.key.to_string().as_str())
+            if ![
+                "q",
+                "dq",
+                "inputs",
+                "M",
+                "C",
+                "g",
+                "disturbance",
+                "saturation",
+            ]
+            .contains(&o.key.to_string().as_str())
             {
                 self.diags.error(
                     o.span,
                     format!(
-                        "unknown robot key `{}`; expected q, dq, inputs, M, C, g, saturation",
+                        "unknown robot key `{}`; expected q, dq, inputs, M, C, g, disturbance, saturation",
                         o.key
                     ),
                 );
@@ -584,6 +702,7 @@ impl Cx {
         let coriolis = ce.and_then(|e| self.matrix(e, n, "the Coriolis matrix `C`"));
         let gravity = ge.and_then(|e| self.expr_list(e, n, "the gravity vector `g`"));
         let saturation = self.saturation(opts, n);
+        let disturbance = self.disturbance(opts, n, span)?;
         Some(RobotBody {
             q,
             dq,
@@ -591,6 +710,7 @@ impl Cx {
             mass: mass?,
             coriolis: coriolis?,
             gravity: gravity?,
+            disturbance,
             saturation,
         })
     }
@@ -616,5 +736,34 @@ impl Cx {
 
     pub(super) fn saturation_pub(&mut self, opts: &[ast::Opt], n: usize) -> Vec<f64> {
         self.saturation(opts, n)
+    }
+}
+
+/// The named simulation settings, as the tail of a list: " or a parameter name (`m1`, …)" and
+/// the same for the uncertainties, for those that exist.
+fn named_settings(params: &[Param], us: &[Uncertainty]) -> String {
+    let list = |v: Vec<&Symbol>| {
+        v.iter()
+            .map(|s| format!("`{}`", s.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut parts = Vec::new();
+    if !params.is_empty() {
+        parts.push(format!(
+            "a parameter name ({})",
+            list(params.iter().map(|p| &p.sym).collect())
+        ));
+    }
+    if !us.is_empty() {
+        parts.push(format!(
+            "a disturbance name ({})",
+            list(us.iter().map(|u| &u.sym).collect())
+        ));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" or {}", parts.join(" or "))
     }
 }
