@@ -124,6 +124,28 @@ pub fn cos(x: f32) -> f32 {
     }
 }
 
+/// `(sin x, cos x)` from one reduction: the octant logic of [`sin`] and [`cos`] on the same
+/// `(j, r)`, so both results are bit-identical to the separate calls.
+#[inline]
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    if !x.is_finite() {
+        return (f32::NAN, f32::NAN);
+    }
+    let (mut j, r) = reduce(fabs(x));
+    let (mut sin_neg, mut cos_neg) = (x < 0.0, false);
+    if j > 3 {
+        sin_neg = !sin_neg;
+        cos_neg = !cos_neg;
+        j -= 4;
+    }
+    if j > 1 {
+        cos_neg = !cos_neg;
+    }
+    let (sp, cp) = (sin_poly(r), cos_poly(r));
+    let (s, c) = if j == 2 { (cp, sp) } else { (sp, cp) };
+    (if sin_neg { -s } else { s }, if cos_neg { -c } else { c })
+}
+
 /// Tangent in pure `f32`, as sin/cos from one shared reduction. Near the poles the cosine comes
 /// from the sine polynomial of the small remainder, so the relative error stays bounded.
 #[inline]

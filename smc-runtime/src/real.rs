@@ -67,6 +67,9 @@ pub trait Real:
     fn sin(self) -> Self;
     /// Cosine (radians).
     fn cos(self) -> Self;
+    /// `(sin x, cos x)` from one argument reduction, bit-identical to [`Real::sin`] and
+    /// [`Real::cos`] (generated code calls it wherever a law needs both of one argument).
+    fn sin_cos(self) -> (Self, Self);
     /// Tangent (radians).
     fn tan(self) -> Self;
     /// eˣ.
@@ -203,6 +206,10 @@ impl Real for f64 {
         libm::cos(self)
     }
     #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        libm::sincos(self)
+    }
+    #[inline]
     fn tan(self) -> Self {
         libm::tan(self)
     }
@@ -249,6 +256,10 @@ impl Real for f32 {
         crate::f32_math::cos(self)
     }
     #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        crate::f32_math::sin_cos(self)
+    }
+    #[inline]
     fn tan(self) -> Self {
         crate::f32_math::tan(self)
     }
@@ -277,6 +288,50 @@ impl Real for f32 {
 #[cfg(test)]
 mod tests {
     use super::Real;
+
+    /// `sin_cos` is bit-identical to `sin` and `cos` (generated code may call either form, and
+    /// the host, the interpreter and the M4F image must agree bit for bit), including ±0,
+    /// subnormals, the huge-argument reduction and non-finite inputs.
+    #[test]
+    fn sin_cos_is_bit_identical_to_sin_and_cos() {
+        let special = [
+            0.0,
+            -0.0,
+            1e-310,
+            -1e-300,
+            1e-9,
+            3.0e8,
+            -7.5e15,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+        ];
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let random = (0..200_000).map(move |k| {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+            (2.0 * u - 1.0) * [1.0, 10.0, 1e4, 1e9][k % 4]
+        });
+        let same64 = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        let same32 = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        for x in special.into_iter().chain(random) {
+            let (s, c) = Real::sin_cos(x);
+            assert!(
+                same64(s, Real::sin(x)) && same64(c, Real::cos(x)),
+                "f64 x = {x:e}"
+            );
+            let y = x as f32;
+            let (s, c) = Real::sin_cos(y);
+            assert!(
+                same32(s, Real::sin(y)) && same32(c, Real::cos(y)),
+                "f32 x = {y:e}"
+            );
+        }
+    }
 
     fn generic_checks<T: Real>() {
         assert_eq!(T::ZERO.signum(), T::ZERO);

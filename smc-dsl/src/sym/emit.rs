@@ -33,6 +33,9 @@ pub struct Block {
     pub assigns: Vec<(String, Id)>,
     /// The requested outputs, in the order given.
     pub outputs: Vec<(String, Id)>,
+    /// `(sin a, cos a)` pairs of one argument, both temporaries: printed as one
+    /// `Real::sin_cos(a)` (one argument reduction instead of two, bit-identical results).
+    pub sin_cos: Vec<(Id, Id)>,
 }
 
 /// Inline expressions deeper than this get a temporary, so that neither the printer's output nor
@@ -48,7 +51,9 @@ pub fn lower(arena: &Arena, outputs: &[(String, Id)]) -> Block {
 /// Lowers `outputs` to a [`Block`]. A node gets a temporary (named `prefix` + number) when it is
 /// non-trivial (not a constant or symbol) and used at least twice (as a child or an output), when
 /// it is the base of a square or cube (printed `x * x`), when it is a `step` (printed as an
-/// `if`), or when its inline depth would exceed [`MAX_INLINE_DEPTH`].
+/// `if`), when it is the sine or cosine of an argument whose cosine or sine the block also needs
+/// (the pair is computed by one `sin_cos`), or when its inline depth would exceed
+/// [`MAX_INLINE_DEPTH`].
 pub fn lower_with_prefix(arena: &Arena, outputs: &[(String, Id)], prefix: &str) -> Block {
     let roots: Vec<Id> = outputs
         .iter()
@@ -71,6 +76,8 @@ pub fn lower_with_prefix(arena: &Arena, outputs: &[(String, Id)], prefix: &str) 
             }
         }
     }
+    let sin_cos = sin_cos_pairs(arena, &order);
+    let paired: Vec<Id> = sin_cos.iter().flat_map(|&(s, c)| [s, c]).collect();
     let mut depth: FxMap<Id, u32> = FxMap::default();
     let mut assigns = Vec::new();
     for &id in &order {
@@ -87,7 +94,7 @@ pub fn lower_with_prefix(arena: &Arena, outputs: &[(String, Id)], prefix: &str) 
             .max()
             .unwrap_or(0);
         let shared = uses.get(&id).copied().unwrap_or(0) >= 2;
-        if shared || node.op == Op::Step || d >= MAX_INLINE_DEPTH {
+        if shared || node.op == Op::Step || d >= MAX_INLINE_DEPTH || paired.contains(&id) {
             assigns.push((format!("{prefix}{}", assigns.len()), id));
             depth.insert(id, 0);
         } else {
@@ -97,7 +104,28 @@ pub fn lower_with_prefix(arena: &Arena, outputs: &[(String, Id)], prefix: &str) 
     Block {
         assigns,
         outputs: outputs.to_vec(),
+        sin_cos,
     }
+}
+
+/// The `(sin a, cos a)` node pairs among `order`, in the order of their sines.
+fn sin_cos_pairs(arena: &Arena, order: &[Id]) -> Vec<(Id, Id)> {
+    let mut cosines: FxMap<Id, Id> = FxMap::default();
+    for &id in order {
+        let node = arena.node(id);
+        if node.op == Op::Cos {
+            cosines.insert(node.args[0], id);
+        }
+    }
+    order
+        .iter()
+        .filter_map(|&id| {
+            let node = arena.node(id);
+            (node.op == Op::Sin)
+                .then(|| cosines.get(&node.args[0]).map(|&c| (id, c)))
+                .flatten()
+        })
+        .collect()
 }
 
 /// Prints `block` as Rust statements `let t0: f32 = …; … let out: f32 = …;`.
@@ -139,6 +167,17 @@ pub fn to_tokens(
             errors.push(SymError::ForeignId(id.0));
             continue;
         }
+        if is_temp {
+            match sin_cos_line(arena, block, id, scalar, leaf, &temps, &mut errors) {
+                Some(Some(line)) => {
+                    out.extend(line);
+                    continue;
+                }
+                // the second of a pair: defined by the first's line
+                Some(None) => continue,
+                None => {}
+            }
+        }
         let Some(name) = ident(name) else {
             if !is_temp {
                 errors.push(SymError::BadName(name.clone()));
@@ -173,6 +212,53 @@ pub fn to_tokens(
         errors.dedup();
         Err(errors)
     }
+}
+
+/// The line of temporary `id` when it belongs to a sin/cos pair: `Some(Some(let (s, c) = …))`
+/// at the pair's first temporary, `Some(None)` at its second, `None` outside a pair.
+fn sin_cos_line(
+    arena: &Arena,
+    block: &Block,
+    id: Id,
+    scalar: Scalar,
+    leaf: &dyn Fn(Id) -> Option<TokenStream>,
+    temps: &FxMap<Id, Ident>,
+    errors: &mut Vec<SymError>,
+) -> Option<Option<TokenStream>> {
+    let &(sin, cos) = block.sin_cos.iter().find(|p| p.0 == id || p.1 == id)?;
+    let position = |x: Id| block.assigns.iter().position(|a| a.1 == x);
+    let other = if id == sin { cos } else { sin };
+    if position(other) < position(id) {
+        return Some(None);
+    }
+    let (Some(s), Some(c)) = (temps.get(&sin), temps.get(&cos)) else {
+        return Some(None);
+    };
+    let arg = arena.node(sin).args[0];
+    let mut sink = Tokens {
+        arena,
+        scalar,
+        leaf,
+        temps,
+        stack: vec![TokenStream::new()],
+        errors,
+    };
+    if temps.contains_key(&arg) || matches!(arena.node(arg).op, Op::Sym(_)) {
+        sink.piece(Piece::Leaf(arg));
+    } else {
+        let _complete = print(
+            arena,
+            arg,
+            Mode::Rust,
+            &|x| temps.contains_key(&x),
+            &mut sink,
+        );
+    }
+    let ty = sink.ty();
+    let arg = sink.finish();
+    Some(Some(
+        quote!(let (#s, #c): (#ty, #ty) = <#ty as ::smc_runtime::Real>::sin_cos(#arg);),
+    ))
 }
 
 /// A Rust identifier for `name` (raw for keywords that allow it), or `None`.
