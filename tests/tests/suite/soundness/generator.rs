@@ -104,7 +104,19 @@ impl Scheme {
     }
 }
 
-/// The reference x1d(t) = c + a·sin(ω t) + drift·t/(t + t0).
+/// A reference model (`reference: model { … } with { … }`): the damped oscillator
+/// ẍ1d = −ω²(x1d − c) − 2ζω ẋ1d (ζ ∈ [0, 1), stable for ζ > 0, marginally for ζ = 0) written as
+/// a chain ẋ_id = x_(i+1)d; for three states ẋ3d = −ω² x2d − 2ζω x3d (the derivative of the
+/// second row), with the consistent x3d(0). x1d(0) = c + y0, ẋ1d(0) = v0.
+#[derive(Clone, Copy, Debug)]
+pub struct RefModel {
+    pub zeta: f64,
+    pub y0: f64,
+    pub v0: f64,
+}
+
+/// The reference x1d(t) = c + a·sin(ω t) + drift·t/(t + t0), or (with `model`) the solution of
+/// the [`RefModel`] with natural frequency ω.
 #[derive(Clone, Copy, Debug)]
 pub struct Reference {
     pub c: f64,
@@ -112,11 +124,27 @@ pub struct Reference {
     pub w: f64,
     pub drift: f64,
     pub t0: f64,
+    pub model: Option<RefModel>,
 }
 
 impl Reference {
     /// The k-th derivative of x1d at t.
     pub fn d(&self, k: usize, t: f64) -> f64 {
+        if let Some(m) = self.model {
+            // y = x1d − c = Re(K e^{st}), s = ω(−ζ + i√(1 − ζ²)), K from y(0) = y0, ẏ(0) = v0;
+            // y^(k) = Re(K s^k e^{st})
+            let (sr, si) = (-m.zeta * self.w, self.w * (1.0 - m.zeta * m.zeta).sqrt());
+            let (kr, ki) = (m.y0, (m.y0 * sr - m.v0) / si);
+            let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+            let mut z = (kr, ki);
+            for _ in 0..k {
+                z = mul(z, (sr, si));
+            }
+            let mag = (sr * t).exp();
+            let e = (mag * (si * t).cos(), mag * (si * t).sin());
+            let c = if k == 0 { self.c } else { 0.0 };
+            return c + mul(z, e).0;
+        }
         let ph = k as f64 * std::f64::consts::FRAC_PI_2;
         let sinus = self.a * self.w.powi(k as i32) * (self.w * t + ph).sin();
         // D·t/(t + t0) = D − D·t0/(t + t0); d^k/dt^k (t + t0)^−1 = (−1)^k k! (t + t0)^−(k+1)
@@ -314,6 +342,35 @@ impl Case {
         if r.drift != 0.0 {
             reference.push_str(&format!(" + {}*t/(t + {})", num(r.drift), num(r.t0)));
         }
+        let reference = match r.model {
+            None => format!("{{ x1 = {reference} }}"),
+            Some(m) => {
+                // ω² is a `with` parameter (folded), 2ζω a literal
+                let z2 = 2.0 * m.zeta * r.w;
+                let mut rows = vec!["dot(x1d) = x2d".to_string()];
+                let mut init = vec![
+                    format!("wr = {}", num(r.w * r.w)),
+                    format!("x1d(0) = {}", num(r.c + m.y0)),
+                    format!("x2d(0) = {}", num(m.v0)),
+                ];
+                if n == 2 {
+                    rows.push(format!(
+                        "dot(x2d) = -wr*(x1d - {}) - {}*x2d",
+                        num(r.c),
+                        num(z2)
+                    ));
+                } else {
+                    rows.push("dot(x2d) = x3d".into());
+                    rows.push(format!("dot(x3d) = -wr*x2d - {}*x3d", num(z2)));
+                    init.push(format!("x3d(0) = {}", num(r.d(2, 0.0))));
+                }
+                format!(
+                    "model {{ {} }} with {{ {} }}",
+                    rows.join(", "),
+                    init.join(", ")
+                )
+            }
+        };
         let unc: Vec<String> = self
             .etas
             .iter()
@@ -392,7 +449,7 @@ impl Case {
         if !params.is_empty() {
             s.push_str(&format!("params: {{ {} }},\n", params.join(", ")));
         }
-        s.push_str(&format!("reference: {{ x1 = {reference} }},\n"));
+        s.push_str(&format!("reference: {reference},\n"));
         if !unc.is_empty() {
             s.push_str(&format!("uncertainty: {{ {} }},\n", unc.join(", ")));
         }
@@ -434,7 +491,16 @@ impl Case {
             lo = lo.min(v);
             hi = hi.max(v);
         }
-        if r.drift == 0.0 {
+        if r.model.is_some() {
+            // the extremes of a (damped) oscillation: dense on the first 60 s (step 3·10⁻⁴ s)
+            let early = horizon.min(60.0);
+            let steps = 200_000;
+            for i in 0..=steps {
+                let v = r.d(k, early * i as f64 / steps as f64);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        } else if r.drift == 0.0 {
             // the sinusoid reaches ±a·ω^k exactly
             let c = if k == 0 { r.c } else { 0.0 };
             let amp = r.a.abs() * r.w.powi(k as i32);
@@ -518,6 +584,14 @@ pub fn scheme_of(i: usize) -> usize {
 /// A random design of scheme family `family` (0 classic, 1 filtering, 2 super-twisting,
 /// 3 Nussbaum) with provisional gains; [`super::run_case`] places them at the boundary.
 pub fn generate(seed: u64, family: usize) -> Case {
+    generate_with(seed, family, false)
+}
+
+/// [`generate`], with (`model_ref`) the reference written as a [`RefModel`] (classic and
+/// closed-loop filtering: the chain schemes whose σ̇ takes ∂σ/∂x_d·ψ(x_d)); T_s = 1 ms then, so
+/// the controller's one RK4 step per sample follows the exact solution to ~10⁻¹² (the closed
+/// loop compares its σ with the exact one to 10⁻⁹).
+pub fn generate_with(seed: u64, family: usize, model_ref: bool) -> Case {
     let mut rng = Rng::new(seed);
     let classic = family == 0;
     let nussbaum = family == 3;
@@ -527,6 +601,7 @@ pub fn generate(seed: u64, family: usize) -> Case {
         2 + rng.below(2)
     };
     let ts = [1e-3, 2e-3, 5e-3][rng.below(3)];
+    let ts = if model_ref { 1e-3 } else { ts };
     // a Hurwitz surface, scaled
     let scale = [1.0, 0.5, 2.0, -1.0][rng.below(if nussbaum { 4 } else { 3 })];
     let mut lambda = match n {
@@ -647,6 +722,23 @@ pub fn generate(seed: u64, family: usize) -> Case {
             0.0
         },
         t0: 300.0,
+        model: None,
+    };
+    let reference = if model_ref && n >= 2 {
+        // its own stream, so the rest of the case is the one `generate` gives
+        let mut mr = Rng::new(seed ^ 0x4D0D_E100);
+        let a = reference.a;
+        Reference {
+            drift: 0.0,
+            model: Some(RefModel {
+                zeta: [0.0, 0.05, 0.2, 0.5][mr.below(4)],
+                y0: (mr.range(-0.5, 0.5) * a * 100.0).round() / 100.0,
+                v0: (a * reference.w * 1000.0).round() / 1000.0,
+            }),
+            ..reference
+        }
+    } else {
+        reference
     };
     let t_box = if rng.below(3) == 0 {
         Some([5.0, 20.0, 100.0][rng.below(3)])
@@ -724,6 +816,9 @@ pub fn generate(seed: u64, family: usize) -> Case {
         };
         let r = |v: f64| (v * 1e9).round() / 1e9;
         case.domain[i] = Some((r(lo - margin), r(hi + margin)));
+    }
+    if let Some(m) = reference.model {
+        words.push(format!("reference model, ζ = {}", m.zeta));
     }
     if reference.drift != 0.0 && t_box.is_none() && graze != 2 {
         words.push("a drifting reference, boxes fitted to t ∈ [0, 1000]".into());

@@ -16,10 +16,13 @@
 
 mod generator;
 mod hinf;
+mod integral;
+mod linalg;
 mod refuters;
+mod robot;
 mod simulation;
 
-use generator::{generate, scheme_of, Case, Scheme};
+use generator::{generate_with, scheme_of, Case, Scheme};
 use refuters::{BoundStats, Refutation};
 use simulation::RunStats;
 use smc_dsl::{compile_str, partial_report, CodegenOptions, DesignReport};
@@ -156,9 +159,16 @@ fn truth_agrees(c: &Case, rng: &mut Rng) -> Result<(), String> {
     Ok(())
 }
 
-fn run_case(seed: u64, family: usize, runs: usize, samples: usize, s: &mut Summary) {
+fn run_case(
+    seed: u64,
+    family: usize,
+    model_ref: bool,
+    runs: usize,
+    samples: usize,
+    s: &mut Summary,
+) {
     let mut rng = Rng::new(seed ^ 0xC0FF_EE00);
-    let mut c = generate(seed, family);
+    let mut c = generate_with(seed, family, model_ref);
     s.tried += 1;
     if place_gains(&mut c, &mut rng).is_none() {
         return;
@@ -239,12 +249,23 @@ fn run_case(seed: u64, family: usize, runs: usize, samples: usize, s: &mut Summa
     }
 }
 
-fn run_all(cases: usize, base: u64) -> Summary {
+/// The case families of a run: the chain schemes with explicit references, or (reference
+/// models) classic and closed-loop filtering with a [`generator::RefModel`] reference.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Families {
+    Explicit,
+    ReferenceModels,
+}
+
+fn run_all(cases: usize, base: u64, families: Families) -> Summary {
     let mut s = Summary::default();
     let started = std::time::Instant::now();
     for i in 0..cases {
         let seed = base.wrapping_add(i as u64 * 0x9E37_79B9);
-        run_case(seed, scheme_of(i), 3, 3000, &mut s);
+        match families {
+            Families::Explicit => run_case(seed, scheme_of(i), false, 3, 3000, &mut s),
+            Families::ReferenceModels => run_case(seed, i % 2, true, 3, 3000, &mut s),
+        }
     }
     let ratios = &s.bounds.beta_ratio;
     let (rmin, rmax) = ratios
@@ -303,9 +324,13 @@ fn env_usize(name: &str) -> Option<usize> {
     std::env::var(name).ok().and_then(|v| v.trim().parse().ok())
 }
 
-fn check(cases: usize) {
+fn check(cases: usize, families: Families) {
     let base = env_usize("SMC_SOUNDNESS_SEED").map_or(0x50_0D5EED, |v| v as u64);
-    let s = run_all(cases, base);
+    let base = match families {
+        Families::Explicit => base,
+        Families::ReferenceModels => base ^ 0x4D0D_E15E,
+    };
+    let s = run_all(cases, base, families);
     assert!(
         s.compiled > 0,
         "no generated design compiled: the generator is broken"
@@ -320,13 +345,43 @@ fn check(cases: usize) {
 
 #[test]
 fn soundness_random_designs() {
-    check(env_usize("SMC_SOUNDNESS_CASES").unwrap_or(40));
+    check(
+        env_usize("SMC_SOUNDNESS_CASES").unwrap_or(40),
+        Families::Explicit,
+    );
+}
+
+/// Classic and closed-loop filtering designs whose reference is a stable (damped) reference
+/// model; `SMC_SOUNDNESS_REFMODEL_CASES=N` runs N.
+#[test]
+fn soundness_reference_models() {
+    check(
+        env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(6),
+        Families::ReferenceModels,
+    );
 }
 
 #[test]
 #[ignore = "the long seeded run (minutes): cargo test -p smc-tests --test suite soundness_long -- --ignored"]
 fn soundness_long() {
-    check(env_usize("SMC_SOUNDNESS_CASES").unwrap_or(400));
+    check(
+        env_usize("SMC_SOUNDNESS_CASES").unwrap_or(400),
+        Families::Explicit,
+    );
+    check(
+        env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(100),
+        Families::ReferenceModels,
+    );
+    let ic = integral::run(
+        env_usize("SMC_SOUNDNESS_INTEGRAL_CASES").unwrap_or(60),
+        0x5EED_0004,
+    );
+    ic.print_and_assert();
+    let rc = robot::run(
+        env_usize("SMC_SOUNDNESS_ROBOT_CASES").unwrap_or(30),
+        0x5EED_0007,
+    );
+    rc.print_and_assert();
 }
 
 /// Regression (found by this harness, case seed 0x541c92cb5): without a `t` box the design
