@@ -1,9 +1,11 @@
 //! `integral` designs (thesis ch. 4, ISMC (4.1)–(4.15)) refuted on what they certify: random
 //! plants ė = Ae + c·sin(e1)·e_n + B[(1 + δ)u + η_m] + E(e)w with n = 2..3 states, 1 or 2
 //! inputs (B constant, 2 columns for two inputs), matched η_m, a scalar input uncertainty δ and
-//! 1–2 unmatched w with a constant or state-dependent E(e), symmetric domain boxes; ρ placed at
-//! the smallest ρ the design's own bisection certifies (the `rho` error's number: 10⁻³ below,
-//! just above, 1 % and 30 % above).
+//! 1–2 unmatched w with a constant or state-dependent E(e), sometimes a time-varying entry
+//! A_ij + a1·sin(ωt) (f = F(e, t)e over t ∈ [0, ∞)) or a state-dependent B(e) = B·(1 + b·sin e1)
+//! (one input: the Loewner bound of the design), symmetric domain boxes; ρ placed at the smallest
+//! ρ the design's own bisection certifies (the `rho` error's number, or, where the error gives
+//! none, a bisection on the compiler's verdict): 10⁻³ below, just above, 1 % and 30 % above.
 //!
 //! For every PASS:
 //! - `eq4.15`: ½(PF + FᵀP) − P(BBᵀ/r − N(e)N(e)ᵀ/(4ρ²))P + γ3·I ≺ 0 with the reported P at
@@ -75,7 +77,11 @@ pub struct IntCase {
     a: Mat,
     /// + c·sin(x1) in row `.0`.
     nl: Option<(usize, f64)>,
+    /// A_ij(t) = A_ij + a1·sin(ω t) for (i, j, a1, ω).
+    tvar: Option<(usize, usize, f64, f64)>,
     b: Mat,
+    /// B(e) = B·(1 + bv·sin(e1)) (one input).
+    bvar: Option<f64>,
     /// n × l.
     e: Vec<Vec<Entry>>,
     wbar: Vec<f64>,
@@ -170,7 +176,16 @@ impl IntCase {
             m,
             a,
             nl: (rng.below(2) == 0).then(|| (n - 1, round2(rng.range(-1.0, 1.0)))),
+            tvar: (rng.below(3) == 0).then(|| {
+                (
+                    n - 1,
+                    rng.below(n),
+                    round2(rng.range(0.2, 1.5)),
+                    round2(rng.range(0.5, 3.0)),
+                )
+            }),
             b,
+            bvar: (m == 1 && rng.below(3) == 0).then(|| round2(rng.range(0.05, 0.3))),
             e,
             wbar: (0..l).map(|_| round2(rng.range(0.05, 0.5))).collect(),
             beta_m: (0..m).map(|_| round2(rng.range(0.2, 2.0))).collect(),
@@ -211,8 +226,16 @@ impl IntCase {
         for i in 0..n {
             let mut t: Vec<String> = Vec::new();
             for j in 0..n {
-                if self.a[i][j] != 0.0 {
-                    t.push(format!("{}*x{}", num(self.a[i][j]), j + 1));
+                match self.tvar {
+                    Some((ti, tj, a1, w)) if (ti, tj) == (i, j) => t.push(format!(
+                        "({} + {}*sin({}*t))*x{}",
+                        num(self.a[i][j]),
+                        num(a1),
+                        num(w),
+                        j + 1
+                    )),
+                    _ if self.a[i][j] != 0.0 => t.push(format!("{}*x{}", num(self.a[i][j]), j + 1)),
+                    _ => {}
                 }
             }
             if let Some((row, c)) = self.nl {
@@ -222,12 +245,11 @@ impl IntCase {
             }
             for k in 0..self.m {
                 if self.b[i][k] != 0.0 {
-                    t.push(format!(
-                        "{}*((1 + db)*{} + {})",
-                        num(self.b[i][k]),
-                        self.u(k),
-                        self.eta(k)
-                    ));
+                    let gain = match self.bvar {
+                        Some(bv) => format!("{}*(1 + {}*sin(x1))", num(self.b[i][k]), num(bv)),
+                        None => num(self.b[i][k]),
+                    };
+                    t.push(format!("{gain}*((1 + db)*{} + {})", self.u(k), self.eta(k)));
                 }
             }
             for (l, en) in self.e[i].iter().enumerate() {
@@ -297,18 +319,26 @@ impl IntCase {
         )
     }
 
-    /// f(e) = Ae + c·sin(e1)·e_row.
-    fn f(&self, x: &[f64]) -> Vec<f64> {
-        let mut out = la::mat_vec(&self.a, x);
+    fn a_at(&self, t: f64) -> Mat {
+        let mut a = self.a.clone();
+        if let Some((i, j, a1, w)) = self.tvar {
+            a[i][j] += a1 * (w * t).sin();
+        }
+        a
+    }
+
+    /// f(e, t) = A(t)e + c·sin(e1)·e_row.
+    fn f(&self, x: &[f64], t: f64) -> Vec<f64> {
+        let mut out = la::mat_vec(&self.a_at(t), x);
         if let Some((row, c)) = self.nl {
             out[row] += c * x[0].sin();
         }
         out
     }
 
-    /// The secant matrix F(e) (f = F(e)e) and the Jacobian ∂f/∂e at e.
-    fn f_matrices(&self, x: &[f64]) -> (Mat, Mat) {
-        let (mut sec, mut jac) = (self.a.clone(), self.a.clone());
+    /// The secant matrix F(e, t) (f = F(e, t)e) and the Jacobian ∂f/∂e at (e, t).
+    fn f_matrices(&self, x: &[f64], t: f64) -> (Mat, Mat) {
+        let (mut sec, mut jac) = (self.a_at(t), self.a_at(t));
         if let Some((row, c)) = self.nl {
             let sinc = if x[0] == 0.0 { 1.0 } else { x[0].sin() / x[0] };
             sec[row][0] += c * sinc;
@@ -324,16 +354,23 @@ impl IntCase {
             .collect()
     }
 
-    fn hb(&self) -> Mat {
-        la::mul(&self.h, &self.b)
+    fn b_at(&self, x: &[f64]) -> Mat {
+        match self.bvar {
+            Some(bv) => la::scale(&self.b, 1.0 + bv * x[0].sin()),
+            None => self.b.clone(),
+        }
     }
 
-    /// N(e) = (I − B(HB)⁻¹H)E(e).
+    fn hb(&self, x: &[f64]) -> Mat {
+        la::mul(&self.h, &self.b_at(x))
+    }
+
+    /// N(e) = (I − B(e)(HB(e))⁻¹H)E(e).
     fn n_at(&self, x: &[f64]) -> Mat {
-        let inv = la::inv(&self.hb()).unwrap_or_else(|| la::zeros(self.m, self.m));
+        let inv = la::inv(&self.hb(x)).unwrap_or_else(|| la::zeros(self.m, self.m));
         let mm = la::add(
             &la::eye(self.n),
-            &la::mul(&la::mul(&self.b, &inv), &self.h),
+            &la::mul(&la::mul(&self.b_at(x), &inv), &self.h),
             -1.0,
         );
         la::mul(&mm, &self.e_at(x))
@@ -343,7 +380,8 @@ impl IntCase {
     fn residual(&self, p: &Mat, f: &Mat, x: &[f64], r: f64, rho: f64) -> f64 {
         let nm = self.n_at(x);
         let w = la::mul(&nm, &la::t(&nm));
-        let bb = la::mul(&self.b, &la::t(&self.b));
+        let bx = self.b_at(x);
+        let bb = la::mul(&bx, &la::t(&bx));
         let mid = la::add(&la::scale(&bb, 1.0 / r), &w, -1.0 / (4.0 * rho * rho));
         let pf = la::mul(p, f);
         let sym = la::scale(&la::add(&pf, &la::t(&pf), 1.0), 0.5);
@@ -353,6 +391,18 @@ impl IntCase {
             self.q(),
         );
         la::lambda_max(&res)
+    }
+
+    /// A random time of [0, ∞) (the design's range without a `t` box): sin(ωt) anywhere.
+    fn random_t(&self, rng: &mut Rng) -> f64 {
+        match self.tvar {
+            Some((_, _, _, w)) => match rng.below(4) {
+                0 => std::f64::consts::FRAC_PI_2 / w,
+                1 => 3.0 * std::f64::consts::FRAC_PI_2 / w,
+                _ => rng.range(0.0, 1e4),
+            },
+            None => 0.0,
+        }
     }
 
     fn random_x(&self, rng: &mut Rng, k: usize) -> Vec<f64> {
@@ -403,6 +453,31 @@ fn rho_min_of(err: &str) -> Option<f64> {
         .find(|ch: char| !(ch.is_ascii_digit() || ch == '.' || ch == 'e' || ch == '-'))
         .unwrap_or(tail.len());
     tail[..end].trim_end_matches('.').parse().ok()
+}
+
+/// The smallest ρ that compiles, by bisection on the compiler's verdict (for the errors that
+/// give no number, e.g. B(e) with no θ certified): ρ = 0.01 fails, then 1, 4, 16, 64 until one
+/// compiles, then 8 halvings of the log-interval (to ~2 % of ρ).
+fn bisect_rho(c: &IntCase) -> Option<f64> {
+    let ok = |rho: f64| compile_str(&c.source(rho), CodegenOptions::default()).is_ok();
+    let (mut lo, mut hi) = (0.01f64, None);
+    for r in [1.0, 4.0, 16.0, 64.0] {
+        if ok(r) {
+            hi = Some(r);
+            break;
+        }
+        lo = r;
+    }
+    let mut hi = hi?;
+    for _ in 0..8 {
+        let mid = (lo * hi).sqrt();
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
 }
 
 /// What a run of `cases` designs did.
@@ -460,14 +535,17 @@ impl IntStats {
 fn refute_checks(
     c: &IntCase,
     report: &DesignReport,
+    interp: Option<&Interpreter>,
     rho: f64,
     rng: &mut Rng,
     s: &mut IntStats,
 ) -> Vec<String> {
     let mut out = Vec::new();
     let p = reported_p(report, c.n);
-    let hb = c.hb();
-    let (_, smin) = la::singular_extremes(&hb);
+    // σ_min(HB(e)) over dense samples of the domain (exact for a constant B)
+    let smin = (0..2000)
+        .map(|k| la::singular_extremes(&c.hb(&c.random_x(rng, k))).1)
+        .fold(f64::INFINITY, f64::min);
     for ch in report.checks.iter().filter(|ch| ch.pass) {
         s.pass_checks += 1;
         match ch.id.as_str() {
@@ -482,7 +560,8 @@ fn refute_checks(
                 let mut n_max = 0.0f64;
                 for k in 0..1500 {
                     let x = c.random_x(rng, k);
-                    let (sec, jac) = c.f_matrices(&x);
+                    let t = c.random_t(rng);
+                    let (sec, jac) = c.f_matrices(&x, t);
                     for fm in [&sec, &jac] {
                         let l = c.residual(p, fm, &x, c.r, rho);
                         if l.is_nan() || l > worst {
@@ -527,9 +606,30 @@ fn refute_checks(
                     out.push(format!("assumption4.1.beta_b refuted: β_b = {}", c.beta_b));
                 }
             }
+            "program.defined" if interp.is_some() => {
+                // the claim covers every register value; fresh controllers are a subset of it
+                s.attacked += 1;
+                let ip = interp.expect("an interpreter");
+                for k in 0..200 {
+                    let x = c.random_x(rng, k + 64);
+                    let t = rng.range(0.0, 100.0);
+                    match ip.control_vec(t, &x) {
+                        Ok(o) if !o.fault && o.u.iter().all(|u| u.is_finite()) => {}
+                        other => {
+                            out.push(format!(
+                                "program.defined refuted: u at t = {t}, e = {x:?}: {other:?}"
+                            ));
+                            break;
+                        }
+                    }
+                }
+            }
             "remark4.4.f_zero" => {
                 s.attacked += 1;
-                if c.f(&vec![0.0; c.n]).iter().any(|v| *v != 0.0) {
+                if (0..100).any(|_| {
+                    let t = c.random_t(rng);
+                    c.f(&vec![0.0; c.n], t).iter().any(|v| *v != 0.0)
+                }) {
                     out.push("remark4.4.f_zero refuted: f(0) ≠ 0".into());
                 }
             }
@@ -558,10 +658,6 @@ fn simulate(
     };
     s.runs += 1;
     let (n, m) = (c.n, c.m);
-    let hb = c.hb();
-    let (hb_norm, smin) = la::singular_extremes(&hb);
-    let hb_inv = la::inv(&hb).unwrap_or_else(|| la::zeros(m, m));
-    let g = la::singular_extremes(&la::mul(&hb_inv, &c.h)).0;
     let wnorm = la::norm(&c.wbar);
     let bm_norm = la::norm(&c.beta_m);
     let phi = c.phi.unwrap_or(0.0);
@@ -586,7 +682,6 @@ fn simulate(
     let waves: Vec<(f64, f64)> = (0..m + c.wbar.len() + 1)
         .map(|_| (rng.range(0.5, 30.0), rng.range(0.0, 6.3)))
         .collect();
-    let bt = la::t(&c.b);
     let hx = |x: &[f64]| la::mat_vec(&c.h, x);
     let mut z = vec![0.0; m];
     let (mut band, mut held) = (0.0f64, false);
@@ -615,8 +710,14 @@ fn simulate(
             ));
             break;
         }
+        // HB(e_k) and ‖(HB)⁻¹H‖ at the sample
+        let b_k = c.b_at(&x);
+        let hb = la::mul(&c.h, &b_k);
+        let (hb_norm, smin) = la::singular_extremes(&hb);
+        let hb_inv = la::inv(&hb).unwrap_or_else(|| la::zeros(m, m));
+        let g = la::singular_extremes(&la::mul(&hb_inv, &c.h)).0;
         // σ and κ from the description and the reported P
-        let kappa: Vec<f64> = la::mat_vec(&bt, &la::mat_vec(p, &x))
+        let kappa: Vec<f64> = la::mat_vec(&la::t(&b_k), &la::mat_vec(p, &x))
             .iter()
             .map(|v| -v / c.r)
             .collect();
@@ -669,8 +770,9 @@ fn simulate(
         // the adversary pushes σ outward: η along (HB)ᵀσ, w along (HE)ᵀσ, componentwise
         let hbs = la::mat_vec(&la::t(&hb), &sigma);
         let hes = la::mat_vec(&la::t(&la::mul(&c.h, &e_k)), &sigma);
-        let f0 = c.f(&x);
+        let f0 = c.f(&x, t);
         let hf0 = hx(&f0);
+        let act_bound = (1.0 + c.beta_b) * la::norm(&u) + bm_norm;
         let dist = |tt: f64, xx: &[f64]| -> (f64, Vec<f64>, Vec<f64>) {
             let dbv = if db_const {
                 db_v
@@ -700,9 +802,9 @@ fn simulate(
         };
         let plant = |tt: f64, xx: &[f64]| -> Vec<f64> {
             let (dbv, eta, w) = dist(tt, xx);
-            let mut dx = c.f(xx);
+            let mut dx = c.f(xx, tt);
             let act: Vec<f64> = (0..m).map(|i| (1.0 + dbv) * u[i] + eta[i]).collect();
-            let bu = la::mat_vec(&c.b, &act);
+            let bu = la::mat_vec(&c.b_at(xx), &act);
             let ew = la::mat_vec(&c.e_at(xx), &w);
             for i in 0..n {
                 dx[i] += bu[i] + ew[i];
@@ -730,15 +832,23 @@ fn simulate(
             for i in 0..n {
                 x[i] += hstep / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
-            for xx in [&x2, &x3, &x4, &x] {
-                let hf = hx(&c.f(xx));
+            let h2 = 0.5 * hstep;
+            for (xx, tt) in [
+                (&x2, tj + h2),
+                (&x3, tj + h2),
+                (&x4, tj + hstep),
+                (&x, tj + hstep),
+            ] {
+                // the drift's change and, for B(e), H(B(e) − B(e_k)) times the actuation
+                let hf = hx(&c.f(xx, tt));
                 let dv: Vec<f64> = hf.iter().zip(&hf0).map(|(a, b)| a - b).collect();
-                hold = hold.max(la::norm(&dv));
+                let db_h = la::mul(&c.h, &la::add(&c.b_at(xx), &b_k, -1.0));
+                hold = hold.max(la::norm(&dv) + la::frobenius(&db_h) * act_bound);
                 e_grow = e_grow.max(la::frobenius(&c.e_at(xx)) - ef_k);
             }
         }
         // σ's next sample and its band
-        let bk = la::mat_vec(&c.b, &kappa);
+        let bk = la::mat_vec(&b_k, &kappa);
         let drift: Vec<f64> = f0.iter().zip(&bk).map(|(a, b)| a + b).collect();
         let hfb = hx(&drift);
         for i in 0..m {
@@ -770,7 +880,7 @@ pub fn run(cases: usize, seed: u64) -> IntStats {
         s.tried += 1;
         let rho = match compile_str(&c.source(0.01), CodegenOptions::default()) {
             Ok(_) => rng.range(0.01, 1.0),
-            Err(e) => match rho_min_of(&e.to_string()) {
+            Err(e) => match rho_min_of(&e.to_string()).or_else(|| bisect_rho(&c)) {
                 Some(r) => r * (1.0 + [-1e-3, 1e-4, 1e-2, 0.3][rng.below(4)]),
                 None => {
                     if super::verbose() {
@@ -798,7 +908,11 @@ pub fn run(cases: usize, seed: u64) -> IntStats {
             }
         };
         s.designed += 1;
-        let mut found = refute_checks(&c, &report, rho, &mut rng, &mut s);
+        let interp = compiled
+            .as_ref()
+            .ok()
+            .and_then(|x| Interpreter::new(x).ok());
+        let mut found = refute_checks(&c, &report, interp.as_ref(), rho, &mut rng, &mut s);
         if let (Ok(x), Some(p)) = (&compiled, reported_p(&report, c.n)) {
             for _ in 0..2 {
                 found.extend(simulate(&c, x, &p, &mut rng, 1.0, &mut s));
@@ -833,13 +947,13 @@ fn the_integral_refuters_catch_wrong_claims() {
             continue;
         };
         let p = reported_p(&x.design.report, c.n).expect("P in the report");
-        let (sec, _) = c.f_matrices(&vec![0.0; c.n]);
+        let (sec, _) = c.f_matrices(&vec![0.0; c.n], 0.0);
         let at0 = c.residual(&p, &sec, &vec![0.0; c.n], c.r, 5.0);
         assert!(at0 < 0.0, "{at0}");
         let worst = (0..200)
             .map(|k| {
                 let x = c.random_x(&mut rng, k);
-                c.residual(&p, &c.f_matrices(&x).0, &x, c.r, 5e-3)
+                c.residual(&p, &c.f_matrices(&x, 0.0).0, &x, c.r, 5e-3)
             })
             .fold(f64::NEG_INFINITY, f64::max);
         assert!(worst > 0.0, "(4.15) at ρ/1000 not refuted: {worst}");

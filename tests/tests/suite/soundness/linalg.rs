@@ -1,5 +1,7 @@
 //! Small dense linear algebra in plain f64 for the refuters (row-major `Vec<Vec<f64>>`, n ≤ 4):
 //! independent of the solvers crate the compiler certifies with.
+//! Index loops are kept where two rows or two matrices are read with the same index.
+#![allow(clippy::needless_range_loop)]
 
 pub type Mat = Vec<Vec<f64>>;
 

@@ -530,7 +530,13 @@ fn mass_extremes(a: &Arm, rng: &mut Rng, count: usize) -> (f64, f64, String) {
     (lo, hi, at)
 }
 
-fn refute_checks(a: &Arm, report: &DesignReport, rng: &mut Rng, s: &mut RobotStats) -> Vec<String> {
+fn refute_checks(
+    a: &Arm,
+    report: &DesignReport,
+    interp: Option<&Interpreter>,
+    rng: &mut Rng,
+    s: &mut RobotStats,
+) -> Vec<String> {
     let mut out = Vec::new();
     let (lmin, lmax, at) = mass_extremes(a, rng, 4000);
     for ch in report.checks.iter().filter(|c| c.pass) {
@@ -575,6 +581,23 @@ fn refute_checks(a: &Arm, report: &DesignReport, rng: &mut Rng, s: &mut RobotSta
             "thm7.2.rho1" | "thm7.2.rho2" => opt_ok(a.rho > 0.0, "ρ ≤ 0"),
             "lpf.T1_1" | "lpf.T1_2" => opt_ok(a.t1 > 0.0, "T1 ≤ 0"),
             "remark7.3.T1_1" | "remark7.3.T1_2" => opt_ok(a.t1 >= 10.0 * a.ts, "T1 < 10 T_s"),
+            "program.defined" if interp.is_some() => {
+                // fresh controllers at random (t, q, q̇): a subset of what the claim covers
+                let ip = interp.expect("an interpreter");
+                let mut bad = None;
+                for _ in 0..200 {
+                    let x: Vec<f64> = (0..4).map(|_| rng.range(-3.2, 3.2)).collect();
+                    let t = rng.range(0.0, 100.0);
+                    match ip.control_vec(t, &x) {
+                        Ok(o) if !o.fault && o.u.iter().all(|u| u.is_finite()) => {}
+                        other => {
+                            bad = Some(format!("u at t = {t}, (q, q̇) = {x:?}: {other:?}"));
+                            break;
+                        }
+                    }
+                }
+                bad.map(|b| format!("{id} refuted: {b}"))
+            }
             _ => {
                 if !s.untested.iter().any(|u| u == id) {
                     s.untested.push(id.to_string());
@@ -842,7 +865,11 @@ pub fn run(cases: usize, seed: u64) -> RobotStats {
             }
         };
         s.designed += 1;
-        let mut found = refute_checks(&a, &report, &mut rng, &mut s);
+        let interp = compiled
+            .as_ref()
+            .ok()
+            .and_then(|x| Interpreter::new(x).ok());
+        let mut found = refute_checks(&a, &report, interp.as_ref(), &mut rng, &mut s);
         if let Ok(x) = &compiled {
             for _ in 0..2 {
                 found.extend(simulate(&a, x, &report, &mut rng, &mut s));
@@ -915,6 +942,6 @@ fn the_robot_refuters_catch_wrong_claims() {
         }
     }
     let mut s = RobotStats::default();
-    let found = refute_checks(&a, &r, &mut rng, &mut s);
+    let found = refute_checks(&a, &r, None, &mut rng, &mut s);
     assert!(found.iter().any(|f| f.starts_with("rbar_")), "{found:?}");
 }
