@@ -163,12 +163,23 @@ fn run_case(
     seed: u64,
     family: usize,
     model_ref: bool,
+    narrow: bool,
     runs: usize,
     samples: usize,
     s: &mut Summary,
 ) {
     let mut rng = Rng::new(seed ^ 0xC0FF_EE00);
     let mut c = generate_with(seed, family, model_ref);
+    if narrow {
+        // x1's box 10⁻⁴·width inside the exact range of its (damped) reference model
+        let (lo, hi) = c.reference_range(0, c.t_box.unwrap_or(1000.0));
+        let w = hi - lo;
+        c.domain[0] = Some((lo + 1e-4 * w, hi - 1e-4 * w));
+        c.placement = format!(
+            "x1's box 1e-4·width inside its reference's range; {}",
+            c.placement
+        );
+    }
     s.tried += 1;
     if place_gains(&mut c, &mut rng).is_none() {
         return;
@@ -255,6 +266,8 @@ fn run_case(
 enum Families {
     Explicit,
     ReferenceModels,
+    /// Reference models with x1's box a hair (10⁻⁴ of the width) inside the reference's range.
+    ReferenceModelsNarrow,
 }
 
 fn run_all(cases: usize, base: u64, families: Families) -> Summary {
@@ -263,8 +276,9 @@ fn run_all(cases: usize, base: u64, families: Families) -> Summary {
     for i in 0..cases {
         let seed = base.wrapping_add(i as u64 * 0x9E37_79B9);
         match families {
-            Families::Explicit => run_case(seed, scheme_of(i), false, 3, 3000, &mut s),
-            Families::ReferenceModels => run_case(seed, i % 2, true, 3, 3000, &mut s),
+            Families::Explicit => run_case(seed, scheme_of(i), false, false, 3, 3000, &mut s),
+            Families::ReferenceModels => run_case(seed, i % 2, true, false, 3, 3000, &mut s),
+            Families::ReferenceModelsNarrow => run_case(seed, i % 2, true, true, 3, 3000, &mut s),
         }
     }
     let ratios = &s.bounds.beta_ratio;
@@ -328,7 +342,7 @@ fn check(cases: usize, families: Families) {
     let base = env_usize("SMC_SOUNDNESS_SEED").map_or(0x50_0D5EED, |v| v as u64);
     let base = match families {
         Families::Explicit => base,
-        Families::ReferenceModels => base ^ 0x4D0D_E15E,
+        Families::ReferenceModels | Families::ReferenceModelsNarrow => base ^ 0x4D0D_E15E,
     };
     let s = run_all(cases, base, families);
     assert!(
@@ -358,6 +372,18 @@ fn soundness_reference_models() {
     check(
         env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(6),
         Families::ReferenceModels,
+    );
+}
+
+/// The reference-model family with x1's box 10⁻⁴·width inside the reference's exact range:
+/// `reference.in_domain` must fail; it passes where the decisive peak of a damped model falls
+/// between two of the check's RK4 samples (see the regression below).
+#[test]
+#[ignore = "false pass found: reference.in_domain (reference model, Sampled at 0.05 s) passes boxes the damped reference leaves by 1e-4·width between two RK4 samples"]
+fn soundness_reference_models_narrow_boxes() {
+    check(
+        env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(20),
+        Families::ReferenceModelsNarrow,
     );
 }
 
@@ -446,4 +472,61 @@ fn nussbaum_refuses_an_interval_it_would_use_at_the_nominal_value() {
         );
     }
     assert!(compile_str(&desc("a = 1", "d = 1"), CodegenOptions::default()).is_ok());
+}
+
+/// A false PASS found by this harness's reference-model family (see the report of the branch
+/// `harness`): `reference.in_domain` of a reference model is established by RK4 samples at the
+/// step max(T_s, horizon/20000) = 0.05 s on t ∈ [0, 1000], and a damped reference's one decisive
+/// peak can fall between two samples. Here ẍ1d = −ω²x1d − 2ζωẋ1d with ω = 1.9278, ζ = 0.2,
+/// x1d(0) = 0, ẋ1d(0) = 1 peaks at t* ≈ 0.7249 s (between the samples 0.70 and 0.75) with
+/// x1d(t*) ≈ 0.3923; the box x1 ≤ x1d(t*) − 10⁻⁴ is left by 10⁻⁴ for ~0.01 s, yet the check
+/// passes (kind Sampled) and the design compiles.
+#[test]
+#[ignore = "false pass found: reference.in_domain (reference model, Sampled at 0.05 s) passes a box the damped reference leaves by 1e-4 between two RK4 samples"]
+fn reference_model_in_domain_between_two_rk4_samples() {
+    let reference = generator::Reference {
+        c: 0.0,
+        a: 0.0,
+        w: 1.9278,
+        drift: 0.0,
+        t0: 300.0,
+        model: Some(generator::RefModel {
+            zeta: 0.2,
+            y0: 0.0,
+            v0: 1.0,
+        }),
+    };
+    // the exact peak, densely
+    let (peak, t_peak) = (0..200_000)
+        .map(|i| {
+            let t = 2.0 * i as f64 / 200_000.0;
+            (reference.d(0, t), t)
+        })
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        );
+    let hi = peak - 1e-4;
+    let src = format!(
+        "name: Between, scalar: f64, sample_time: 1e-3, states: [x1, x2], input: u,
+         plant: {{ dot(x1) = x2, dot(x2) = 2*(u + eta1) }},
+         reference: model {{ dot(x1d) = x2d, dot(x2d) = -wr*x1d - {z2:?}*x2d }}
+                    with {{ wr = {wr:?}, x1d(0) = 0, x2d(0) = 1 }},
+         uncertainty: {{ |eta1| <= 1 }},
+         surface: sigma = e2 + 2*e1,
+         domain: {{ x1 in [-1, {hi:?}], x2 in [-3, 3] }},
+         scheme: classic {{ k: 3, switching: sign }},",
+        z2 = 2.0 * 0.2 * 1.9278,
+        wr = 1.9278f64 * 1.9278,
+    );
+    let r = partial_report(&src).expect("a report");
+    let c = r
+        .checks
+        .iter()
+        .find(|c| c.id == "reference.in_domain")
+        .expect("the check");
+    assert!(
+        !c.pass,
+        "x1d({t_peak}) = {peak} > {hi}, yet reference.in_domain passes: {c:?}"
+    );
 }

@@ -208,8 +208,9 @@ impl Arm {
                 text: format!("I2 = {} in [{}, {}]", num(nominal), num(lo), num(hi)),
             };
             placement.push(format!(
-                "I2's lower end = I2*·(1 {:+e}) (I2* = {star})",
-                -dd
+                "I2's lower end = I2* {:+e}·|I2*| ({}, I2* = {star})",
+                dd,
+                if dd < 0.0 { "outside" } else { "inside" }
             ));
         }
         arm.placement = placement.join("; ");
