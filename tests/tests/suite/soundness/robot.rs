@@ -20,7 +20,10 @@
 //! time, I2 ≥ 0), the reaching bound (7.19): the time t_r at which every σ_i has changed sign
 //! (the gain-shaped controller's own phase switch, for sign switching measured here) is at most
 //! `reaching_factor`·‖σ(0)‖ + 3 T_s (one sample to see the crossing, two for the hold); σ and ψ(u)
-//! finite, the controller's σ = ė + Λe.
+//! finite, the controller's σ = ė + Λe; and at every reaching-phase sample the bound the gains
+//! rest on, |u_c − τ*|_i ≤ [|E| r̄]_i = k_i − ε_i, with u_c = u − k·s − u_v read back from the
+//! controller's outputs and τ* = M(q)q̈_r + C(q, q̇)q̇_r + g(q) at the true parameters (this attacks
+//! `regressor.identity`, `rbar_j` and the per-sample [|E| r̄] together).
 
 use super::linalg::{self as la, Mat};
 use super::Rng;
@@ -471,6 +474,8 @@ pub struct RobotStats {
     pub reached: usize,
     /// Largest measured t_r / ((7.19) bound + 3 T_s).
     pub reach_use: f64,
+    /// Largest |u_c − τ*|_i / [|E| r̄]_i seen.
+    pub rbar_use: f64,
     pub failures: Vec<String>,
     pub seconds: f64,
 }
@@ -478,7 +483,7 @@ pub struct RobotStats {
 impl RobotStats {
     pub fn print_and_assert(&self) {
         println!(
-            "soundness robot: {} designs tried, {} designed, {} compiled; {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}; {:.1} s",
+            "soundness robot: {} designs tried, {} designed, {} compiled; {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}, max |u_c − τ*|/(|E|r̄) {:.3}; {:.1} s",
             self.tried,
             self.designed,
             self.compiled,
@@ -489,6 +494,7 @@ impl RobotStats {
             self.runs,
             self.reached,
             self.reach_use,
+            self.rbar_use,
             self.seconds
         );
         println!(
@@ -704,6 +710,7 @@ fn simulate(
     a: &Arm,
     compiled: &Compiled,
     report: &DesignReport,
+    truth: Option<&[f64]>,
     rng: &mut Rng,
     s: &mut RobotStats,
 ) -> Vec<String> {
@@ -721,6 +728,9 @@ fn simulate(
     let i2 = NAMES.iter().position(|x| *x == "I2").expect("I2");
     if p[i2] < 0.0 {
         p[i2] = a.params[i2].hi.max(0.0);
+    }
+    if let Some(tp) = truth {
+        p = tp.to_vec();
     }
     let factor = derived(report, "reaching_factor").unwrap_or(f64::NAN);
     let ts = a.ts;
@@ -768,6 +778,48 @@ fn simulate(
                 o.sigma
             ));
             break;
+        }
+        // (7.6)–(7.9): u = u_c + k·s + u_v, and the true τ* = M q̈_r + C q̇_r + g (true p) is
+        // within [|E| r̄]_i = k_i − ε_i of u_c = E r0 in the reaching phase (conventional law:
+        // always)
+        let reaching = !matches!(a.law, Law::GainShaped) || !o.sliding;
+        if reaching && o.k.len() == 2 && o.uv.len() == 2 {
+            let e = [q[0] - a.qd(0, 0, t), q[1] - a.qd(1, 0, t)];
+            let de = [dq[0] - a.qd(0, 1, t), dq[1] - a.qd(1, 1, t)];
+            let dqr = [
+                a.qd(0, 1, t) - a.lambda[0] * e[0],
+                a.qd(1, 1, t) - a.lambda[1] * e[1],
+            ];
+            let ddqr = [
+                a.qd(0, 2, t) - a.lambda[0] * de[0],
+                a.qd(1, 2, t) - a.lambda[1] * de[1],
+            ];
+            let (mm, cc, gg) = a.model(&p, &q, &dq);
+            let mq = la::mat_vec(&mm, &ddqr);
+            let cq = la::mat_vec(&cc, &dqr);
+            for i in 0..2 {
+                let sw = match a.law {
+                    Law::Sat(phi) => -(o.sigma[i] / phi).clamp(-1.0, 1.0),
+                    _ => -o.sigma[i].signum(),
+                };
+                let uc = o.u[i] - o.k[i] * sw - o.uv[i];
+                let tau = mq[i] + cq[i] + gg[i];
+                let slack = o.k[i] - a.eps[i];
+                if slack > 0.0 {
+                    s.rbar_use = s.rbar_use.max((uc - tau).abs() / slack);
+                }
+                if (uc - tau).abs() > slack + 1e-9 * (1.0 + tau.abs() + o.k[i]) {
+                    out.push(format!(
+                        "rbar: |u_c − τ*|_{} = {} > [|E| r̄]_{} = k − ε = {slack} at t = {t}, q = {q:?}, q̇ = {dq:?}, true p = {p:?} (u_c = {uc}, τ* = {tau})",
+                        i + 1,
+                        (uc - tau).abs(),
+                        i + 1
+                    ));
+                }
+            }
+            if !out.is_empty() {
+                break;
+            }
         }
         if k == 0 {
             sigma0 = la::norm(&o.sigma);
@@ -873,7 +925,7 @@ pub fn run(cases: usize, seed: u64) -> RobotStats {
         let mut found = refute_checks(&a, &report, interp.as_ref(), &mut rng, &mut s);
         if let Ok(x) = &compiled {
             for _ in 0..2 {
-                found.extend(simulate(&a, x, &report, &mut rng, &mut s));
+                found.extend(simulate(&a, x, &report, None, &mut rng, &mut s));
             }
         }
         if !found.is_empty() {
@@ -945,4 +997,10 @@ fn the_robot_refuters_catch_wrong_claims() {
     let mut s = RobotStats::default();
     let found = refute_checks(&a, &r, None, &mut rng, &mut s);
     assert!(found.iter().any(|f| f.starts_with("rbar_")), "{found:?}");
+    // a true m2 three times its upper end breaks |u_c − τ*| ≤ [|E| r̄] in closed loop
+    let c = compile_str(&a.source(), CodegenOptions::default()).expect("compiles");
+    let mut truth = a.nominal();
+    truth[1] = a.params[1].hi * 3.0;
+    let found = simulate(&a, &c, &c.design.report, Some(&truth), &mut rng, &mut s);
+    assert!(found.iter().any(|f| f.starts_with("rbar:")), "{found:?}");
 }
