@@ -24,6 +24,14 @@
 //! rest on, |u_c − τ*|_i ≤ [|E| r̄]_i = k_i − ε_i, with u_c = u − k·s − u_v read back from the
 //! controller's outputs and τ* = M(q)q̈_r + C(q, q̇)q̇_r + g(q) at the true parameters (this attacks
 //! `regressor.identity`, `rbar_j` and the per-sample [|E| r̄] together).
+//!
+//! Band after reaching (sign law): with V = ½σᵀMσ, Ṁ − 2C skew and the bound above,
+//! V̇ = σᵀ(τ − τ*) ≤ −(ε_min − H)‖σ‖₁ + 2T_s Σ_i K_i D_i, where H bounds |τ*(t) − τ*(t_k)| within
+//! a sample and D_i |σ̇_i| (a σ_i that changes sign within a sample is at most T_s D_i from 0; both
+//! measured on the RK4 stages of the run, × 1.05). So {V ≤ V̄}, V̄ = ½λ_max(M)·S²,
+//! S = 2T_s Σ K_i D_i/(ε_min − H), is invariant: once a sample has V ≤ V̄, no later one may exceed
+//! it (‖σ‖ ≤ √(2V̄/λ_min) for good). Not judged when ε_min ≤ H; `sat` and the gain-shaped sliding
+//! phase (LPF1/LPF2) are only tested for finiteness after reaching.
 
 use super::linalg::{self as la, Mat};
 use super::Rng;
@@ -476,6 +484,9 @@ pub struct RobotStats {
     pub reach_use: f64,
     /// Largest |u_c − τ*|_i / [|E| r̄]_i seen.
     pub rbar_use: f64,
+    /// Sign-law runs whose V entered the invariant level V̄, and the largest V/V̄ after entry.
+    pub banded: usize,
+    pub band_use: f64,
     pub failures: Vec<String>,
     pub seconds: f64,
 }
@@ -483,7 +494,7 @@ pub struct RobotStats {
 impl RobotStats {
     pub fn print_and_assert(&self) {
         println!(
-            "soundness robot: {} designs tried, {} designed, {} compiled; {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}, max |u_c − τ*|/(|E|r̄) {:.3}; {:.1} s",
+            "soundness robot: {} designs tried, {} designed, {} compiled; {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}, max |u_c − τ*|/(|E|r̄) {:.3}; {} sign runs judged against the band V̄, max V/V̄ after entry {:.3}; {:.1} s",
             self.tried,
             self.designed,
             self.compiled,
@@ -495,6 +506,8 @@ impl RobotStats {
             self.reached,
             self.reach_use,
             self.rbar_use,
+            self.banded,
+            self.band_use,
             self.seconds
         );
         println!(
@@ -748,6 +761,9 @@ fn simulate(
     let mut sign0 = [0.0; 2];
     let mut crossed = [false; 2];
     let mut t_r: Option<f64> = None;
+    let mut vs: Vec<(f64, f64)> = Vec::new();
+    let (mut k_max, mut d_max, mut h_max) = ([0.0f64; 2], [0.0f64; 2], 0.0f64);
+    let mut lam = (f64::INFINITY, 0.0f64);
     let mut k = 0usize;
     while (k as f64) * ts < t_end {
         let t = k as f64 * ts;
@@ -855,7 +871,34 @@ fn simulate(
             ];
             [dq[0], dq[1], acc[0], acc[1]]
         };
-        for _ in 0..sub {
+        // for the band: V_k = ½σᵀMσ, and the sup of |σ̇_i|, of |τ*(t) − τ*(t_k)| and of λ(M)
+        let (mk, _, _) = a.model(&p, &q, &dq);
+        let sv = [mine[0], mine[1]];
+        let mv = la::mat_vec(&mk, &sv);
+        vs.push((t, 0.5 * (sv[0] * mv[0] + sv[1] * mv[1])));
+        for (km, kv) in k_max.iter_mut().zip(&o.k) {
+            *km = km.max(*kv);
+        }
+        let tau_star = |tt: f64, x: &[f64; 4]| -> Vec<f64> {
+            let (qq, dd) = ([x[0], x[1]], [x[2], x[3]]);
+            let de = [dd[0] - a.qd(0, 1, tt), dd[1] - a.qd(1, 1, tt)];
+            let e = [qq[0] - a.qd(0, 0, tt), qq[1] - a.qd(1, 0, tt)];
+            let dqr = [
+                a.qd(0, 1, tt) - a.lambda[0] * e[0],
+                a.qd(1, 1, tt) - a.lambda[1] * e[1],
+            ];
+            let ddqr = [
+                a.qd(0, 2, tt) - a.lambda[0] * de[0],
+                a.qd(1, 2, tt) - a.lambda[1] * de[1],
+            ];
+            let (mm, cc, gg) = a.model(&p, &qq, &dd);
+            let mq = la::mat_vec(&mm, &ddqr);
+            let cq = la::mat_vec(&cc, &dqr);
+            (0..2).map(|i| mq[i] + cq[i] + gg[i]).collect()
+        };
+        let tau_k = tau_star(t, &[q[0], q[1], dq[0], dq[1]]);
+        for j in 0..sub {
+            let tj = t + j as f64 * h;
             let st = [q[0], q[1], dq[0], dq[1]];
             let ev = |x: &[f64; 4]| f(&[x[0], x[1]], &[x[2], x[3]]);
             let ax = |x: &[f64; 4], c: f64, d: &[f64; 4]| {
@@ -873,10 +916,53 @@ fn simulate(
             let n: Vec<f64> = (0..4)
                 .map(|i| st[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
                 .collect();
+            for (tt, x, d) in [
+                (tj, st, k1),
+                (tj + 0.5 * h, ax(&st, 0.5 * h, &k1), k2),
+                (tj + 0.5 * h, ax(&st, 0.5 * h, &k2), k3),
+                (tj + h, ax(&st, h, &k3), k4),
+            ] {
+                for i in 0..2 {
+                    let sd = d[2 + i] - a.qd(i, 2, tt) + a.lambda[i] * (x[2 + i] - a.qd(i, 1, tt));
+                    d_max[i] = d_max[i].max(sd.abs());
+                }
+                let ts_now = tau_star(tt, &x);
+                for i in 0..2 {
+                    h_max = h_max.max((ts_now[i] - tau_k[i]).abs());
+                }
+                let ev_m = la::sym_eig(&a.model(&p, &[x[0], x[1]], &[0.0, 0.0]).0);
+                lam = (lam.0.min(ev_m[0]), lam.1.max(ev_m[1]));
+            }
             q = [n[0], n[1]];
             dq = [n[2], n[3]];
         }
         k += 1;
+    }
+    if out.is_empty() && a.law == Law::Sign {
+        // {V ≤ V̄} is invariant: V̇ = σᵀ(τ − τ*) ≤ −(ε_min − H)‖σ‖₁ + 2T_s Σ K_i D_i (a joint
+        // whose σ_i changed sign within the sample has |σ_i| ≤ T_s D_i), so V̇ ≤ 0 where
+        // ‖σ‖₁ ≥ S = G/(ε_min − H), i.e. wherever V ≥ V̄ = ½λ_max S²
+        let eps_min = a.eps[0].min(a.eps[1]);
+        let (hh, dd) = (1.05 * h_max, [1.05 * d_max[0], 1.05 * d_max[1]]);
+        if eps_min > hh {
+            let g = 2.0 * ts * (k_max[0] * dd[0] + k_max[1] * dd[1]);
+            let sb = g / (eps_min - hh);
+            let vbar = 0.5 * lam.1 * sb * sb;
+            if let Some(first) = vs.iter().position(|v| v.1 <= vbar) {
+                s.banded += 1;
+                let settled = vs[first].0 + 0.2;
+                for &(_, v) in vs[first..].iter().filter(|v| v.0 >= settled) {
+                    s.band_use = s.band_use.max(v / vbar);
+                }
+                if let Some((tt, v)) = leaves_level(&vs[first..], vbar) {
+                    out.push(format!(
+                        "band: V = ½σᵀMσ = {v:e} at t = {tt} above the invariant level V̄ = {vbar:e} entered at t = {} (‖σ‖ ≤ {:e}; ε_min = {eps_min}, hold H = {hh}, max|σ̇| = {dd:?}, K ≤ {k_max:?}, true p = {p:?})",
+                        vs[first].0,
+                        (2.0 * vbar / lam.0).sqrt()
+                    ));
+                }
+            }
+        }
     }
     if out.is_empty() && !matches!(a.law, Law::Sat(_)) {
         match t_r {
@@ -890,6 +976,13 @@ fn simulate(
         }
     }
     out
+}
+
+/// The first (t, V) above the level (with rounding slack) in a run that entered it.
+fn leaves_level(vs: &[(f64, f64)], vbar: f64) -> Option<(f64, f64)> {
+    vs.iter()
+        .copied()
+        .find(|&(_, v)| v.is_nan() || v > vbar * (1.0 + 1e-6) + 1e-15)
 }
 
 /// Generate, compile and refute.
@@ -959,6 +1052,10 @@ fn the_robot_refuters_catch_wrong_claims() {
     assert_eq!(eval_monomials("I2 + m2*lc2^2", &v), Some(0.6));
     assert_eq!(eval_monomials("2*m2*lc2 - I2", &v), Some(1.9));
     assert_eq!(eval_monomials("sin(m2)", &v), None);
+    // a V that leaves its invariant level is refuted, one that stays is not
+    let vs = [(0.0, 0.5), (0.1, 0.9), (0.2, 1.2), (0.3, 0.4)];
+    assert_eq!(leaves_level(&vs, 1.0), Some((0.2, 1.2)));
+    assert_eq!(leaves_level(&vs[..2], 1.0), None);
     let mut rng = Rng::new(3);
     let mut a = Arm::random(&mut rng);
     a.planar = false;
