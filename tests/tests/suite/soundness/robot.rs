@@ -821,7 +821,8 @@ fn simulate(
                 let uc = o.u[i] - o.k[i] * sw - o.uv[i];
                 let tau = mq[i] + cq[i] + gg[i];
                 let slack = o.k[i] - a.eps[i];
-                if slack > 0.0 {
+                if slack > 1e-6 {
+                    // (a joint without uncertain terms has slack 0 and only rounding to compare)
                     s.rbar_use = s.rbar_use.max((uc - tau).abs() / slack);
                 }
                 if (uc - tau).abs() > slack + 1e-9 * (1.0 + tau.abs() + o.k[i]) {
