@@ -1,6 +1,8 @@
 //! `integral` designs (thesis ch. 4, ISMC (4.1)–(4.15)) refuted on what they certify: random
 //! plants ė = Ae + c·sin(e1)·e_n + B[(1 + δ)u + η_m] + E(e)w with n = 2..3 states, 1 or 2
-//! inputs (B constant, 2 columns for two inputs), matched η_m, a scalar input uncertainty δ and
+//! inputs (B constant, 2 columns for two inputs), matched η_m, a scalar input uncertainty δ (or,
+//! one input, the list form ΔB(e, d) = c·cos(e2)·d with max β_b = |c|β_d placed at 1 − 0.5,
+//! 1 − 0.2, 1 − 10⁻³ and 1 + 10⁻⁶; `assumption4.1.beta_b` is then attacked by sampling β_b(e)) and
 //! 1–2 unmatched w with a constant or state-dependent E(e), sometimes a time-varying entry
 //! A_ij + a1·sin(ωt) (f = F(e, t)e over t ∈ [0, ∞)) or a state-dependent B(e) = B·(1 + b·sin e1)
 //! (one input: the Loewner bound of the design), symmetric domain boxes; ρ placed at the smallest
@@ -86,7 +88,11 @@ pub struct IntCase {
     e: Vec<Vec<Entry>>,
     wbar: Vec<f64>,
     beta_m: Vec<f64>,
+    /// The bound of the input uncertainty: of δ (ΔB = δ·I), or of d in the list form.
     beta_b: f64,
+    /// The list form `input_uncertainty: [d]` with ΔB(e, d) = c·cos(e2)·d (one input, B
+    /// constant): β_b(e) = |c cos e2|·β_d.
+    dlist: Option<f64>,
     h: Mat,
     r: f64,
     alpha: f64,
@@ -171,7 +177,7 @@ impl IntCase {
                 }
             }
         }
-        IntCase {
+        let mut c = IntCase {
             n,
             m,
             a,
@@ -190,6 +196,7 @@ impl IntCase {
             wbar: (0..l).map(|_| round2(rng.range(0.05, 0.5))).collect(),
             beta_m: (0..m).map(|_| round2(rng.range(0.2, 2.0))).collect(),
             beta_b: [0.05, 0.2, 0.4][rng.below(3)],
+            dlist: None,
             h,
             r: [0.1, 0.5, 1.0][rng.below(3)],
             alpha: [0.2, 0.5, 1.0][rng.below(3)],
@@ -197,6 +204,30 @@ impl IntCase {
             phi: [None, None, Some(0.01), Some(0.05)][rng.below(4)],
             dom: [1.0, 2.0, 3.0][rng.below(3)],
             ts: [1e-3, 2e-3][rng.below(2)],
+        };
+        if m == 1 && c.bvar.is_none() && rng.below(3) == 0 {
+            // ΔB(e, d) = cc·cos(e2)·d with max β_b = |cc|·β_d placed at Assumption 4.1's 1
+            let cc = round2(rng.range(0.2, 1.0)) * if rng.below(2) == 0 { 1.0 } else { -1.0 };
+            let d = [-0.5, -0.2, -1e-3, 1e-6][rng.below(4)];
+            c.dlist = Some(cc);
+            c.beta_b = (1.0 + d) / cc.abs();
+        }
+        c
+    }
+
+    /// β_b(e) ≥ ‖ΔB(e)‖.
+    fn beta_b_at(&self, x: &[f64]) -> f64 {
+        match self.dlist {
+            Some(cc) => (cc * x[1].cos()).abs() * self.beta_b,
+            None => self.beta_b,
+        }
+    }
+
+    /// ΔB(e) at the uncertainty value v (|v| ≤ β_b).
+    fn delta_b_at(&self, x: &[f64], v: f64) -> f64 {
+        match self.dlist {
+            Some(cc) => cc * x[1].cos() * v,
+            None => v,
         }
     }
 
@@ -249,7 +280,15 @@ impl IntCase {
                         Some(bv) => format!("{}*(1 + {}*sin(x1))", num(self.b[i][k]), num(bv)),
                         None => num(self.b[i][k]),
                     };
-                    t.push(format!("{gain}*((1 + db)*{} + {})", self.u(k), self.eta(k)));
+                    let one_plus = match self.dlist {
+                        Some(cc) => format!("(1 + {}*cos(x2)*d)", num(cc)),
+                        None => "(1 + db)".into(),
+                    };
+                    t.push(format!(
+                        "{gain}*({one_plus}*{} + {})",
+                        self.u(k),
+                        self.eta(k)
+                    ));
                 }
             }
             for (l, en) in self.e[i].iter().enumerate() {
@@ -268,7 +307,11 @@ impl IntCase {
         } else {
             "inputs: [u1, u2]".to_string()
         };
-        let mut unc = vec![format!("|db| <= {}", num(self.beta_b))];
+        let mut unc = vec![format!(
+            "|{}| <= {}",
+            if self.dlist.is_some() { "d" } else { "db" },
+            num(self.beta_b)
+        )];
         for k in 0..self.m {
             unc.push(format!("|{}| <= {}", self.eta(k), num(self.beta_m[k])));
         }
@@ -298,10 +341,11 @@ impl IntCase {
             "[eta1, eta2]".to_string()
         };
         let mut opts = format!(
-            "H: {h}, r: {}, rho: {}, alpha: {}, matched: {matched}, input_uncertainty: db",
+            "H: {h}, r: {}, rho: {}, alpha: {}, matched: {matched}, input_uncertainty: {}",
             num(self.r),
             num(rho),
-            num(self.alpha)
+            num(self.alpha),
+            if self.dlist.is_some() { "[d]" } else { "db" }
         );
         if let Some(g) = self.gamma3 {
             opts.push_str(&format!(", gamma3: {}", num(g)));
@@ -496,6 +540,8 @@ pub struct IntStats {
     pub band_use: f64,
     pub failures: Vec<String>,
     pub seconds: f64,
+    /// Compiled designs with two inputs, B(e), a time-varying F, the list-form ΔB(e).
+    pub shapes: [usize; 4],
 }
 
 impl IntStats {
@@ -513,6 +559,10 @@ impl IntStats {
             self.hold_dominated,
             self.band_use,
             self.seconds
+        );
+        println!(
+            "soundness integral:   compiled: {} with two inputs, {} with B(e), {} with F(e, t), {} with ΔB(e, d)",
+            self.shapes[0], self.shapes[1], self.shapes[2], self.shapes[3]
         );
         println!(
             "soundness integral:   PASS ids without a refuter here: {}",
@@ -602,8 +652,16 @@ fn refute_checks(
             }
             "assumption4.1.beta_b" => {
                 s.attacked += 1;
-                if c.beta_b >= 1.0 {
-                    out.push(format!("assumption4.1.beta_b refuted: β_b = {}", c.beta_b));
+                let (worst, at) = (0..2000)
+                    .map(|k| {
+                        let x = c.random_x(rng, k);
+                        (c.beta_b_at(&x), x)
+                    })
+                    .fold((0.0, Vec::new()), |a, b| if b.0 > a.0 { b } else { a });
+                if worst >= 1.0 || worst.is_nan() {
+                    out.push(format!(
+                        "assumption4.1.beta_b refuted: β_b(e) = {worst} at e = {at:?}"
+                    ));
                 }
             }
             "program.defined" if interp.is_some() => {
@@ -759,8 +817,8 @@ fn simulate(
         }
         let e_k = c.e_at(&x);
         let ef_k = la::frobenius(&e_k);
-        let need =
-            (c.beta_b * la::norm(&kappa) + bm_norm + g * ef_k * wnorm + c.alpha) / (1.0 - c.beta_b);
+        let bb_k = c.beta_b_at(&x);
+        let need = (bb_k * la::norm(&kappa) + bm_norm + g * ef_k * wnorm + c.alpha) / (1.0 - bb_k);
         if beta < need * (1.0 - 1e-9) - 1e-12 {
             out.push(format!(
                 "controller β = {beta} below (β_b‖κ‖ + ‖β_m‖ + ‖(HB)⁻¹H‖‖E‖_F‖w̄‖ + α)/(1 − β_b) = {need} at t = {t}, e = {x:?}"
@@ -772,7 +830,7 @@ fn simulate(
         let hes = la::mat_vec(&la::t(&la::mul(&c.h, &e_k)), &sigma);
         let f0 = c.f(&x, t);
         let hf0 = hx(&f0);
-        let act_bound = (1.0 + c.beta_b) * la::norm(&u) + bm_norm;
+        let act_bound = (1.0 + c.beta_b_at(&x).max(c.beta_b)) * la::norm(&u) + bm_norm;
         let dist = |tt: f64, xx: &[f64]| -> (f64, Vec<f64>, Vec<f64>) {
             let dbv = if db_const {
                 db_v
@@ -803,7 +861,8 @@ fn simulate(
         let plant = |tt: f64, xx: &[f64]| -> Vec<f64> {
             let (dbv, eta, w) = dist(tt, xx);
             let mut dx = c.f(xx, tt);
-            let act: Vec<f64> = (0..m).map(|i| (1.0 + dbv) * u[i] + eta[i]).collect();
+            let dbx = c.delta_b_at(xx, dbv);
+            let act: Vec<f64> = (0..m).map(|i| (1.0 + dbx) * u[i] + eta[i]).collect();
             let bu = la::mat_vec(&c.b_at(xx), &act);
             let ew = la::mat_vec(&c.e_at(xx), &w);
             for i in 0..n {
@@ -811,7 +870,7 @@ fn simulate(
             }
             dx
         };
-        let (mut hold, mut e_grow) = (0.0f64, 0.0f64);
+        let (mut hold, mut e_grow, mut bb_grow) = (0.0f64, 0.0f64, 0.0f64);
         for j in 0..sub {
             let tj = t + j as f64 * hstep;
             let k1 = plant(tj, &x);
@@ -845,6 +904,7 @@ fn simulate(
                 let db_h = la::mul(&c.h, &la::add(&c.b_at(xx), &b_k, -1.0));
                 hold = hold.max(la::norm(&dv) + la::frobenius(&db_h) * act_bound);
                 e_grow = e_grow.max(la::frobenius(&c.e_at(xx)) - ef_k);
+                bb_grow = bb_grow.max(c.beta_b_at(xx) - bb_k);
             }
         }
         // σ's next sample and its band
@@ -854,7 +914,9 @@ fn simulate(
         for i in 0..m {
             z[i] += ts * hfb[i];
         }
-        let h_k = 1.01 * ts * hold + ts * hb_norm * g * wnorm * e_grow.max(0.0) * 1.01;
+        // the within-sample growth of ‖E‖_F and of β_b(e) over what β_k covers
+        let h_k = 1.01 * ts * hold
+            + 1.01 * ts * hb_norm * (g * wnorm * e_grow.max(0.0) + bb_grow.max(0.0) * la::norm(&u));
         let delta = ts * hb_norm * (2.0 * beta - c.alpha) + h_k;
         let margin = ts * c.alpha * smin - h_k;
         if margin <= 0.0 && !held {
@@ -895,6 +957,17 @@ pub fn run(cases: usize, seed: u64) -> IntStats {
         let report = match &compiled {
             Ok(x) => {
                 s.compiled += 1;
+                for (slot, on) in [
+                    c.m == 2,
+                    c.bvar.is_some(),
+                    c.tvar.is_some(),
+                    c.dlist.is_some(),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    s.shapes[slot] += usize::from(on);
+                }
                 x.design.report.clone()
             }
             Err(e) => {
