@@ -96,18 +96,36 @@ pub fn reach(
             let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
                 a.iter().zip(b).map(|(p, q)| p + s * q).collect()
             };
+            // between two samples the reference is bracketed by the cubic Hermite interpolant
+            // of the samples and their derivatives, widened by its error bound h⁴/384·|x⁗|, x⁗
+            // estimated from the jumps of the interpolants' third derivatives (so a peak between
+            // samples is not missed: issue 13, found by the soundness harness)
+            let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+            let mut third: Vec<Option<f64>> = vec![None; states.len()];
             for k in 0..=steps {
                 let t = h.lo + k as f64 * dt;
+                let k1 = f(t, &x);
                 for (slot, &q) in states.iter().enumerate() {
                     let v = x.get(q).copied().unwrap_or(f64::NAN);
-                    let (lo, hi) = if v.is_finite() {
-                        (v, v)
-                    } else {
-                        (f64::NEG_INFINITY, f64::INFINITY)
-                    };
+                    let (mut lo, mut hi) = (v, v);
+                    if let Some((px, pf)) = &prev {
+                        let (a, b) = (px.get(q).copied(), pf.get(q).copied());
+                        let d = k1.get(q).copied();
+                        if let (Some(x0), Some(f0), Some(f1)) = (a, b, d) {
+                            let (plo, phi, d3) = hermite_range(x0, v, f0, f1, dt);
+                            let jump = third[slot].map_or(0.0, |p: f64| (d3 - p).abs());
+                            third[slot] = Some(d3);
+                            let err = 2.0 * dt.powi(4) / 384.0 * jump / dt;
+                            lo = plo - err;
+                            hi = phi + err;
+                        }
+                    }
+                    if !(lo.is_finite() && hi.is_finite()) {
+                        (lo, hi) = (f64::NEG_INFINITY, f64::INFINITY);
+                    }
                     out[slot] = (out[slot].0.min(lo), out[slot].1.max(hi));
                 }
-                let k1 = f(t, &x);
+                prev = Some((x.clone(), k1.clone()));
                 let k2 = f(t + dt / 2.0, &add(&x, &k1, dt / 2.0));
                 let k3 = f(t + dt / 2.0, &add(&x, &k2, dt / 2.0));
                 let k4 = f(t + dt, &add(&x, &k3, dt));
@@ -118,6 +136,43 @@ pub fn reach(
             (out, CheckKind::Sampled)
         }
     }
+}
+
+/// (min, max) over [0, h] of the cubic Hermite interpolant with values x0, x1 and slopes f0, f1
+/// at the ends, and its (constant) third derivative.
+fn hermite_range(x0: f64, x1: f64, f0: f64, f1: f64, h: f64) -> (f64, f64, f64) {
+    // p(s) = x0 + b s + c s² + d s³ on s ∈ [0, 1], t = s h
+    let b = h * f0;
+    let c = 3.0 * (x1 - x0) - 2.0 * h * f0 - h * f1;
+    let d = 2.0 * (x0 - x1) + h * f0 + h * f1;
+    let p = |s: f64| x0 + s * (b + s * (c + s * d));
+    let (mut lo, mut hi) = (x0.min(x1), x0.max(x1));
+    // stationary points: b + 2c s + 3d s² = 0
+    let roots: [Option<f64>; 2] = if d.abs() > 1e-300 {
+        let disc = 4.0 * c * c - 12.0 * d * b;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            [
+                Some((-2.0 * c + r) / (6.0 * d)),
+                Some((-2.0 * c - r) / (6.0 * d)),
+            ]
+        } else {
+            [None, None]
+        }
+    } else if c.abs() > 1e-300 {
+        [Some(-b / (2.0 * c)), None]
+    } else {
+        [None, None]
+    };
+    for s in roots
+        .into_iter()
+        .flatten()
+        .filter(|s| (0.0..=1.0).contains(s))
+    {
+        lo = lo.min(p(s));
+        hi = hi.max(p(s));
+    }
+    (lo, hi, 6.0 * d / (h * h * h))
 }
 
 /// The enclosure of each explicit reference signal of `states` over t ∈ [from, ∞), the
@@ -227,7 +282,7 @@ pub fn in_domain_check(
         }
     }
     let how = if kind == CheckKind::Sampled {
-        "RK4 samples (step max(T_s, range/20000))"
+        "RK4 samples at step max(T_s, range/20000), the cubic Hermite interpolant between them widened by its error bound h⁴/384·|x⁗| with x⁗ estimated from the samples"
     } else {
         "interval arithmetic on 4096 pieces"
     };

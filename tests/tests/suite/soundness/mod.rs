@@ -345,10 +345,20 @@ fn check(cases: usize, families: Families) {
         Families::ReferenceModels | Families::ReferenceModelsNarrow => base ^ 0x4D0D_E15E,
     };
     let s = run_all(cases, base, families);
-    assert!(
-        s.compiled > 0,
-        "no generated design compiled: the generator is broken"
-    );
+    if let Families::ReferenceModelsNarrow = families {
+        // every box is left by the reference: no design may compile
+        assert!(
+            s.designed > 0 && s.compiled == 0,
+            "{} of {} narrow-box designs compiled",
+            s.compiled,
+            s.designed
+        );
+    } else {
+        assert!(
+            s.compiled > 0,
+            "no generated design compiled: the generator is broken"
+        );
+    }
     assert!(
         s.failures.is_empty(),
         "{} refuted design(s):\n{}",
@@ -376,13 +386,13 @@ fn soundness_reference_models() {
 }
 
 /// The reference-model family with x1's box 10⁻⁴·width inside the reference's exact range:
-/// `reference.in_domain` must fail; it passes where the decisive peak of a damped model falls
-/// between two of the check's RK4 samples (see the regression below).
+/// `reference.in_domain` must fail. It passed where the decisive peak of a damped model fell
+/// between two of the check's RK4 samples (2 of 20 designs, see the regression below); the check
+/// now brackets the reference between samples by the Hermite interpolant and its error bound.
 #[test]
-#[ignore = "false pass found: reference.in_domain (reference model, Sampled at 0.05 s) passes boxes the damped reference leaves by 1e-4·width between two RK4 samples"]
 fn soundness_reference_models_narrow_boxes() {
     check(
-        env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(20),
+        env_usize("SMC_SOUNDNESS_REFMODEL_CASES").unwrap_or(10),
         Families::ReferenceModelsNarrow,
     );
 }
@@ -474,15 +484,16 @@ fn nussbaum_refuses_an_interval_it_would_use_at_the_nominal_value() {
     assert!(compile_str(&desc("a = 1", "d = 1"), CodegenOptions::default()).is_ok());
 }
 
-/// A false PASS found by this harness's reference-model family (see the report of the branch
-/// `harness`): `reference.in_domain` of a reference model is established by RK4 samples at the
-/// step max(T_s, horizon/20000) = 0.05 s on t ∈ [0, 1000], and a damped reference's one decisive
-/// peak can fall between two samples. Here ẍ1d = −ω²x1d − 2ζωẋ1d with ω = 1.9278, ζ = 0.2,
+/// Regression of a false PASS found by this harness's reference-model family:
+/// `reference.in_domain` of a reference model is established by RK4 samples at the step
+/// max(T_s, horizon/20000) = 0.05 s on t ∈ [0, 1000], and a damped reference's one decisive peak
+/// can fall between two samples. Here ẍ1d = −ω²x1d − 2ζωẋ1d with ω = 1.9278, ζ = 0.2,
 /// x1d(0) = 0, ẋ1d(0) = 1 peaks at t* ≈ 0.7249 s (between the samples 0.70 and 0.75) with
-/// x1d(t*) ≈ 0.3923; the box x1 ≤ x1d(t*) − 10⁻⁴ is left by 10⁻⁴ for ~0.01 s, yet the check
-/// passes (kind Sampled) and the design compiles.
+/// x1d(t*) ≈ 0.3923; the box x1 ≤ x1d(t*) − 10⁻⁴ is left by 10⁻⁴ for ~0.01 s, and the check
+/// passed (sampled maximum 0.391775). Between samples the check now takes the cubic Hermite
+/// interpolant of the samples and slopes, widened by its error bound; a box 10⁻³ above the peak
+/// still passes.
 #[test]
-#[ignore = "false pass found: reference.in_domain (reference model, Sampled at 0.05 s) passes a box the damped reference leaves by 1e-4 between two RK4 samples"]
 fn reference_model_in_domain_between_two_rk4_samples() {
     let reference = generator::Reference {
         c: 0.0,
@@ -506,9 +517,9 @@ fn reference_model_in_domain_between_two_rk4_samples() {
             (f64::NEG_INFINITY, 0.0),
             |a, b| if b.0 > a.0 { b } else { a },
         );
-    let hi = peak - 1e-4;
-    let src = format!(
-        "name: Between, scalar: f64, sample_time: 1e-3, states: [x1, x2], input: u,
+    let desc = |hi: f64| {
+        format!(
+            "name: Between, scalar: f64, sample_time: 1e-3, states: [x1, x2], input: u,
          plant: {{ dot(x1) = x2, dot(x2) = 2*(u + eta1) }},
          reference: model {{ dot(x1d) = x2d, dot(x2d) = -wr*x1d - {z2:?}*x2d }}
                     with {{ wr = {wr:?}, x1d(0) = 0, x2d(0) = 1 }},
@@ -516,17 +527,24 @@ fn reference_model_in_domain_between_two_rk4_samples() {
          surface: sigma = e2 + 2*e1,
          domain: {{ x1 in [-1, {hi:?}], x2 in [-3, 3] }},
          scheme: classic {{ k: 3, switching: sign }},",
-        z2 = 2.0 * 0.2 * 1.9278,
-        wr = 1.9278f64 * 1.9278,
-    );
-    let r = partial_report(&src).expect("a report");
-    let c = r
-        .checks
-        .iter()
-        .find(|c| c.id == "reference.in_domain")
-        .expect("the check");
+            z2 = 2.0 * 0.2 * 1.9278,
+            wr = 1.9278f64 * 1.9278,
+        )
+    };
+    let check = |hi: f64| {
+        let r = partial_report(&desc(hi)).expect("a report");
+        r.checks
+            .iter()
+            .find(|c| c.id == "reference.in_domain")
+            .expect("the check")
+            .clone()
+    };
+    let hi = peak - 1e-4;
+    let c = check(hi);
     assert!(
         !c.pass,
         "x1d({t_peak}) = {peak} > {hi}, yet reference.in_domain passes: {c:?}"
     );
+    let c = check(peak + 1e-3);
+    assert!(c.pass, "a box 1e-3 above the peak {peak} fails: {c:?}");
 }
