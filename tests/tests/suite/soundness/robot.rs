@@ -23,7 +23,10 @@
 //! finite, the controller's σ = ė + Λe; and at every reaching-phase sample the bound the gains
 //! rest on, |u_c − τ*|_i ≤ [|E| r̄]_i = k_i − ε_i, with u_c = u − k·s − u_v read back from the
 //! controller's outputs and τ* = M(q)q̈_r + C(q, q̇)q̇_r + g(q) at the true parameters (this attacks
-//! `regressor.identity`, `rbar_j` and the per-sample [|E| r̄] together).
+//! `regressor.identity`, `rbar_j` and the per-sample [|E| r̄] together). Half the arms carry
+//! disturbance torques τ_d,i = c_i d_i (`disturbance:` with `|d_i| <= β`, `|dot(d_i)| <= β̇`), the
+//! truth d_i = β sin(ωt + φ) at its bound with ωβ ≤ β̇: then τ* is M q̈_r + C q̇_r + g − τ_d and
+//! the bound is [|E| r̄]_i + β_d,i = k_i − ε_i.
 //!
 //! Band after reaching (sign law): with V = ½σᵀMσ, Ṁ − 2C skew and the bound above,
 //! V̇ = σᵀ(τ − τ*) ≤ −(ε_min − H)‖σ‖₁ + 2T_s Σ_i K_i D_i, where H bounds |τ*(t) − τ*(t_k)| within
@@ -80,6 +83,19 @@ pub struct Arm {
     reference: [(f64, f64, f64, f64); 2],
     ts: f64,
     placement: String,
+    /// A disturbance torque per joint (M q̈ + C q̇ + g = ψ(u) + τ_d), or none.
+    dist: [Option<Dist>; 2],
+}
+
+/// τ_d,i = c·d_i with |d_i| ≤ β, |ḋ_i| ≤ β̇, and the truth d_i = β sin(ω t + φ), ωβ ≤ β̇ (the
+/// disturbance at its bound, as fast as its rate bound allows).
+#[derive(Clone, Copy, Debug)]
+struct Dist {
+    c: f64,
+    beta: f64,
+    rate: f64,
+    w: f64,
+    ph: f64,
 }
 
 fn nice(v: f64) -> f64 {
@@ -182,6 +198,7 @@ impl Arm {
             }),
             ts: [1e-3, 5e-4][rng.below(2)],
             placement: String::new(),
+            dist: [None, None],
         };
         if !arm.planar && rng.below(2) == 0 {
             // I2's lower end at the exact positive-definiteness boundary over the box
@@ -224,8 +241,58 @@ impl Arm {
                 if dd < 0.0 { "outside" } else { "inside" }
             ));
         }
+        if rng.below(2) == 0 {
+            // disturbance torques on one or both joints (a drawn zero keeps the joint free)
+            arm.dist = [0, 1].map(|_| {
+                (rng.below(3) > 0).then(|| {
+                    let beta = nice(rng.range(0.5, 8.0));
+                    let rate = nice(beta * rng.range(1.0, 20.0));
+                    Dist {
+                        c: nice(rng.range(0.3, 2.0)),
+                        beta,
+                        rate,
+                        w: rate / beta * rng.range(0.3, 1.0),
+                        ph: rng.range(0.0, 6.0),
+                    }
+                })
+            });
+        }
         arm.placement = placement.join("; ");
         arm
+    }
+
+    /// The true disturbance torque τ_d(t).
+    fn tau_d(&self, t: f64) -> [f64; 2] {
+        self.dist
+            .map(|d| d.map_or(0.0, |d| d.c * d.beta * (d.w * t + d.ph).sin()))
+    }
+
+    /// `disturbance: […]` (inside `robot:`) and the `uncertainty:` entry, or nothing.
+    fn dist_source(&self) -> (String, String) {
+        if self.dist.iter().all(Option::is_none) {
+            return (String::new(), String::new());
+        }
+        let mut torques = Vec::new();
+        let mut bounds = Vec::new();
+        for (i, d) in self.dist.iter().enumerate() {
+            match d {
+                Some(d) => {
+                    torques.push(format!("{}*d{}", num(d.c), i + 1));
+                    bounds.push(format!(
+                        "|d{}| <= {}, |dot(d{})| <= {}",
+                        i + 1,
+                        num(d.beta),
+                        i + 1,
+                        num(d.rate)
+                    ));
+                }
+                None => torques.push("0".into()),
+            }
+        }
+        (
+            format!(", disturbance: [{}]", torques.join(", ")),
+            format!("uncertainty: {{ {} }},\n", bounds.join(", ")),
+        )
     }
 
     fn param(&self, n: &str) -> &Param {
@@ -286,17 +353,18 @@ impl Arm {
 
     fn source(&self) -> String {
         let params: Vec<String> = self.params.iter().map(|p| p.text.clone()).collect();
+        let (torques, uncertainty) = self.dist_source();
         let robot = if self.planar {
-            "robot: planar_revolute { links: 2, m: [m1, m2], l: [l1, l2], lc: [lc1, lc2], I: [I1, I2], gravity: g0 },".to_string()
+            format!("robot: planar_revolute {{ links: 2, m: [m1, m2], l: [l1, l2], lc: [lc1, lc2], I: [I1, I2], gravity: g0{torques} }},")
         } else {
             "robot: {
     q: [q1, q2], dq: [dq1, dq2], inputs: [u1, u2],
     M: [[I1 + m1*lc1^2 + I2 + m2*lc2^2 + m2*l1^2 + 2*m2*l1*lc2*cos(q2), I2 + m2*lc2^2 + m2*l1*lc2*cos(q2)],
         [I2 + m2*lc2^2 + m2*l1*lc2*cos(q2), I2 + m2*lc2^2]],
     C: [[-m2*l1*lc2*sin(q2)*dq2, -m2*l1*lc2*sin(q2)*(dq1 + dq2)], [m2*l1*lc2*sin(q2)*dq1, 0]],
-    g: [m1*lc1*g0*cos(q1) + m2*g0*(lc2*cos(q1 + q2) + l1*cos(q1)), m2*lc2*g0*cos(q1 + q2)],
+    g: [m1*lc1*g0*cos(q1) + m2*g0*(lc2*cos(q1 + q2) + l1*cos(q1)), m2*lc2*g0*cos(q1 + q2)]TORQUES
 },"
-            .to_string()
+            .replace("TORQUES", &torques)
         };
         let r: Vec<String> = (0..2)
             .map(|i| {
@@ -335,7 +403,7 @@ impl Arm {
             ),
         };
         format!(
-            "/// robot soundness case: {}\nname: ArmSound, scalar: f64, sample_time: {},\nparams: {{ {} }},\n{robot}\nreference: {{ {} }},\nscheme: {scheme},\n",
+            "/// robot soundness case: {}\nname: ArmSound, scalar: f64, sample_time: {},\nparams: {{ {} }},\n{robot}\n{uncertainty}reference: {{ {} }},\nscheme: {scheme},\n",
             self.placement,
             num(self.ts),
             params.join(", "),
@@ -474,6 +542,8 @@ pub struct RobotStats {
     pub tried: usize,
     pub designed: usize,
     pub compiled: usize,
+    /// Compiled designs with a disturbance torque.
+    pub disturbed: usize,
     pub pass_checks: usize,
     pub attacked: usize,
     pub derived_attacked: usize,
@@ -494,10 +564,11 @@ pub struct RobotStats {
 impl RobotStats {
     pub fn print_and_assert(&self) {
         println!(
-            "soundness robot: {} designs tried, {} designed, {} compiled; {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}, max |u_c − τ*|/(|E|r̄) {:.3}; {} sign runs judged against the band V̄, max V/V̄ after entry {:.3}; {:.1} s",
+            "soundness robot: {} designs tried, {} designed, {} compiled ({} with disturbance torques); {} checks PASS, {} attacked (+ {} derived numbers), {} refuted; {} closed-loop runs, {} with a measured t_r, max t_r/bound {:.3}, max |u_c − τ*|/(|E|r̄ + β_d) {:.3}; {} sign runs judged against the band V̄, max V/V̄ after entry {:.3}; {:.1} s",
             self.tried,
             self.designed,
             self.compiled,
+            self.disturbed,
             self.pass_checks,
             self.attacked,
             self.derived_attacked,
@@ -813,13 +884,15 @@ fn simulate(
             let (mm, cc, gg) = a.model(&p, &q, &dq);
             let mq = la::mat_vec(&mm, &ddqr);
             let cq = la::mat_vec(&cc, &dqr);
+            let td = a.tau_d(t);
             for i in 0..2 {
                 let sw = match a.law {
                     Law::Sat(phi) => -(o.sigma[i] / phi).clamp(-1.0, 1.0),
                     _ => -o.sigma[i].signum(),
                 };
                 let uc = o.u[i] - o.k[i] * sw - o.uv[i];
-                let tau = mq[i] + cq[i] + gg[i];
+                // the torque that holds σ̇ = 0 against the true plant and disturbance
+                let tau = mq[i] + cq[i] + gg[i] - td[i];
                 let slack = o.k[i] - a.eps[i];
                 if slack > 1e-6 {
                     // (a joint without uncertain terms has slack 0 and only rounding to compare)
@@ -861,10 +934,11 @@ fn simulate(
             }
         }
         let u = [o.u[0], o.u[1]];
-        let f = |q: &[f64; 2], dq: &[f64; 2]| -> [f64; 4] {
+        let f = |tt: f64, q: &[f64; 2], dq: &[f64; 2]| -> [f64; 4] {
             let (m, c, g) = a.model(&p, q, dq);
             let cd = la::mat_vec(&c, dq);
-            let rhs = [u[0] - cd[0] - g[0], u[1] - cd[1] - g[1]];
+            let td = a.tau_d(tt);
+            let rhs = [u[0] + td[0] - cd[0] - g[0], u[1] + td[1] - cd[1] - g[1]];
             let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
             let acc = [
                 (m[1][1] * rhs[0] - m[0][1] * rhs[1]) / det,
@@ -895,13 +969,14 @@ fn simulate(
             let (mm, cc, gg) = a.model(&p, &qq, &dd);
             let mq = la::mat_vec(&mm, &ddqr);
             let cq = la::mat_vec(&cc, &dqr);
-            (0..2).map(|i| mq[i] + cq[i] + gg[i]).collect()
+            let td = a.tau_d(tt);
+            (0..2).map(|i| mq[i] + cq[i] + gg[i] - td[i]).collect()
         };
         let tau_k = tau_star(t, &[q[0], q[1], dq[0], dq[1]]);
         for j in 0..sub {
             let tj = t + j as f64 * h;
             let st = [q[0], q[1], dq[0], dq[1]];
-            let ev = |x: &[f64; 4]| f(&[x[0], x[1]], &[x[2], x[3]]);
+            let ev = |tt: f64, x: &[f64; 4]| f(tt, &[x[0], x[1]], &[x[2], x[3]]);
             let ax = |x: &[f64; 4], c: f64, d: &[f64; 4]| {
                 [
                     x[0] + c * d[0],
@@ -910,10 +985,10 @@ fn simulate(
                     x[3] + c * d[3],
                 ]
             };
-            let k1 = ev(&st);
-            let k2 = ev(&ax(&st, 0.5 * h, &k1));
-            let k3 = ev(&ax(&st, 0.5 * h, &k2));
-            let k4 = ev(&ax(&st, h, &k3));
+            let k1 = ev(tj, &st);
+            let k2 = ev(tj + 0.5 * h, &ax(&st, 0.5 * h, &k1));
+            let k3 = ev(tj + 0.5 * h, &ax(&st, 0.5 * h, &k2));
+            let k4 = ev(tj + h, &ax(&st, h, &k3));
             let n: Vec<f64> = (0..4)
                 .map(|i| st[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
                 .collect();
@@ -999,6 +1074,7 @@ pub fn run(cases: usize, seed: u64) -> RobotStats {
         let report = match &compiled {
             Ok(x) => {
                 s.compiled += 1;
+                s.disturbed += usize::from(a.dist.iter().any(Option::is_some));
                 x.design.report.clone()
             }
             Err(e) => {
