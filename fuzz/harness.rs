@@ -35,6 +35,18 @@ pub fn compile_text(src: &str) -> Result<(), String> {
     r
 }
 
+/// The front-end target: `lower_str` (tokenize, parse, lower; no design). Cheap enough for
+/// millions of executions, so the fuzzer explores the grammar far deeper than `compile_text`
+/// (whose design and codegen cost milliseconds) can.
+pub fn parse_text(src: &str) -> Result<(), String> {
+    let r = match smc_dsl::lower_str(src) {
+        Ok(_) => Ok(()),
+        Err(e) => messages_present(&e, "lower_str"),
+    };
+    proc_macro2::extra::invalidate_current_thread_spans();
+    r
+}
+
 fn messages_present(e: &syn::Error, what: &str) -> Result<(), String> {
     if e.clone()
         .into_iter()

@@ -84,10 +84,21 @@ fn compile_desc(desc: &syntax::ast::Description, opts: CodegenOptions) -> syn::R
 /// Compile a description given as text (a `.smc` file: the same grammar as the macro body),
 /// in any plant form.
 pub fn compile_str(src: &str, opts: CodegenOptions) -> syn::Result<Compiled> {
-    let tokens: TokenStream = src.parse().map_err(|e: proc_macro2::LexError| {
+    compile(tokenize(src)?, opts)
+}
+
+/// The tokens of a description given as text; a lexer error names itself.
+fn tokenize(src: &str) -> syn::Result<TokenStream> {
+    src.parse().map_err(|e: proc_macro2::LexError| {
         syn::Error::new(e.span(), format!("cannot tokenize the description: {e}"))
-    })?;
-    compile(tokens, opts)
+    })
+}
+
+/// The front end alone: tokenize, parse and lower a description (in any plant form) into its
+/// [`Model`], with every syntax and name error, but no design and no code. For tools that need
+/// the resolved description without the design's cost (the `parse` fuzz target, editors).
+pub fn lower_str(src: &str) -> syn::Result<Model> {
+    lower(&syntax::parse_description(tokenize(src)?)?)
 }
 
 /// The design report as far as lowering and the design get, for a description whose hard
