@@ -128,11 +128,100 @@ pub struct HinfStats {
     pub tried: usize,
     pub compiled: usize,
     pub attacked: usize,
+    /// Other checks attacked ([`refute_others`]).
+    pub others: usize,
     pub samples: usize,
     pub failures: Vec<String>,
 }
 
-/// Generate, compile at the boundary, and refute `riccati.3.25` / `riccati.P_pos`.
+/// The other PASS checks of a design, recomputed independently: `thm3.2.rho0` from the options,
+/// `ass3.4.zeta` (the null-space part of f1 − ẋ1d − G1e1 at 200 random times), `ass3.3.gamma`
+/// and `ass3.1.lt1` against this family's exact Γ = (D_x2 φ)B2 = 1 and ΔB2 = 0 (lhs ≤ min|det Γ|,
+/// ε_b2 ≥ 0), and `program.defined` by the interpreted controller at random points of the domain
+/// × t (every output finite). Returns the refutations and how many PASS checks were attacked.
+fn refute_others(
+    c: &Cascade,
+    report: &DesignReport,
+    compiled: Option<&smc_dsl::Compiled>,
+    rho1: f64,
+    rng: &mut Rng,
+) -> (Vec<String>, usize) {
+    let mut out = Vec::new();
+    let find = |id: &str| report.checks.iter().find(|ch| ch.id == id && ch.pass);
+    let ids = ["thm3.2.rho0", "ass3.4.zeta", "ass3.3.gamma", "ass3.1.lt1"];
+    let mut attacked = ids.iter().filter(|id| find(id).is_some()).count();
+    attacked += usize::from(compiled.is_some() && find("program.defined").is_some());
+    if let Some(ch) = find("thm3.2.rho0") {
+        // the family declares ρ0 = ρ1 + 1: the verdict must rest on those numbers
+        let off = |a: f64, b: f64| (a - b).abs() > 1e-12 * b.abs().max(1.0);
+        if off(ch.lhs, rho1 + 1.0) || off(ch.rhs, rho1) {
+            out.push(format!(
+                "thm3.2.rho0 refuted: reported ρ0 = {}, ρ1 = {}, declared {} and {rho1}",
+                ch.lhs,
+                ch.rhs,
+                rho1 + 1.0
+            ));
+        }
+    }
+    if find("ass3.4.zeta").is_some() {
+        let [[g11, g12], _] = c.g;
+        for _ in 0..200 {
+            let t = rng.range(0.0, 1000.0);
+            let (x11d, x12d) = (0.2 * t.sin(), (0.2 * t.cos() - g11 * 0.2 * t.sin()) / g12);
+            let r = g11 * x11d + g12 * x12d - 0.2 * t.cos();
+            if r.abs() > 1e-9 {
+                out.push(format!("ass3.4.zeta refuted: residual {r:e} at t = {t}"));
+                break;
+            }
+        }
+    }
+    if let Some(ch) = find("ass3.3.gamma") {
+        // Γ = (D_x2 φ)B2 with φ = x2 and B2 = 1: min |det Γ| = 1
+        if ch.lhs > 1.0 + 1e-12 {
+            out.push(format!(
+                "ass3.3.gamma refuted: min |det Γ| reported {} > 1",
+                ch.lhs
+            ));
+        }
+    }
+    if let Some(ch) = find("ass3.1.lt1") {
+        if ch.rhs < 0.0 {
+            out.push(format!("ass3.1.lt1 refuted: ε_b2 reported {} < 0", ch.rhs));
+        }
+    }
+    if let (Some(_), Some(x)) = (find("program.defined"), compiled) {
+        if let Ok(mut ip) = smc_dsl::interp::Interpreter::new(x) {
+            for _ in 0..200 {
+                let t = rng.range(0.0, 1000.0);
+                let st = [
+                    rng.range(-c.dom, c.dom),
+                    rng.range(-c.dom, c.dom),
+                    rng.range(-10.0, 10.0),
+                ];
+                match ip.step(t, &st) {
+                    Ok(o) if o.fault || !o.u.is_finite() => {
+                        out.push(format!(
+                            "program.defined refuted: u = {:?} (fault {}) at t = {t}, x = {st:?}",
+                            o.u, o.fault
+                        ));
+                        break;
+                    }
+                    Ok(_) => {}
+                    Err(e) => {
+                        out.push(format!(
+                            "program.defined: the step failed at x = {st:?}: {e}"
+                        ));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    (out, attacked)
+}
+
+/// Generate, compile at the boundary, and refute `riccati.3.25` / `riccati.P_pos` and (see
+/// [`refute_others`]) the other checks.
 pub fn run(cases: usize, seed: u64) -> HinfStats {
     let mut s = HinfStats::default();
     for k in 0..cases {
@@ -148,16 +237,22 @@ pub fn run(cases: usize, seed: u64) -> HinfStats {
         };
         let rho1 = rho_min * (1.0 + [-1e-3, 1e-4, 1e-2, 0.3][rng.below(4)]);
         let src = c.source(rho1);
-        let report = match compile_str(&src, CodegenOptions::default()) {
-            Ok(x) => {
+        let compiled = compile_str(&src, CodegenOptions::default()).ok();
+        let report = match &compiled {
+            Some(x) => {
                 s.compiled += 1;
-                x.design.report
+                x.design.report.clone()
             }
-            Err(_) => match partial_report(&src) {
+            None => match partial_report(&src) {
                 Some(r) => r,
                 None => continue,
             },
         };
+        let (found, attacked) = refute_others(&c, &report, compiled.as_ref(), rho1, &mut rng);
+        s.others += attacked;
+        for f in found {
+            s.failures.push(format!("{f}\n{src}"));
+        }
         let passed = |id: &str| report.checks.iter().any(|c| c.id == id && c.pass);
         if !passed("riccati.3.25") {
             continue;
@@ -226,11 +321,12 @@ fn hinf_designs_at_their_rho1_boundary_hold_3_25() {
     let cases = super::env_usize("SMC_SOUNDNESS_HINF_CASES").unwrap_or(12);
     let s = run(cases, 0x5EED_0003);
     println!(
-        "soundness hinf: {} designs tried, {} compiled, {} riccati.3.25 PASS attacked with {} samples of C1(x)C1(x)ᵀ, {} refuted",
+        "soundness hinf: {} designs tried, {} compiled, {} riccati.3.25 PASS attacked with {} samples of C1(x)C1(x)ᵀ, {} other checks attacked, {} refuted",
         s.tried,
         s.compiled,
         s.attacked,
         s.samples,
+        s.others,
         s.failures.len()
     );
     assert!(
