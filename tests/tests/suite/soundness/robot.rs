@@ -838,6 +838,25 @@ fn simulate(
     let mut k = 0usize;
     while (k as f64) * ts < t_end {
         let t = k as f64 * ts;
+        // the torque that holds σ̇ = 0 against the true plant and disturbance: M q̈_r + C q̇_r + g − τ_d
+        let tau_star = |tt: f64, x: &[f64; 4]| -> Vec<f64> {
+            let (qq, dd) = ([x[0], x[1]], [x[2], x[3]]);
+            let de = [dd[0] - a.qd(0, 1, tt), dd[1] - a.qd(1, 1, tt)];
+            let e = [qq[0] - a.qd(0, 0, tt), qq[1] - a.qd(1, 0, tt)];
+            let dqr = [
+                a.qd(0, 1, tt) - a.lambda[0] * e[0],
+                a.qd(1, 1, tt) - a.lambda[1] * e[1],
+            ];
+            let ddqr = [
+                a.qd(0, 2, tt) - a.lambda[0] * de[0],
+                a.qd(1, 2, tt) - a.lambda[1] * de[1],
+            ];
+            let (mm, cc, gg) = a.model(&p, &qq, &dd);
+            let mq = la::mat_vec(&mm, &ddqr);
+            let cq = la::mat_vec(&cc, &dqr);
+            let td = a.tau_d(tt);
+            (0..2).map(|i| mq[i] + cq[i] + gg[i] - td[i]).collect()
+        };
         let o = match ip.step_robot(t, &q, &dq) {
             Ok(o) => o,
             Err(e) => {
@@ -866,33 +885,18 @@ fn simulate(
             ));
             break;
         }
-        // (7.6)–(7.9): u = u_c + k·s + u_v, and the true τ* = M q̈_r + C q̇_r + g (true p) is
+        // (7.6)–(7.9): u = u_c + k·s + u_v, and the true τ* = M q̈_r + C q̇_r + g − τ_d (true p) is
         // within [|E| r̄]_i = k_i − ε_i of u_c = E r0 in the reaching phase (conventional law:
         // always)
         let reaching = !matches!(a.law, Law::GainShaped) || !o.sliding;
         if reaching && o.k.len() == 2 && o.uv.len() == 2 {
-            let e = [q[0] - a.qd(0, 0, t), q[1] - a.qd(1, 0, t)];
-            let de = [dq[0] - a.qd(0, 1, t), dq[1] - a.qd(1, 1, t)];
-            let dqr = [
-                a.qd(0, 1, t) - a.lambda[0] * e[0],
-                a.qd(1, 1, t) - a.lambda[1] * e[1],
-            ];
-            let ddqr = [
-                a.qd(0, 2, t) - a.lambda[0] * de[0],
-                a.qd(1, 2, t) - a.lambda[1] * de[1],
-            ];
-            let (mm, cc, gg) = a.model(&p, &q, &dq);
-            let mq = la::mat_vec(&mm, &ddqr);
-            let cq = la::mat_vec(&cc, &dqr);
-            let td = a.tau_d(t);
-            for i in 0..2 {
+            let tau_now = tau_star(t, &[q[0], q[1], dq[0], dq[1]]);
+            for (i, &tau) in tau_now.iter().enumerate() {
                 let sw = match a.law {
                     Law::Sat(phi) => -(o.sigma[i] / phi).clamp(-1.0, 1.0),
                     _ => -o.sigma[i].signum(),
                 };
                 let uc = o.u[i] - o.k[i] * sw - o.uv[i];
-                // the torque that holds σ̇ = 0 against the true plant and disturbance
-                let tau = mq[i] + cq[i] + gg[i] - td[i];
                 let slack = o.k[i] - a.eps[i];
                 if slack > 1e-6 {
                     // (a joint without uncertain terms has slack 0 and only rounding to compare)
@@ -954,24 +958,6 @@ fn simulate(
         for (km, kv) in k_max.iter_mut().zip(&o.k) {
             *km = km.max(*kv);
         }
-        let tau_star = |tt: f64, x: &[f64; 4]| -> Vec<f64> {
-            let (qq, dd) = ([x[0], x[1]], [x[2], x[3]]);
-            let de = [dd[0] - a.qd(0, 1, tt), dd[1] - a.qd(1, 1, tt)];
-            let e = [qq[0] - a.qd(0, 0, tt), qq[1] - a.qd(1, 0, tt)];
-            let dqr = [
-                a.qd(0, 1, tt) - a.lambda[0] * e[0],
-                a.qd(1, 1, tt) - a.lambda[1] * e[1],
-            ];
-            let ddqr = [
-                a.qd(0, 2, tt) - a.lambda[0] * de[0],
-                a.qd(1, 2, tt) - a.lambda[1] * de[1],
-            ];
-            let (mm, cc, gg) = a.model(&p, &qq, &dd);
-            let mq = la::mat_vec(&mm, &ddqr);
-            let cq = la::mat_vec(&cc, &dqr);
-            let td = a.tau_d(tt);
-            (0..2).map(|i| mq[i] + cq[i] + gg[i] - td[i]).collect()
-        };
         let tau_k = tau_star(t, &[q[0], q[1], dq[0], dq[1]]);
         for j in 0..sub {
             let tj = t + j as f64 * h;
