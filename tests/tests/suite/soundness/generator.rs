@@ -186,7 +186,8 @@ pub struct Case {
     pub scheme: Scheme,
 }
 
-fn num(v: f64) -> String {
+/// A number as description text (negative ones parenthesised).
+pub fn num(v: f64) -> String {
     if v < 0.0 {
         format!("({v:?})")
     } else {

@@ -6,34 +6,8 @@
 //! ½(PG1 + G1ᵀP) − P(B1B1ᵀ/r1 − C1C1ᵀ/(4ρ1²))P + I ⪯ 0, evaluated with the reported P at dense
 //! samples of the domain with C1(x) itself — not with the bound W the design used.
 
-use super::Rng;
+use super::{Entry, Rng};
 use smc_dsl::{compile_str, partial_report, CodegenOptions, DesignReport};
-
-/// One entry of C1: c·(1 + a·f(x)) with f one of 1 (constant), sin x11, cos x12.
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    c: f64,
-    a: f64,
-    f: usize,
-}
-
-impl Entry {
-    fn text(&self) -> String {
-        match self.f {
-            0 => format!("{}", self.c),
-            1 => format!("{}*(1 + {}*sin(x11))", self.c, self.a),
-            _ => format!("{}*(1 + {}*cos(x12))", self.c, self.a),
-        }
-    }
-    fn at(&self, x11: f64, x12: f64) -> f64 {
-        self.c
-            * match self.f {
-                0 => 1.0,
-                1 => 1.0 + self.a * x11.sin(),
-                _ => 1.0 + self.a * x12.cos(),
-            }
-    }
-}
 
 /// A random cascade.
 #[derive(Clone, Debug)]
@@ -69,7 +43,7 @@ impl Cascade {
 
     fn source(&self, rho1: f64) -> String {
         let [[g11, g12], [g21, g22]] = self.g;
-        let c = |i: usize, j: usize| self.c1[i][j].text();
+        let c = |i: usize, j: usize| self.c1[i][j].text(["x11", "x12"]);
         format!(
             "name: H, sample_time: 1e-3, states: [x11, x12, x2], input: u, \
              plant: {{ dot(x11) = {g11}*x11 + {g12}*x12 + {}*eta11 + {}*eta12, \

@@ -28,44 +28,11 @@
 //!   max(φ, Δ_k²/(2(T_s α σ_min(HB) − h_k))), so ‖σ_k‖ ≤ max_j [max(φ, R0_j) + Δ_j] for good.
 //!   (A run with T_s α σ_min(HB) ≤ h_k is counted as hold-dominated, not judged.)
 
+use super::generator::num;
 use super::linalg::{self as la, Mat};
-use super::Rng;
+use super::{Entry, Rng};
 use smc_dsl::interp::Interpreter;
 use smc_dsl::{compile_str, partial_report, CodegenOptions, Compiled, DesignReport};
-
-/// One entry of E(e): c·(1 + a·g(e)), g one of 1, sin e1, cos e2.
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    c: f64,
-    a: f64,
-    f: usize,
-}
-
-impl Entry {
-    fn text(&self) -> String {
-        match self.f {
-            0 => num(self.c),
-            1 => format!("{}*(1 + {}*sin(x1))", num(self.c), num(self.a)),
-            _ => format!("{}*(1 + {}*cos(x2))", num(self.c), num(self.a)),
-        }
-    }
-    fn at(&self, x: &[f64]) -> f64 {
-        self.c
-            * match self.f {
-                0 => 1.0,
-                1 => 1.0 + self.a * x[0].sin(),
-                _ => 1.0 + self.a * x[1].cos(),
-            }
-    }
-}
-
-fn num(v: f64) -> String {
-    if v < 0.0 {
-        format!("({v:?})")
-    } else {
-        format!("{v:?}")
-    }
-}
 
 fn round2(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
@@ -293,7 +260,7 @@ impl IntCase {
             }
             for (l, en) in self.e[i].iter().enumerate() {
                 if en.c != 0.0 {
-                    t.push(format!("{}*w{}", en.text(), l + 1));
+                    t.push(format!("{}*w{}", en.text(["x1", "x2"]), l + 1));
                 }
             }
             if t.is_empty() {
@@ -394,7 +361,7 @@ impl IntCase {
     fn e_at(&self, x: &[f64]) -> Mat {
         self.e
             .iter()
-            .map(|row| row.iter().map(|en| en.at(x)).collect())
+            .map(|row| row.iter().map(|en| en.at(x[0], x[1])).collect())
             .collect()
     }
 

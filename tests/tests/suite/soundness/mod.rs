@@ -56,6 +56,37 @@ impl Rng {
     }
 }
 
+/// A random coefficient c·(1 + a·f) with f one of 1, sin of the first variable, cos of the
+/// second: the entries of hinf's C1(x) and of integral's E(e).
+#[derive(Clone, Copy, Debug)]
+pub struct Entry {
+    pub c: f64,
+    pub a: f64,
+    pub f: usize,
+}
+
+impl Entry {
+    /// The entry in the description, in the variables `v`.
+    pub fn text(&self, v: [&str; 2]) -> String {
+        let (c, a) = (generator::num(self.c), generator::num(self.a));
+        match self.f {
+            0 => c,
+            1 => format!("{c}*(1 + {a}*sin({}))", v[0]),
+            _ => format!("{c}*(1 + {a}*cos({}))", v[1]),
+        }
+    }
+
+    /// Its value at (v0, v1).
+    pub fn at(&self, v0: f64, v1: f64) -> f64 {
+        self.c
+            * match self.f {
+                0 => 1.0,
+                1 => 1.0 + self.a * v0.sin(),
+                _ => 1.0 + self.a * v1.cos(),
+            }
+    }
+}
+
 /// The counters of a run.
 #[derive(Debug, Default)]
 struct Summary {

@@ -36,18 +36,11 @@
 //! it (‖σ‖ ≤ √(2V̄/λ_min) for good). Not judged when ε_min ≤ H; `sat` and the gain-shaped sliding
 //! phase (LPF1/LPF2) are only tested for finiteness after reaching.
 
+use super::generator::num;
 use super::linalg::{self as la, Mat};
 use super::Rng;
 use smc_dsl::interp::Interpreter;
 use smc_dsl::{compile_str, partial_report, CodegenOptions, Compiled, DesignReport};
-
-fn num(v: f64) -> String {
-    if v < 0.0 {
-        format!("({v:?})")
-    } else {
-        format!("{v:?}")
-    }
-}
 
 #[derive(Clone, Debug)]
 struct Param {
