@@ -89,45 +89,71 @@ fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
     Ok(())
 }
 
-/// Split off leading `#[doc = "…"]` attributes (`///` comments).
+/// Split off leading `#[doc = "…"]` attributes (`///` comments). Read token by token, never
+/// through `syn::Attribute`: that parses an attribute's value as a Rust expression, and syn's
+/// expression parser recurses without a limit (`#[a = || || || …]` overflowed the stack; found by
+/// the `parse` fuzz target).
 fn split_docs(tokens: TokenStream, diags: &mut Diagnostics) -> (Vec<String>, TokenStream) {
-    let parser = |input: ParseStream| -> syn::Result<(Vec<syn::Attribute>, TokenStream)> {
-        let attrs = input.call(syn::Attribute::parse_outer)?;
-        let rest: TokenStream = input.parse()?;
-        Ok((attrs, rest))
-    };
-    match parser.parse2(tokens.clone()) {
-        Ok((attrs, rest)) => {
-            let mut docs = Vec::new();
-            for a in attrs {
-                match doc_text(&a) {
+    let mut docs = Vec::new();
+    let mut it = tokens.into_iter().peekable();
+    let mut head = Vec::new();
+    while let Some(TokenTree::Punct(p)) = it.peek() {
+        if p.as_char() != '#' {
+            break;
+        }
+        let hash = it.next();
+        match it.next() {
+            Some(TokenTree::Group(g)) if g.delimiter() == proc_macro2::Delimiter::Bracket => {
+                match doc_text(g.stream()) {
                     Some(s) => docs.push(s),
-                    None => diags.push(syn::Error::new_spanned(
-                        &a,
-                        "only doc comments (`/// …`) may precede the entries of a controller",
-                    )),
+                    None => {
+                        let attr: TokenStream =
+                            hash.into_iter().chain([TokenTree::Group(g)]).collect();
+                        diags.push(syn::Error::new_spanned(
+                            attr,
+                            "only doc comments (`/// …`) may precede the entries of a controller",
+                        ));
+                    }
                 }
             }
-            (docs, rest)
+            // not an attribute: the entries' parser reports it
+            other => {
+                head.extend(hash);
+                head.extend(other);
+                break;
+            }
         }
-        Err(_) => (Vec::new(), tokens),
     }
+    (docs, head.into_iter().chain(it).collect())
 }
 
-fn doc_text(a: &syn::Attribute) -> Option<String> {
-    if !a.path().is_ident("doc") {
-        return None;
-    }
-    if let syn::Meta::NameValue(nv) = &a.meta {
-        if let syn::Expr::Lit(syn::ExprLit {
-            lit: syn::Lit::Str(s),
-            ..
-        }) = &nv.value
-        {
-            return Some(s.value().trim().to_string());
+/// The text of `doc = "…"` (the inside of a doc attribute's brackets), or `None`. Invisible
+/// groups (what `macro_rules!` wraps a forwarded `$meta` or `$lit` in) are looked through.
+fn doc_text(inside: TokenStream) -> Option<String> {
+    let mut tokens: Vec<TokenTree> = Vec::new();
+    let mut todo: Vec<TokenTree> = inside.into_iter().collect();
+    todo.reverse();
+    while let Some(t) = todo.pop() {
+        match t {
+            TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::None => {
+                // the doc attribute has three tokens: a deeper invisible nesting is not one
+                if tokens.len() + todo.len() > 8 {
+                    return None;
+                }
+                todo.extend(g.stream().into_iter().collect::<Vec<_>>().into_iter().rev());
+            }
+            t => tokens.push(t),
         }
     }
-    None
+    let [TokenTree::Ident(name), TokenTree::Punct(eq), TokenTree::Literal(lit)] = tokens.as_slice()
+    else {
+        return None;
+    };
+    if name != "doc" || eq.as_char() != '=' {
+        return None;
+    }
+    let s: syn::LitStr = syn::parse2(TokenTree::Literal(lit.clone()).into()).ok()?;
+    Some(s.value().trim().to_string())
 }
 
 /// Split a token stream at top-level commas.

@@ -60,18 +60,7 @@ fn the_cli_corpus_runs_check_gen_sim_without_a_panic() {
     replay("cli", |src| harness::cli_text(src, &file));
 }
 
-/// The stack the compiler gets where it runs for a user: rustc's compiler thread (8 MiB, which
-/// `controller!` expands on; the `smc` CLI's worker has 64 MiB). The test harness's own threads
-/// have 2 MiB, less than any real caller: the parse corpus's deepest inputs (hundreds of nested
-/// groups, which the parser refuses at `MAX_DEPTH`) need more than that in an unoptimised build.
-const COMPILER_STACK: usize = 8 << 20;
-
 #[test]
 fn the_parse_corpus_lowers_or_fails_with_messages() {
-    std::thread::Builder::new()
-        .stack_size(COMPILER_STACK)
-        .spawn(|| replay("parse", harness::parse_text))
-        .expect("a replay thread")
-        .join()
-        .expect("the replay");
+    replay("parse", harness::parse_text);
 }

@@ -354,6 +354,28 @@ fn deep_operator_chains_are_rejected() {
     let _ = no_panic_str(&with_reference(&e)).expect("no panic");
 }
 
+/// Found by the `parse` fuzz target: the leading attributes were parsed with `syn::Attribute`,
+/// whose value is a Rust expression, and syn's expression parser recursed once per `||` of
+/// `#[a = || || || …]` without a limit: a stack overflow (an abort, not even a panic) on any
+/// stack. Attributes are now read token by token; only `#[doc = "…"]` is accepted.
+#[test]
+fn a_hostile_attribute_is_an_error_not_a_stack_overflow() {
+    for bars in ["|| ".repeat(20_000), "|x| ".repeat(20_000)] {
+        let src = format!("#[a = {bars} 1] {}", with_reference("1 - sin(t)"));
+        let msg = rejected_quickly(&src, Duration::from_secs(5));
+        assert!(msg.contains("only doc comments"), "{msg}");
+    }
+    // doc comments still pass, and reach the generated type
+    let src = format!(
+        "/// A documented controller.\n{}",
+        with_reference("1 - sin(t)")
+    );
+    assert_eq!(
+        no_panic_str(&src).map(|e| e.map(|e| messages(&e))),
+        Ok(None)
+    );
+}
+
 #[test]
 fn huge_numbers_are_rejected() {
     for n in ["1e400", "1e309", "99999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999999"] {
