@@ -105,7 +105,7 @@ pub fn lower_str(src: &str) -> syn::Result<Model> {
 /// conditions fail (so `smc check` can show every check, not only the failure); `None` when the
 /// description does not get that far.
 pub fn partial_report(src: &str) -> Option<DesignReport> {
-    let tokens: TokenStream = src.parse().ok()?;
+    let tokens = tokenize(src).ok()?;
     let desc = syntax::parse_description(tokens).ok()?;
     let mut diags = diag::Diagnostics::new();
     let mut model = lower(&desc).ok()?;

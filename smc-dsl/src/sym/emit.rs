@@ -192,17 +192,7 @@ pub fn to_tokens(
             stack: vec![TokenStream::new()],
             errors: &mut errors,
         };
-        if !is_temp && temps.contains_key(&id) {
-            sink.piece(Piece::Leaf(id));
-        } else {
-            let _complete = print(
-                arena,
-                id,
-                Mode::Rust,
-                &|x| temps.contains_key(&x),
-                &mut sink,
-            );
-        }
+        sink.expr(id, !is_temp && temps.contains_key(&id));
         let expr = sink.finish();
         out.extend(quote!(let #name: #ty = #expr;));
     }
@@ -243,17 +233,7 @@ fn sin_cos_line(
         stack: vec![TokenStream::new()],
         errors,
     };
-    if temps.contains_key(&arg) || matches!(arena.node(arg).op, Op::Sym(_)) {
-        sink.piece(Piece::Leaf(arg));
-    } else {
-        let _complete = print(
-            arena,
-            arg,
-            Mode::Rust,
-            &|x| temps.contains_key(&x),
-            &mut sink,
-        );
-    }
+    sink.expr(arg, temps.contains_key(&arg));
     let ty = sink.ty();
     let arg = sink.finish();
     Some(Some(
@@ -302,6 +282,23 @@ impl Tokens<'_> {
 
     fn punct(&mut self, c: char) {
         self.push(Punct::new(c, Spacing::Alone));
+    }
+
+    /// Print node `id`: by its temporary's name when `by_name`, else as an expression whose
+    /// temporaries appear by name.
+    fn expr(&mut self, id: Id, by_name: bool) {
+        if by_name {
+            self.piece(Piece::Leaf(id));
+        } else {
+            let temps = self.temps;
+            let _complete = print(
+                self.arena,
+                id,
+                Mode::Rust,
+                &|x| temps.contains_key(&x),
+                self,
+            );
+        }
     }
 
     fn finish(mut self) -> TokenStream {

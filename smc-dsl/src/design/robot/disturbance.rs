@@ -47,43 +47,47 @@ pub fn torque_bounds(
         .into_iter()
         .map(|(s, v)| (s, m.arena.num(v)))
         .collect();
-    let mut out = Vec::new();
+    let boxes: Vec<(Id, Interval)> = m.params.iter().map(|p| (p.sym.id, p.interval)).collect();
+    let zero = m.arena.num(0.0);
+    // each uncertainty's (β, β̇) once, so its errors are reported once however many joints it
+    // acts on (lowering has refused an uncertainty that acts on none)
     let mut ok = true;
+    let mut declared = Vec::new();
+    for j in 0..m.uncertainties.len() {
+        let b = uncertainty_bound(m, j, false, &nominal, diags);
+        let r = if need_rate {
+            uncertainty_bound(m, j, true, &nominal, diags)
+        } else {
+            Some(zero)
+        };
+        ok &= b.is_some() && r.is_some();
+        declared.push(b.zip(r));
+    }
+    let mut out = Vec::new();
     for (i, &tau) in torques.iter().enumerate() {
-        let mut bound = m.arena.num(0.0);
-        let mut rate = m.arena.num(0.0);
-        for j in 0..m.uncertainties.len() {
-            let w = m.uncertainties[j].sym.clone();
-            if !m.arena.depends_on(tau, w.id) {
+        let at = spans.get(i).copied().unwrap_or(m.plant_span);
+        let (mut bound, mut rate) = (zero, zero);
+        for (j, w) in declared.iter().enumerate() {
+            let sym = m.uncertainties[j].sym.id;
+            if !m.arena.depends_on(tau, sym) {
                 continue;
             }
-            let at = spans.get(i).copied().unwrap_or(m.plant_span);
-            let Some(c) = coefficient(m, tau, w.id, at, diags) else {
+            let Some(c) = coefficient(m, tau, sym, &boxes, at, diags) else {
                 ok = false;
                 continue;
             };
-            let c = m.arena.num(c);
-            match uncertainty_bound(m, j, false, &nominal, diags) {
-                Some(b) => {
-                    let t = m.arena.mul(c, b);
-                    bound = m.arena.add(bound, t);
-                }
-                None => ok = false,
-            }
-            if need_rate {
-                match uncertainty_bound(m, j, true, &nominal, diags) {
-                    Some(b) => {
-                        let t = m.arena.mul(c, b);
-                        rate = m.arena.add(rate, t);
-                    }
-                    None => ok = false,
-                }
+            if let Some((b, r)) = *w {
+                let c = m.arena.num(c);
+                let cb = m.arena.mul(c, b);
+                bound = m.arena.add(bound, cb);
+                let cr = m.arena.mul(c, r);
+                rate = m.arena.add(rate, cr);
             }
         }
-        if let (true, Some(rest)) = (ok, offset(m, tau)) {
+        if let (true, Some(rest)) = (ok, offset(m, tau, &boxes)) {
             let text = m.arena.display(tau);
             diags.error(
-                spans.get(i).copied().unwrap_or(m.plant_span),
+                at,
                 format!("the disturbance torque of joint {} (`{text}`) is not linear in the uncertainties: with every uncertainty at 0 it is `{rest}`, not 0; a known torque belongs in `g`, an unknown one is a declared uncertainty times a coefficient", i + 1),
             );
             ok = false;
@@ -102,6 +106,7 @@ fn coefficient(
     m: &mut Model,
     tau: Id,
     w: Id,
+    boxes: &[(Id, Interval)],
     at: SpanRange,
     diags: &mut Diagnostics,
 ) -> Option<f64> {
@@ -122,7 +127,6 @@ fn coefficient(
         not_linear(m, diags);
         return None;
     }
-    let boxes: Vec<(Id, Interval)> = m.params.iter().map(|p| (p.sym.id, p.interval)).collect();
     let iv = m
         .arena
         .eval_interval(c, &|s| boxes.iter().find(|b| b.0 == s).map(|b| b.1))
@@ -136,14 +140,13 @@ fn coefficient(
 }
 
 /// τ(w = 0) as text when it is not 0 over the parameter box (a known torque in the entry).
-fn offset(m: &mut Model, tau: Id) -> Option<String> {
+fn offset(m: &mut Model, tau: Id, boxes: &[(Id, Interval)]) -> Option<String> {
     let zero = m.arena.num(0.0);
     let map: Vec<(Id, Id)> = m.uncertainties.iter().map(|u| (u.sym.id, zero)).collect();
     let Ok(rest) = m.arena.substitute(tau, &map) else {
         return Some(m.arena.display(tau));
     };
     let rest = m.arena.simplify(rest).map_or(rest, |r| r.0);
-    let boxes: Vec<(Id, Interval)> = m.params.iter().map(|p| (p.sym.id, p.interval)).collect();
     let zero_over_box = m
         .arena
         .eval_interval(rest, &|s| boxes.iter().find(|b| b.0 == s).map(|b| b.1))
