@@ -11,5 +11,9 @@ pub mod ch5;
 #[allow(deprecated)]
 pub mod ch6;
 pub mod ch7;
+// §9.4 shows designs with predicted limit cycles on purpose (`limit_cycles: report`): their soft
+// findings' `deprecated` warnings are acknowledged here; each `REPORT` lists them.
+#[allow(deprecated)]
+pub mod ch9;
 pub mod report;
 pub mod run;

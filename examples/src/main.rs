@@ -186,6 +186,24 @@ fn main() {
             if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
         );
     }
+    eprint!("chapter 9: simulating the DC servo (6 runs on the fifth-order truth) … ");
+    let _ = std::io::stderr().flush();
+    let runs9 = smc_examples::ch9::run_all();
+    eprintln!("done");
+    for r in &runs9 {
+        let p = r.predicted();
+        println!(
+            "ch9  {:<17} {:<38} σ oscillation A={:<8.4} ω={:<8.1} predicted A={:<8} ω={:<8} σ offset={:<8.4} hard checks: {}",
+            r.name,
+            r.label,
+            r.measured.amplitude,
+            r.measured.omega,
+            p.map_or("none".into(), |p| format!("{:.4}", p.0)),
+            p.map_or("-".into(), |p| format!("{:.1}", p.1)),
+            r.measured.mean,
+            if r.report.hard_checks_pass() { "pass" } else { "FAIL" }
+        );
+    }
     let sections = vec![
         smc_examples::ch2::section::section(&runs2),
         smc_examples::ch3::section::section(&runs3),
@@ -193,6 +211,7 @@ fn main() {
         smc_examples::ch5::section::section(&runs5),
         smc_examples::ch6::section::section(&runs),
         smc_examples::ch7::section::section(&runs7),
+        smc_examples::ch9::section::section(&runs9),
     ];
     let dir = out_dir();
     match smc_examples::report::write(&dir, &sections) {

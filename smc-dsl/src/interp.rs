@@ -90,6 +90,8 @@ pub struct Interpreter {
     model: Model,
     machine: machine::Machine,
     truth: Truth,
+    /// What the controller reads of the truth state when `unmodelled:` declares sensors.
+    measured: Option<Vec<crate::sym::Id>>,
 }
 
 impl Interpreter {
@@ -99,10 +101,17 @@ impl Interpreter {
         let machine = machine::Machine::new(c.design.program.clone(), model.arena.clone())
             .map_err(|e| InterpError::Eval(e.to_string()))?;
         let truth = Truth::new(&mut model)?;
+        let measured = match (&model.unmodelled, model.simulate.clone()) {
+            (Some(_), Some(spec)) => Some(
+                crate::codegen::sim::true_measure(&mut model, &spec).map_err(InterpError::Eval)?,
+            ),
+            _ => None,
+        };
         Ok(Interpreter {
             model,
             machine,
             truth,
+            measured,
         })
     }
 
@@ -119,6 +128,26 @@ impl Interpreter {
     /// Number of states (2n for a robot of n joints: q then q̇).
     pub fn states(&self) -> usize {
         self.model.states.len()
+    }
+
+    /// Number of states of the simulation truth: [`states`](Self::states) plus the states of
+    /// the `unmodelled:` blocks (actuator, then sensors), which start at rest.
+    pub fn truth_states(&self) -> usize {
+        self.states()
+            + self
+                .model
+                .unmodelled
+                .as_ref()
+                .map_or(0, |u| u.states().count())
+    }
+
+    /// What the controller measures of a truth state `x` ([`truth_states`](Self::truth_states)
+    /// long): the sensor outputs of `unmodelled:`, the plant states themselves otherwise.
+    pub fn measure(&self, t: f64, x: &[f64]) -> Result<Vec<f64>, InterpError> {
+        match &self.measured {
+            Some(ids) => truth::eval_at(&self.model, ids, t, x, &[], None),
+            None => Ok(x.iter().take(self.states()).copied().collect()),
+        }
     }
 
     /// Sample time T_s.
@@ -276,8 +305,14 @@ impl Interpreter {
         u: &[f64],
         out: &mut [f64],
     ) -> Result<(), InterpError> {
-        self.check_len(x)?;
-        self.check_len(out)?;
+        for v in [x, &*out] {
+            if v.len() != self.truth_states() {
+                return Err(InterpError::Dimension {
+                    expected: self.truth_states(),
+                    got: v.len(),
+                });
+            }
+        }
         if u.len() != self.model.inputs.len() {
             return Err(InterpError::Eval(format!(
                 "expected {} inputs, got {}",

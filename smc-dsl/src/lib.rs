@@ -30,6 +30,8 @@ pub use codegen::CodegenOptions;
 /// The thesis' Riccati inequalities (3.25)/(4.15) as CARE and LMI problems (what the `hinf` and
 /// `integral` designs solve), for reproducing a printed P by hand.
 pub use design::common::riccati;
+/// The limit-cycle analysis of chapter 9 (the loop family, for Nyquist plots of a design).
+pub use design::limit_cycle;
 pub use design::{Check, CheckKind, Design, DesignReport, Designed, Relation, Severity};
 pub use ir::{Model, Scalar};
 

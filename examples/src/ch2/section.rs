@@ -172,7 +172,7 @@ pub fn section(runs: &[Ch2Run]) -> Section<'_> {
             .into(),
         designs: runs
             .iter()
-            .map(|r| DesignEntry { label: r.report.scheme.to_string(), report: r.report, run: Some(&r.run), matrices: Vec::new() })
+            .map(|r| DesignEntry { label: r.report.scheme.to_string(), report: r.report, run: Some(&r.run), matrices: Vec::new(), measured: Vec::new() })
             .collect(),
         plots,
         findings,

@@ -119,6 +119,7 @@ pub fn section(runs: &[Ch3Run]) -> Section<'_> {
                 report: rep,
                 run: None,
                 matrices: vec![("P".into(), p.iter().map(|row| row.to_vec()).collect())],
+                measured: Vec::new(),
             }
         })
         .collect();

@@ -140,6 +140,7 @@ pub fn parts(r: &Ex2Runs) -> (Vec<(String, String)>, Vec<String>, DesignEntry<'s
             "P̂(x11 = 0)".into(),
             vec![vec![pm[0], pm[1]], vec![pm[1], pm[2]]],
         )],
+        measured: Vec::new(),
     };
     (plots, findings, entry)
 }

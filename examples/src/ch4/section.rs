@@ -136,6 +136,7 @@ pub fn section(runs: &[Ch4Run]) -> Section<'_> {
                 report: r.report,
                 run: None,
                 matrices: Vec::new(),
+                measured: Vec::new(),
             })
             .collect(),
         plots,

@@ -93,6 +93,7 @@ pub fn section(runs: &[Ch5Run]) -> Section<'_> {
                 report: r.report,
                 run: Some(&r.run),
                 matrices: Vec::new(),
+                measured: Vec::new(),
             })
             .collect(),
         plots,

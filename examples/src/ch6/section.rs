@@ -175,7 +175,7 @@ pub fn section(runs: &[Ch6Run]) -> Section<'_> {
             .into(),
         designs: runs
             .iter()
-            .map(|r| DesignEntry { label: r.case.to_string(), report: r.report, run: Some(&r.run), matrices: Vec::new() })
+            .map(|r| DesignEntry { label: r.case.to_string(), report: r.report, run: Some(&r.run), matrices: Vec::new(), measured: Vec::new() })
             .collect(),
         plots,
         findings,

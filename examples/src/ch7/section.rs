@@ -207,6 +207,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
         report,
         run: None,
         matrices: Vec::new(),
+        measured: Vec::new(),
     };
     Section {
         chapter: 7,

@@ -19,6 +19,9 @@ pub struct DesignEntry<'a> {
     pub run: Option<&'a Run>,
     /// Solved matrices, by name.
     pub matrices: Vec<(String, Vec<Vec<f64>>)>,
+    /// Quantities measured in the run beside the design's predictions (e.g. a limit cycle's
+    /// amplitude and frequency, chapter 9), by name.
+    pub measured: Vec<(String, f64)>,
 }
 
 /// One chapter's section.
@@ -93,6 +96,11 @@ pub fn design_json(d: &DesignEntry, chapter: u32) -> Value {
         .iter()
         .map(|x| (x.name.to_string(), num(x.value)))
         .collect();
+    let measured: serde_json::Map<String, Value> = d
+        .measured
+        .iter()
+        .map(|(n, v)| (n.clone(), num(*v)))
+        .collect();
     let metrics = d.run.map_or(Value::Null, |run| {
         let m = &run.metrics;
         json!({
@@ -114,6 +122,7 @@ pub fn design_json(d: &DesignEntry, chapter: u32) -> Value {
     json!({
         "name": r.name, "label": d.label, "chapter": chapter, "scheme_chapter": r.chapter, "scheme": r.scheme,
         "checks": checks, "derived": derived, "matrices": matrices, "metrics": metrics,
+        "measured": measured,
     })
 }
 

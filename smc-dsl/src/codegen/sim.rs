@@ -7,9 +7,37 @@ use crate::sym::Id;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-/// The plant right-hand side with true parameters and the disturbance `dist` substituted.
+/// The plant right-hand side with true parameters and the disturbance `dist` substituted; with
+/// `unmodelled:` blocks, the augmented truth (the actuator between u and the plant, then every
+/// block state's ż, [`Unmodelled::augment`](crate::ir::unmodelled::Unmodelled::augment)).
 pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>, String> {
+    let rhs = truth_rhs(m).0;
+    substitute_truth(m, spec, dist, &rhs)
+}
+
+/// What the controller measures of the truth, per plant state, true parameters substituted:
+/// the sensor outputs of `unmodelled:` blocks, else the states themselves.
+pub fn true_measure(m: &mut Model, spec: &SimSpec) -> Result<Vec<Id>, String> {
+    let measured = truth_rhs(m).1;
+    substitute_truth(m, spec, &spec.disturbance, &measured)
+}
+
+/// (augmented rhs, measured states) in the model's symbols.
+fn truth_rhs(m: &mut Model) -> (Vec<Id>, Vec<Id>) {
     let rhs = m.rhs().to_vec();
+    let states: Vec<Id> = m.states.iter().take(rhs.len()).map(|s| s.id).collect();
+    match (&m.unmodelled, m.inputs.first()) {
+        (Some(um), Some(u)) => um.augment(&mut m.arena, &rhs, &states, u.id),
+        _ => (rhs, states),
+    }
+}
+
+fn substitute_truth(
+    m: &mut Model,
+    spec: &SimSpec,
+    dist: &[Id],
+    rhs: &[Id],
+) -> Result<Vec<Id>, String> {
     let a = &mut m.arena;
     let mut sub: Vec<(Id, Id)> = m
         .params
@@ -24,7 +52,7 @@ pub fn true_plant(m: &mut Model, spec: &SimSpec, dist: &[Id]) -> Result<Vec<Id>,
             .map(|(w, d)| (w.sym.id, *d)),
     );
     let mut out = Vec::new();
-    for &r in &rhs {
+    for &r in rhs {
         // the disturbance itself may use parameters: substitute twice
         let once = a.substitute(r, &sub).map_err(|e| e.to_string())?;
         out.push(a.substitute(once, &sub).map_err(|e| e.to_string())?);
@@ -103,6 +131,15 @@ fn disturbance_fn(
 pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String> {
     let mut m = m.clone();
     let name = crate::codegen::print::name_ident(&m.name);
+    let n_plant = m.states.len();
+    let measured = match m.unmodelled.is_some() {
+        true => Some(true_measure(&mut m, spec)?),
+        false => None,
+    };
+    // the truth's state: the plant's, then the blocks' of `unmodelled:` (initially at rest)
+    if let Some(um) = m.unmodelled.clone() {
+        m.states.extend(um.states().cloned());
+    }
     let n = proc_macro2::Literal::usize_unsuffixed(m.states.len());
     let s = Scalar::F64;
     let input = m
@@ -171,7 +208,17 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
         let at = lit(smc_runtime::time::onset(sg.at, m.sample_time), s)?;
         chain = quote!(if t >= #at { #b [#(#dx),*] } else #chain);
     }
-    let x0 = spec.x0.iter().map(|v| f64_tokens(*v));
+    let x0 = spec
+        .x0
+        .iter()
+        .copied()
+        .chain(std::iter::repeat(0.0))
+        .take(m.states.len())
+        .map(f64_tokens);
+    let measure_fn = match &measured {
+        Some(y) => measure_fn(&m, y, n_plant)?,
+        None => TokenStream::new(),
+    };
     let t_end = f64_tokens(spec.t_end);
     let sub = spec.substeps;
     let band = match spec.band {
@@ -213,6 +260,34 @@ pub fn simulation_truth(m: &Model, spec: &SimSpec) -> Result<TokenStream, String
             }
 
             #dist_fn
+
+            #measure_fn
+        }
+    })
+}
+
+/// `pub fn sim_measure(x) -> [f64; n]`: what the controller reads of the truth state (the
+/// sensors of `unmodelled:`), so a runner feeds it instead of the plant state.
+fn measure_fn(m: &Model, measured: &[Id], n_plant: usize) -> Result<TokenStream, String> {
+    let (bind, leaves) = state_bindings(m, measured);
+    let outs: Vec<(String, Id)> = measured
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| (format!("__y{i}"), e))
+        .collect();
+    let body = emit_block(m, &outs, Scalar::F64, &leaves)?;
+    let ys: Vec<_> = (0..measured.len())
+        .map(|i| format_ident!("__y{i}"))
+        .collect();
+    let na = proc_macro2::Literal::usize_unsuffixed(m.states.len());
+    let np = proc_macro2::Literal::usize_unsuffixed(n_plant);
+    Ok(quote! {
+        /// What the controller measures of the truth state `[plant states, block states]`: the
+        /// outputs of the declared sensors (unmodelled dynamics), the states themselves elsewhere.
+        pub fn sim_measure(x: &[f64; #na]) -> [f64; #np] {
+            #bind
+            #body
+            [#(#ys),*]
         }
     })
 }

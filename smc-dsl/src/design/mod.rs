@@ -8,6 +8,7 @@ pub mod hinf;
 pub mod hurwitz;
 pub mod integral;
 pub mod jacobian_hull;
+pub mod limit_cycle;
 pub mod nussbaum;
 pub mod options;
 pub mod robot;
@@ -67,6 +68,9 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
         diags.error(m.span, format!("deriving the control law: {e}"));
         return None;
     }
+    if m.unmodelled.is_some() {
+        unmodelled_analysis(m, &mut d, diags)?;
+    }
     // Shared by every scheme: the law the program evaluates is defined over the domain.
     let defined = common::defined::check(m, &d.program);
     d.report.checks.push(defined);
@@ -80,4 +84,40 @@ pub fn design(m: &mut Model, diags: &mut Diagnostics) -> Option<Designed> {
         );
     }
     Some(d)
+}
+
+/// The limit-cycle analysis of chapter 9 for a design whose model declares `unmodelled:`: the
+/// scheme contributes its switching loop, the shared service its checks.
+fn unmodelled_analysis(m: &mut Model, d: &mut Designed, diags: &mut Diagnostics) -> Option<()> {
+    let span = m.unmodelled.as_ref().map_or(m.span, |u| u.span);
+    let lp = match &d.detail {
+        Design::Classic(c) => c.switching_loop.clone(),
+        _ => None,
+    };
+    let Some(lp) = lp else {
+        diags.error(
+            span,
+            format!(
+                "`unmodelled` dynamics are analysed for a law that is one switching function on a linear surface (`scheme: classic` with σ linear in the errors); scheme `{}` is not",
+                m.scheme.name
+            ),
+        );
+        return None;
+    };
+    match limit_cycle::analyse(m, &lp) {
+        Ok(a) => {
+            d.report.chapter = 9;
+            d.report.checks.extend(a.checks);
+            d.report.derived.extend(a.derived);
+            d.report.laws.extend(a.laws);
+            Some(())
+        }
+        Err(e) => {
+            diags.error(
+                span,
+                format!("the limit-cycle analysis of `unmodelled`: {e}"),
+            );
+            None
+        }
+    }
 }

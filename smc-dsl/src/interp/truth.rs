@@ -220,7 +220,9 @@ pub(crate) fn eval_at(
         if let Some(i) = m.inputs.iter().position(|s| s.id == id) {
             return Some(u.get(i).copied().unwrap_or(0.0));
         }
-        if let Some(i) = m.states.iter().position(|s| s.id == id) {
+        // the truth's state: the plant's, then the `unmodelled:` blocks'
+        let blocks = m.unmodelled.iter().flat_map(|u| u.states());
+        if let Some(i) = m.states.iter().chain(blocks).position(|s| s.id == id) {
             return x.get(i).copied();
         }
         let i = m.params.iter().position(|p| p.sym.id == id)?;

@@ -3,6 +3,7 @@
 pub mod lower;
 pub mod model;
 pub mod names;
+pub mod unmodelled;
 
 pub use lower::lower;
 pub use lower::lower_robot;

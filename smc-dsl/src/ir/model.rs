@@ -235,6 +235,8 @@ pub struct Model {
     pub domain: Vec<(Id, Interval)>,
     /// Simulation truth.
     pub simulate: Option<SimSpec>,
+    /// Unmodelled dynamics around the design model (chapter 9), if declared.
+    pub unmodelled: Option<super::unmodelled::Unmodelled>,
     /// The span of the whole description (for errors about missing entries).
     pub span: SpanRange,
 }

@@ -165,6 +165,9 @@ pub enum Item {
     Domain(Vec<ParamDecl>),
     /// `robot: { q: […], M: […], … }` or `robot: planar_revolute { … }` (chapter 7, robot form).
     Robot(OptValue),
+    /// `unmodelled: { actuator: tf([…], […]), sensors: { x1: lag { … } }, delay: sampling }`
+    /// (chapter 9: linear blocks between the controller and the plant the design ignores).
+    Unmodelled(OptValue),
 }
 
 /// A top-level item with the span of its key.

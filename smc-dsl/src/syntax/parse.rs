@@ -25,6 +25,7 @@ pub const KEYS: &[&str] = &[
     "simulate",
     "domain",
     "robot",
+    "unmodelled",
 ];
 
 /// Parse a whole description from tokens. Every entry is parsed independently and all errors
@@ -213,6 +214,7 @@ fn parse_entry(input: ParseStream) -> syn::Result<Entry> {
         }
         "simulate" => Item::Simulate(parse_braced(input, parse_opt)?),
         "robot" => Item::Robot(parse_opt_value(input)?),
+        "unmodelled" => Item::Unmodelled(parse_opt_value(input)?),
         _ => {
             return Err(syn::Error::new(
                 key.span(),

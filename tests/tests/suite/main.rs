@@ -18,6 +18,7 @@ mod ch5_thesis;
 mod ch6_thesis;
 mod ch7_codegen;
 mod ch7_thesis;
+mod ch9_thesis;
 mod cli_commands;
 mod cli_common;
 mod cli_hostile;

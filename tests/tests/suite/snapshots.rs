@@ -226,3 +226,23 @@ fn ch4_nonlinear_generated_code() {
         }
     }
 }
+
+#[test]
+fn ch9_generated_code() {
+    assert_eq!(
+        smc_examples::ch9::SOURCES.len(),
+        6,
+        "every §9.4 controller is listed"
+    );
+    // the controllers differ in constants only; the two shapes are the delay-only loop (no
+    // blocks: `sim_measure` is the identity) and the one with the actuator and both sensors
+    for &(name, source) in smc_examples::ch9::SOURCES {
+        if name != "ServoSign" && name != "ServoNew03" {
+            continue;
+        }
+        for (scalar, tag) in [(Scalar::F32, "f32"), (Scalar::F64, "f64")] {
+            let code = generated(source, scalar);
+            insta::assert_snapshot!(format!("{name}_{tag}"), code);
+        }
+    }
+}

@@ -58,15 +58,25 @@ fn run_nm<const N: usize, const M: usize>(
     cfg: &SimConfig<N, M>,
     mcfg: MetricsConfig,
 ) -> Result<Trace, String> {
-    let x0: [f64; N] = x0
-        .try_into()
-        .map_err(|_| format!("`x0` has {} entries, the model {N} states", x0.len()))?;
+    // the truth's state: the plant's, then the `unmodelled:` blocks' (at rest)
+    let n = ip.states();
+    if x0.len() != n {
+        return Err(format!(
+            "`x0` has {} entries, the model {n} states",
+            x0.len()
+        ));
+    }
+    let mut x0_truth = [0.0; N];
+    x0_truth[..n].copy_from_slice(x0);
+    let x0 = x0_truth;
     // evaluate once up front so a broken model is an error, not a silent NaN run
     let mut probe = [0.0; N];
     ip.plant_vec(0.0, &x0, &[0.0; M], &mut probe)
         .map_err(|e| e.to_string())?;
-    ip.control_vec(0.0, &x0).map_err(|e| e.to_string())?;
-    ip.tracking_error(0.0, &x0).map_err(|e| e.to_string())?;
+    let y0 = ip.measure(0.0, &x0).map_err(|e| e.to_string())?;
+    ip.control_vec(0.0, &y0).map_err(|e| e.to_string())?;
+    ip.tracking_error(0.0, &x0[..n])
+        .map_err(|e| e.to_string())?;
     let plant = FnPlant(|t: f64, x: &[f64; N], u: &[f64; M], out: &mut [f64; N]| {
         if ip.plant_vec(t, x, u, out).is_err() {
             out.fill(f64::NAN);
@@ -79,11 +89,12 @@ fn run_nm<const N: usize, const M: usize>(
     // the tracking error is read before the step, against the reference at t_k
     let controller = |t: f64, _k: u64, y: &[f64; N]| -> [f64; M] {
         let mut c = ctl.borrow_mut();
-        last_error.set(c.tracking_error(t, y).unwrap_or(f64::NAN));
+        last_error.set(c.tracking_error(t, &y[..n]).unwrap_or(f64::NAN));
         let mut u = [0.0; M];
         let mut s = [f64::NAN; M];
+        let meas = c.measure(t, y).unwrap_or_else(|_| vec![f64::NAN; n]);
         // a fault sample outputs u = 0 (as the generated controller does), σ is then unknown
-        match c.step_vec(t, y) {
+        match c.step_vec(t, &meas) {
             Ok(o) if !o.fault => {
                 for j in 0..M {
                     u[j] = o.u.get(j).copied().unwrap_or(f64::NAN);
@@ -164,7 +175,7 @@ pub(super) fn run(
     mcfg: MetricsConfig,
 ) -> Result<Trace, String> {
     let ts = ip.sample_time();
-    dispatch!(ip.states(), ip.inputs(), ip, x0, ts, t_end, substeps, mcfg;
+    dispatch!(ip.truth_states(), ip.inputs(), ip, x0, ts, t_end, substeps, mcfg;
         (1, 1) (2, 1) (3, 1) (4, 1) (5, 1) (6, 1) (7, 1) (8, 1)
         (2, 2) (3, 2) (4, 2) (5, 2) (6, 2) (7, 2) (8, 2)
         (3, 3) (4, 3) (5, 3) (6, 3) (7, 3) (8, 3)

@@ -5,6 +5,7 @@
 
 use super::checks::{Check, CheckKind, Derived, DesignReport};
 use super::common::bounds::{self, BoxedDynamics};
+use super::limit_cycle::SwitchingLoop;
 use super::scheme::{Design, Designed, PlantForm, Scheme};
 use super::smoothing::{smoothing_checks, Switching};
 use crate::diag::{Diagnostics, SpanRange};
@@ -30,6 +31,8 @@ pub struct ClassicDesign {
     pub gain: Id,
     /// The switching function.
     pub switching: Switching,
+    /// The loop the limit-cycle analysis studies (a linear surface only).
+    pub switching_loop: Option<SwitchingLoop>,
 }
 
 /// Classic SMC with a switching function (chapter 6).
@@ -360,7 +363,11 @@ pub fn design_classic(
     let scheme_span = m.scheme.span;
     let (switching, sw_span) = (opts.switching, opts.switching_span);
     let dynamics = surface_dynamics(m, diags)?;
-    let u_c = compensation(m, &dynamics);
+    let u_c = if opts.compensation {
+        compensation(m, &dynamics)
+    } else {
+        m.arena.num(0.0)
+    };
     let rho = match bounds::rho_range(m, &dynamics.boxed) {
         Ok(r) => r,
         Err(msg) => {
@@ -404,7 +411,7 @@ pub fn design_classic(
             .id("reaching.gain")
             .remedy(super::smoothing::GAIN_REMEDY)
             .reference("(6.2), Assumption 6.1: k = β + ε, ε > 0")
-            .statement(&reaching_statement(m, &eff))
+            .statement(&reaching_statement(m, &eff, u_c))
             .kind(beta_kind)
             .hard()
             .span(opts.gain_span),
@@ -477,6 +484,13 @@ pub fn design_classic(
             u_c,
             gain,
             switching,
+            switching_loop: dynamics.linear_coeffs.clone().map(|sigma| SwitchingLoop {
+                sigma,
+                compensation: u_c,
+                k,
+                switching,
+                span: sw_span,
+            }),
         }),
     })
 }
@@ -514,10 +528,13 @@ fn rho_check(rho: &bounds::RhoRange, span: SpanRange) -> Check {
 
 /// What `reaching.gain` bounds: with u_c at the nominal p̂, σ̇ = ρ(p)(−k·s(σ) + η_eff)
 /// ([`bounds`]), so k > sup |η_eff| over the domain × box × t makes σσ̇ < 0 outside the layer.
-fn reaching_statement(m: &Model, eff: &bounds::Effective) -> String {
+fn reaching_statement(m: &Model, eff: &bounds::Effective, u_c: Id) -> String {
     let mut s = "switching gain k exceeds β = sup |Σ c_j(p)·η_j".to_string();
     if eff.mismatch.is_some() {
         s.push_str(" + u_c(p̂) − u_c(p)");
+    }
+    if m.arena.as_const(u_c) == Some(0.0) {
+        s.push_str(" (no compensation in the law: u_c(p̂) = 0, so the term is θ(p)/ρ(p))");
     }
     s.push_str(
         "| over the domain × parameter box × t (σσ̇ ≤ −(k − β)|σ|·ρ(p) outside the boundary layer)",

@@ -25,6 +25,9 @@ pub struct ClassicOptions {
     pub gain: Gain,
     /// Where the gain (`k` or `eps`) was written.
     pub gain_span: SpanRange,
+    /// Whether the law adds the compensation u_c = −θ/ρ (2.3) (`compensation: none` gives the
+    /// pure switching law u = −k·s(σ) of (9.10), whose gain must then dominate θ/ρ too).
+    pub compensation: bool,
 }
 
 /// Parse `classic`'s option block.
@@ -33,6 +36,18 @@ pub fn parse(o: &Options<'_>, m: &Model, diags: &mut Diagnostics) -> Option<Clas
     let switching = parse_switching(o.get("switching"), at, diags);
     let k = o.optional_positive("k", diags);
     let eps = o.optional_positive("eps", diags);
+    let compensation = match o.get("compensation").map(|c| &c.value) {
+        None => true,
+        Some(crate::ir::OptionValue::Name(n)) if n == "none" => false,
+        Some(crate::ir::OptionValue::Name(n)) if n == "full" => true,
+        Some(_) => {
+            diags.error(
+                o.span_of("compensation"),
+                "`compensation` is `full` (u = u_c − k·s(σ), the default) or `none` (u = −k·s(σ), thesis (9.10))",
+            );
+            return None;
+        }
+    };
     let (switching, switching_span) = switching?;
     let (gain, gain_span) = match (k, eps) {
         (Some(k), None) => (Gain::K(k), o.span_of("k")),
@@ -54,5 +69,6 @@ pub fn parse(o: &Options<'_>, m: &Model, diags: &mut Diagnostics) -> Option<Clas
         switching_span,
         gain,
         gain_span,
+        compensation,
     })
 }

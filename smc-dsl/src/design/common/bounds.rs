@@ -355,7 +355,9 @@ pub fn effective_bound(
     let ps = interval_params(m);
     let a = &mut m.arena;
     let uses_box = |a: &Arena, e: Id| ps.iter().any(|&p| a.depends_on(e, p));
-    let mismatch = if uses_box(a, d.theta) || uses_box(a, d.rho) {
+    // without a compensation in the law (u_c = 0) the switching term must dominate θ/ρ itself
+    let uncompensated = a.as_const(u_c) == Some(0.0);
+    let mismatch = if uses_box(a, d.theta) || uses_box(a, d.rho) || uncompensated {
         let q = a.div(d.theta, d.rho);
         // u_c(p̂) − u_c(p) = u_c(p̂) + θ(p)/ρ(p)
         let s = a.add(u_c, q);

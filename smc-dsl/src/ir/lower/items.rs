@@ -656,10 +656,10 @@ impl Cx {
                     } else if let Some(i) = params.iter().position(|p| p.sym.name == k) {
                         if let Some(v) = self.constant(e, "a true parameter value") {
                             let iv = params[i].interval;
-                            if !iv.contains(v) {
-                                self.diags.error(e.span, format!("true value {v} of `{k}` is outside its declared interval [{}, {}]; the design only covers the interval", iv.lo, iv.hi));
+                            match super::in_interval(iv, v) {
+                                Some(v) => spec.params[i] = v,
+                                None => self.diags.error(e.span, format!("true value {v} of `{k}` is outside its declared interval [{}, {}]; the design only covers the interval", iv.lo, iv.hi)),
                             }
-                            spec.params[i] = v;
                         }
                     } else {
                         self.diags.error(o.span, format!("unknown simulation setting `{k}`; expected x0, t_end, substeps, band, surge, an uncertainty or a parameter name"));
@@ -715,7 +715,7 @@ impl Cx {
     }
 }
 
-fn names_of(s: &[Symbol]) -> String {
+pub(super) fn names_of(s: &[Symbol]) -> String {
     s.iter()
         .map(|s| format!("`{}`", s.name))
         .collect::<Vec<_>>()

@@ -5,6 +5,7 @@
 mod items;
 mod planar;
 mod robot;
+mod unmodelled;
 pub use robot::lower_robot;
 
 use super::model::*;
@@ -57,6 +58,7 @@ struct Slots<'a> {
     scheme: Option<(&'a proc_macro2::Ident, &'a Vec<ast::Opt>, SpanRange)>,
     simulate: Option<&'a Vec<ast::Opt>>,
     domain: Option<&'a Vec<ast::ParamDecl>>,
+    unmodelled: Option<(&'a OptValue, SpanRange)>,
 }
 
 /// Names the generated code uses itself.
@@ -209,6 +211,9 @@ impl Cx {
             }
         };
         let domain = self.lower_domain(slots.domain);
+        let unmodelled = slots
+            .unmodelled
+            .and_then(|(v, span)| self.lower_unmodelled(v, span, &states, sample_time));
         let simulate = slots
             .simulate
             .map(|s| self.lower_simulate(s, &states, &params, &uncertainties));
@@ -234,6 +239,7 @@ impl Cx {
             scheme,
             domain,
             simulate,
+            unmodelled,
             span: desc.span,
         })
     }
@@ -265,6 +271,7 @@ impl Cx {
                 Item::Scheme(n, o) => s.scheme = Some((n, o, e.span)),
                 Item::Simulate(o) => s.simulate = Some(o),
                 Item::Domain(v) => s.domain = Some(v),
+                Item::Unmodelled(v) => s.unmodelled = Some((v, e.span)),
                 // robot descriptions are lowered by `robot::lower_robot`, never here
                 Item::Robot(_) => {}
             }
@@ -488,6 +495,14 @@ impl Cx {
             }
         }
     }
+}
+
+/// A true parameter value inside `iv`, or within a few ulps of it (the decimal `0.01392` of a
+/// `0.0116 +- 20%` vertex lies one ulp above the computed 0.013919999999999998): clamped into
+/// the interval, so the simulated truth is always one the design covers. `None` outside.
+fn in_interval(iv: Interval, v: f64) -> Option<f64> {
+    let slack = 4.0 * f64::EPSILON * v.abs();
+    (v >= iv.lo - slack && v <= iv.hi + slack).then(|| v.clamp(iv.lo, iv.hi))
 }
 
 fn describe_kinds(kinds: &[NameKind]) -> String {

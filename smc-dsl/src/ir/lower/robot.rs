@@ -189,6 +189,7 @@ impl Cx {
             scheme,
             domain: Vec::new(),
             simulate,
+            unmodelled: None,
             span: desc.span,
         })
     }
@@ -297,10 +298,10 @@ impl Cx {
         let i = params.iter().position(|p| p.sym.name == k)?;
         let v = self.constant(e, "a true parameter value")?;
         let iv = params[i].interval;
-        if !iv.contains(v) {
+        let Some(v) = super::in_interval(iv, v) else {
             self.diags.error(e.span, format!("true value {v} of `{k}` is outside its declared interval [{}, {}]; the design only covers the interval", iv.lo, iv.hi));
             return None;
-        }
+        };
         Some((i, v))
     }
 
