@@ -10,7 +10,9 @@
 //! Conventions: polynomials are stored in ascending powers (`c[0] + c[1] s + …`); a transfer function
 //! is a product of rational factors times `e^{−sT}` (the delay is kept apart and evaluated exactly on
 //! the imaginary axis, it is never approximated by a Padé fraction). Phase is in degrees, unwrapped.
+mod cell_bound;
 mod complex;
+mod phase;
 mod poly;
 mod response;
 mod scalar;

@@ -5,25 +5,30 @@
 //! crossing frequency itself moves with p, and magnitudes need not be monotone in p.
 //!
 //! Guarantee: branch-and-bound over cells `P' × Ω'` (parameter sub-box × frequency band), best
-//! first. Each cell is bounded with interval arithmetic ([`crate::interval`], outward rounding):
-//! - a band `Ω' ⊂ [0, ω_hi]`: enclose `G(jΩ'; P')`; if `Im` excludes 0 there is no crossing, if
-//!   `Re ≥ 0` none on the negative axis; otherwise both `−inf Re G` and `Π sup|Nᵢ| / inf|Dᵢ|`
-//!   bound every crossing magnitude in the cell (the smaller is used);
+//! first. Each cell is bounded with interval arithmetic ([`crate::interval`], outward rounding),
+//! factor by factor (see `cell_bound`):
+//! - a band `Ω' ⊂ [0, ω_hi]`: every numerator and denominator of every factor is enclosed at
+//!   `jΩ'` over `P'` as a complex box; the sum of their arguments minus `Ω'T` must contain an odd
+//!   multiple of π, else the cell holds no crossing (a box that may contain 0 leaves the phase
+//!   unbounded and the cell is kept). The crossing magnitude is bounded by `Π sup|Nᵢ| / inf|Dᵢ|`
+//!   and by `−inf Re G` (the product's rectangular enclosure, whose `Im ∌ 0` or `Re ≥ 0` is a
+//!   second discard rule);
 //! - the tail `ω ≥ ω_hi`, with `z = 1/ω ∈ [0, 1/ω_hi]`: every factor is `z^{dD−dN} |Ñ(jz)|/|D̃(jz)|`
-//!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞.
+//!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞; without a delay
+//!   the phase `(dN − dD)π/2 − arg Ñ(jz) + arg D̃(jz)` discards tails that cannot cross.
 //!
 //! Splitting: every processed cell tries bisecting each dimension and keeps the split whose children
-//! have the smallest total bound excess. The enclosures are first order (natural interval
-//! extensions), so the gap closes like the cell width: fast for a few parameters, slowly for
-//! five or more (see the chapter 9 servo test: gap 0.054…0.10 after 40 000 bounds, 0.054…0.063
-//! after 10⁶). A mean-value form would close it faster; it is not implemented.
+//! have the smallest total bound excess. The enclosures are first order, so the gap closes like
+//! the cell width, but the phase rule confines the surviving cells to a thin layer around the
+//! crossing surface: the chapter 9 servo (five parameters) closes to 2% in ≈145 000 bounds and to
+//! 0.1% in ≈560 000 (the product's Re/Im test alone left 0.054…0.10 after 40 000 bounds).
 //!
 //! The union of cells covers all ω ≥ 0 and all of P, so `upper` (the largest bound of any cell not
 //! discarded, or the best value found) is a certified upper bound on γ; `lower` is the magnitude of
 //! an actual crossing at the returned parameters, found by bisection at cell midpoints, so
 //! `lower ≤ γ ≤ upper`. This is sound as long as `ParamFamily::build` is monotone under inclusion
 //! for intervals (true for any expression made of [`Scalar`] operations).
-use super::complex::Complex;
+use super::cell_bound::{band_bound, tail_bound};
 use super::response::phase_crossovers;
 use super::scalar::Scalar;
 use super::tf::Tf;
@@ -138,26 +143,6 @@ impl Ord for Cell {
     }
 }
 
-/// Upper bound of `|G|` on a factor at `ω = 1/z`: `z^{dD−dN}·mag Ñ(jz)/mig D̃(jz)`.
-fn tail_bound(tf: &Tf<Interval>, z: Interval) -> f64 {
-    let mut b = Interval::point(1.0);
-    for f in &tf.factors {
-        let (nr, dr) = (f.num.reversed(), f.den.reversed());
-        let n = nr.eval_jw(z);
-        let d = dr.eval_jw(z);
-        let mag = (Interval::point(n.re.mag()).sqr() + Interval::point(n.im.mag()).sqr()).sqrt();
-        let mig = (Interval::point(d.re.mig()).sqr() + Interval::point(d.im.mig()).sqr()).sqrt();
-        let k = f.den.degree() as i32 - f.num.degree() as i32;
-        let zk = z.powi(k);
-        b = b * Interval::point(mag.hi) * Interval::point(zk.hi) / Interval::point(mig.lo);
-    }
-    if b.hi.is_nan() {
-        f64::INFINITY
-    } else {
-        b.hi.max(0.0)
-    }
-}
-
 /// Bisect a band: geometric midpoint for `ω ⊂ (0, ∞)`, arithmetic when it starts at 0, and the
 /// tail in `z = 1/ω`.
 fn split_band(band: &Band) -> (Band, Band) {
@@ -184,27 +169,8 @@ fn split_band(band: &Band) -> (Band, Band) {
 fn bound<F: ParamFamily>(fam: &F, p: &[Interval], band: &Band) -> Option<f64> {
     let tf = fam.build::<Interval>(p);
     match band {
-        Band::Omega(w) => {
-            let g: Complex<Interval> = tf.eval_jw(*w);
-            if g.im.lo > 0.0 || g.im.hi < 0.0 || g.re.lo >= 0.0 {
-                return None;
-            }
-            // At a crossing |G| = −Re G; the modulus bound Π mag|Nᵢ|/mig|Dᵢ| avoids the
-            // cancellation inside Re(N·conj D) and is often tighter.
-            let mut m = Interval::point(1.0);
-            for f in &tf.factors {
-                let (n, d) = (f.num.eval_jw(*w), f.den.eval_jw(*w));
-                let mag = (n.re.sqr() + n.im.sqr()).sqrt();
-                let mig = (d.re.sqr() + d.im.sqr()).sqrt();
-                m = m * Interval::point(mag.hi) / Interval::point(mig.lo);
-            }
-            let mb = if m.hi.is_nan() { f64::INFINITY } else { m.hi };
-            Some((-g.re.lo).min(mb))
-        }
-        Band::Tail(z) => {
-            let b = tail_bound(&tf, *z);
-            (b > 0.0).then_some(b)
-        }
+        Band::Omega(w) => band_bound(&tf, *w),
+        Band::Tail(z) => tail_bound(&tf, *z),
     }
 }
 

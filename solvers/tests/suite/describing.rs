@@ -182,19 +182,21 @@ fn servo_chapter_9() {
         "{lo} {hi}"
     );
     // ... but all five varying jointly push the worst crossing much further left.
+    // The certified bound closes to 2% well within the budget (≈145 000 bounds, under a second).
     let opts = WorstCaseOptions {
         omega_range: (1e-1, 1e4),
-        rel_tol: 1e-2,
-        max_cells: 40_000,
+        rel_tol: 2e-2,
+        max_cells: 400_000,
         ..Default::default()
     };
     let w = worst_crossover(&Servo, &bx, &opts).unwrap();
     eprintln!("servo worst case: {w:?}");
+    assert_eq!(w.status, WorstCaseStatus::Converged, "{w:?}");
     assert!(
         w.lower >= w.vertex_value && w.lower > 0.0535 && w.lower < 0.0545,
         "{w:?}"
     );
-    assert!(w.upper >= w.lower && w.upper < 0.12, "{w:?}");
+    assert!(w.upper >= w.lower && w.upper <= 1.02 * w.lower, "{w:?}");
     let worst_p = w.best.clone().unwrap().params;
     // α = 0.08, δ = 1: the start −0.013 lies right of the nominal crossing: limit cycle predicted.
     let f1 = Fractional::new(5.3, 1.0, 0.08).unwrap();

@@ -1,0 +1,126 @@
+//! Bounds of the negative-real-axis crossing magnitude over one branch-and-bound cell `P' × Ω'`.
+//!
+//! Why per factor: the rectangular enclosure of the product `Π Nᵢ/Dᵢ` suffers badly from the
+//! dependency effect (each factor's box is rotated and inflated by the next), so `Im G ∋ 0` holds on
+//! almost every cell. Each factor's numerator and denominator, evaluated at `jΩ'` over `P'`, is a
+//! small complex box; its argument and modulus are enclosed tightly, and
+//! - the phase `Σ arg Nᵢ − Σ arg Dᵢ − ωT` must contain an odd multiple of π for a crossing
+//!   (otherwise the cell is discarded),
+//! - the magnitude is at most `Π sup|Nᵢ| / inf|Dᵢ|` (the delay has modulus 1).
+//!
+//! The product's `Re`/`Im` enclosure is kept as a second, independent discard rule and bound
+//! (`|G| = −Re G` at a crossing): it is cheap and occasionally tighter on a one-factor family.
+use super::complex::Complex;
+use super::phase::{arg_enclosure, may_be_odd_pi};
+use super::poly::Poly;
+use super::tf::Tf;
+use crate::interval::Interval;
+use core::f64::consts::FRAC_PI_2;
+
+/// Phase and modulus enclosures of one polynomial value box.
+struct PolyBox {
+    /// `None`: the box may contain 0, the phase is unbounded.
+    arg: Option<Interval>,
+    /// Enclosure of the modulus.
+    modulus: Interval,
+}
+
+impl PolyBox {
+    fn of(z: Complex<Interval>) -> PolyBox {
+        PolyBox {
+            arg: arg_enclosure(z),
+            modulus: z.norm_sqr().sqrt(),
+        }
+    }
+}
+
+/// Running product over the factors: magnitude upper bound and phase enclosure (`None` once some
+/// phase is unbounded).
+struct Accum {
+    mag: f64,
+    phase: Option<Interval>,
+}
+
+impl Accum {
+    fn new(delay_phase: Option<Interval>) -> Accum {
+        Accum {
+            mag: 1.0,
+            phase: delay_phase,
+        }
+    }
+
+    /// Multiply by `n/d`; `n_shift`/`d_shift` are exact phase offsets (multiples of π/2, used by
+    /// the tail's reversed polynomials) and `kz` an extra modulus factor.
+    fn push(&mut self, n: PolyBox, d: PolyBox, phase_offset: Interval, kz: f64) {
+        let q = Interval::point(n.modulus.hi) * Interval::point(kz) / Interval::point(d.modulus.lo);
+        self.mag = (Interval::point(self.mag) * q).hi;
+        self.phase = match (self.phase, n.arg, d.arg) {
+            (Some(p), Some(a), Some(b)) => Some(p + a - b + phase_offset),
+            _ => None,
+        };
+    }
+
+    /// The bound, or `None` when the phase proves there is no crossing. A NaN (∞·0) bound is ∞.
+    fn finish(self) -> Option<f64> {
+        if self.phase.is_some_and(|p| !may_be_odd_pi(p)) {
+            return None;
+        }
+        Some(if self.mag.is_nan() {
+            f64::INFINITY
+        } else {
+            self.mag.max(0.0)
+        })
+    }
+}
+
+/// Bound on a band `ω ∈ w ⊂ [0, ∞)`: `None` when no crossing can lie in the cell.
+pub fn band_bound(tf: &Tf<Interval>, w: Interval) -> Option<f64> {
+    let g: Complex<Interval> = tf.eval_jw(w);
+    if g.im.lo > 0.0 || g.im.hi < 0.0 || g.re.lo >= 0.0 {
+        return None;
+    }
+    let mut acc = Accum::new(Some(-(w * tf.delay)));
+    for f in &tf.factors {
+        let n = PolyBox::of(f.num.eval_jw(w));
+        let d = PolyBox::of(f.den.eval_jw(w));
+        acc.push(n, d, Interval::point(0.0), 1.0);
+    }
+    let b = acc.finish()?;
+    Some(b.min(-g.re.lo))
+}
+
+/// Bound on the tail `ω = 1/z`, `z ∈ z ⊂ [0, ∞)`: with reversed polynomials `Ñ(s) = sⁿ N(1/s)`,
+/// `N(jω) = (jω)ⁿ Ñ(−jz)`, so `|N| = ωⁿ |Ñ(jz)|` and `arg N = nπ/2 − arg Ñ(jz)` (real
+/// coefficients: `Ñ(−jz)` is the conjugate). The delay phase `−T/z` is unbounded as z → 0, so
+/// delayed tails are bounded by magnitude only.
+pub fn tail_bound(tf: &Tf<Interval>, z: Interval) -> Option<f64> {
+    let delayed = tf.delay.hi > 0.0;
+    let delay_phase = if delayed {
+        None
+    } else {
+        Some(Interval::point(0.0))
+    };
+    let mut acc = Accum::new(delay_phase);
+    for f in &tf.factors {
+        let (nd, dd) = (f.num.degree() as i32, f.den.degree() as i32);
+        let n = reversed_box(&f.num, z);
+        let d = reversed_box(&f.den, z);
+        let zk = z.powi(dd - nd).hi;
+        // arg N − arg D = (nN − nD)π/2 − arg Ñ + arg D̃: swap the roles of the two arguments.
+        let offset = Interval::point(FRAC_PI_2) * Interval::point(f64::from(nd - dd));
+        let n_swapped = PolyBox {
+            arg: d.arg,
+            modulus: n.modulus,
+        };
+        let d_swapped = PolyBox {
+            arg: n.arg,
+            modulus: d.modulus,
+        };
+        acc.push(n_swapped, d_swapped, offset, zk);
+    }
+    acc.finish().filter(|b| *b > 0.0)
+}
+
+fn reversed_box(p: &Poly<Interval>, z: Interval) -> PolyBox {
+    PolyBox::of(p.reversed().eval_jw(z))
+}
