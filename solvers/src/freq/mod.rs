@@ -12,6 +12,7 @@
 //! the imaginary axis, it is never approximated by a Padé fraction). Phase is in degrees, unwrapped.
 mod cell_bound;
 mod complex;
+mod delayed;
 mod phase;
 mod poly;
 mod response;
@@ -20,6 +21,7 @@ mod tf;
 mod worst;
 
 pub use complex::Complex;
+pub use delayed::{worst_crossover_with_delay, WithDelay};
 pub use poly::Poly;
 pub use response::{
     frequency_response, log_grid, nyquist, phase_crossovers, worst_crossover_point, Crossover,
