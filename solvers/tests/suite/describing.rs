@@ -121,8 +121,9 @@ fn sign_limit_cycle_on_third_order_lag() {
         .is_empty());
 }
 
-/// The DC servo of §9.4: G D1 D2 with parameters (L_q, R, k_t, τ1, τ2), each ±20%.
-struct Servo;
+/// The DC servo of §9.4: G D1 D2 with parameters (L_q, R, k_t, τ1, τ2), each ±20% (also used by
+/// the brute-force checks in `worst_brute`).
+pub struct Servo;
 const C1: f64 = 6.0;
 impl ParamFamily for Servo {
     fn dim(&self) -> usize {
@@ -146,7 +147,7 @@ impl ParamFamily for Servo {
     }
 }
 
-fn servo_box() -> Vec<Interval> {
+pub fn servo_box() -> Vec<Interval> {
     [11.6e-3, 2.215, 1.0, 0.01, 0.008]
         .iter()
         .map(|&v| Interval::new(0.8 * v, 1.2 * v))

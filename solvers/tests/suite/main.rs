@@ -12,3 +12,4 @@ mod lmi;
 mod lyapunov;
 mod riccati_fixtures;
 mod riccati_status;
+mod worst_brute;
