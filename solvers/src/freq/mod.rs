@@ -13,6 +13,7 @@
 mod cell_bound;
 mod complex;
 mod delayed;
+mod lower;
 mod phase;
 mod poly;
 mod response;

@@ -25,11 +25,12 @@
 //!
 //! The union of cells covers all ω ≥ 0 and all of P, so `upper` (the largest bound of any cell not
 //! discarded, or the best value found) is a certified upper bound on γ; `lower` is the magnitude of
-//! an actual crossing at the returned parameters, found by bisection at cell midpoints, so
+//! an actual crossing at the returned parameters (refined by bisection in ω), found at the box
+//! vertices, at cell midpoints and by a local compass ascent from the best of them, so
 //! `lower ≤ γ ≤ upper`. This is sound as long as `ParamFamily::build` is monotone under inclusion
 //! for intervals (true for any expression made of [`Scalar`] operations).
 use super::cell_bound::{band_bound, tail_bound};
-use super::response::phase_crossovers;
+use super::lower::{ascend, better, point_crossing};
 use super::scalar::Scalar;
 use super::tf::Tf;
 use super::FreqError;
@@ -174,33 +175,12 @@ fn bound<F: ParamFamily>(fam: &F, p: &[Interval], band: &Band) -> Option<f64> {
     }
 }
 
-/// Best crossing of the point family at `p` within `[a, b]` (a > 0).
-fn point_crossing<F: ParamFamily>(
-    fam: &F,
-    p: &[f64],
-    a: f64,
-    b: f64,
-    per_decade: usize,
-) -> Option<WorstPoint> {
-    let tf: Tf<f64> = fam.build::<f64>(p);
-    let c = phase_crossovers(&tf, a, b, per_decade).ok()?;
-    c.into_iter()
-        .filter(|c| c.mag.is_finite())
-        .max_by(|x, y| x.mag.total_cmp(&y.mag))
-        .map(|c| WorstPoint {
-            params: p.to_vec(),
-            w: c.w,
-            mag: c.mag,
-        })
-}
-
-fn better(best: &mut Option<WorstPoint>, cand: Option<WorstPoint>) {
-    if let Some(c) = cand {
-        if best.as_ref().is_none_or(|b| c.mag > b.mag) {
-            *best = Some(c);
-        }
-    }
-}
+/// Point scans per local ascent of the lower bound (each a short scan around one crossing).
+const ASCENT_EVALS: usize = 200;
+/// Ascents started from improved cell centres during the search (the first, from the vertices,
+/// is extra): enough to follow the best point into the right basin, bounded so a family with
+/// many local maxima cannot turn the search into a sampling loop.
+const MAX_ASCENTS: usize = 20;
 
 /// Certified worst (largest) phase-crossover magnitude over the box `pbox`, all parameters
 /// varying jointly; see the module documentation for the guarantee.
@@ -251,6 +231,8 @@ pub fn worst_crossover<F: ParamFamily>(
             better(&mut best, c);
         }
     }
+    best = best.map(|b| ascend(fam, pbox, b, ASCENT_EVALS));
+    let mut ascents_left = MAX_ASCENTS;
     let lower = |b: &Option<WorstPoint>| b.as_ref().map_or(0.0, |b| b.mag);
     let z_hi = (Interval::point(1.0) / Interval::point(whi)).hi;
     let init = [
@@ -283,11 +265,14 @@ pub fn worst_crossover<F: ParamFamily>(
             status = WorstCaseStatus::CellBudget;
             break;
         }
-        // Lower bound from the cell's centre parameters, inside its band.
+        // Lower bound from the cell's centre parameters, inside its band; an improvement is
+        // followed by a local ascent (while the ascent budget lasts).
         let pm: Vec<f64> = cell.p.iter().map(|i| i.mid()).collect();
         if let Band::Omega(w) = &cell.band {
-            if w.lo > 0.0 {
-                better(&mut best, point_crossing(fam, &pm, w.lo, w.hi, 8));
+            let found = w.lo > 0.0 && better(&mut best, point_crossing(fam, &pm, w.lo, w.hi, 8));
+            if found && ascents_left > 0 {
+                ascents_left -= 1;
+                best = best.map(|b| ascend(fam, pbox, b, ASCENT_EVALS));
             }
         }
         // Trial splits: bisect the frequency band and every parameter side that is not already
