@@ -49,15 +49,16 @@ fn bench(c: &mut Criterion) {
     c.bench_function("limit_cycle_prediction_servo", |b| {
         b.iter(|| predict_limit_cycles(black_box(&gd), &f, &LimitCycleOptions::default()))
     });
+    // Certify γ to 2% (converges in ≈145 000 bounds; the budget is only a safety net).
     let opts = WorstCaseOptions {
         omega_range: (1e-1, 1e4),
-        rel_tol: 1e-2,
-        max_cells: 20_000,
+        rel_tol: 2e-2,
+        max_cells: 400_000,
         ..Default::default()
     };
     let mut g = c.benchmark_group("worst_case");
     g.sample_size(10);
-    g.bench_function("servo_5_params_20k_bounds", |b| {
+    g.bench_function("servo_5_params_to_2_percent", |b| {
         b.iter(|| worst_crossover(&Servo, black_box(&bx), &opts))
     });
     g.finish();
