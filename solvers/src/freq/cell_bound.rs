@@ -73,17 +73,21 @@ impl Accum {
     }
 }
 
-/// Bound on a band `ω ∈ w ⊂ [0, ∞)`: `None` when no crossing can lie in the cell.
+/// Bound on a band `ω ∈ w ⊂ [0, ∞)`: `None` when no crossing can lie in the cell. Each polynomial
+/// is evaluated once; the product's rectangular enclosure is built from the same boxes (the same
+/// value [`Tf::eval_jw`] encloses).
 pub fn band_bound(tf: &Tf<Interval>, w: Interval) -> Option<f64> {
-    let g: Complex<Interval> = tf.eval_jw(w);
+    let wt = w * tf.delay;
+    let mut g = Complex::new(Interval::point(1.0), Interval::point(0.0));
+    let mut acc = Accum::new(Some(-wt));
+    for f in &tf.factors {
+        let (n, d) = (f.num.eval_jw(w), f.den.eval_jw(w));
+        g = g * n / d;
+        acc.push(PolyBox::of(n), PolyBox::of(d), Interval::point(0.0), 1.0);
+    }
+    let g = g * Complex::new(wt.cos(), -wt.sin());
     if g.im.lo > 0.0 || g.im.hi < 0.0 || g.re.lo >= 0.0 {
         return None;
-    }
-    let mut acc = Accum::new(Some(-(w * tf.delay)));
-    for f in &tf.factors {
-        let n = PolyBox::of(f.num.eval_jw(w));
-        let d = PolyBox::of(f.den.eval_jw(w));
-        acc.push(n, d, Interval::point(0.0), 1.0);
     }
     let b = acc.finish()?;
     Some(b.min(-g.re.lo))
