@@ -95,14 +95,18 @@ pub fn band_bound(tf: &Tf<Interval>, w: Interval) -> Option<f64> {
 
 /// Bound on the tail `ω = 1/z`, `z ∈ z ⊂ [0, ∞)`: with reversed polynomials `Ñ(s) = sⁿ N(1/s)`,
 /// `N(jω) = (jω)ⁿ Ñ(−jz)`, so `|N| = ωⁿ |Ñ(jz)|` and `arg N = nπ/2 − arg Ñ(jz)` (real
-/// coefficients: `Ñ(−jz)` is the conjugate). The delay phase `−T/z` is unbounded as z → 0, so
-/// delayed tails are bounded by magnitude only.
+/// coefficients: `Ñ(−jz)` is the conjugate). The delay phase is `−T/z`: unbounded on a tail that
+/// reaches z = 0 (ω = ∞) unless `T` is exactly 0, so the first tail cell of a delayed family is
+/// bounded by magnitude only. (Series connections add delays by interval addition, which widens
+/// `0 + 0` by one subnormal: such a family counts as delayed there, which is merely conservative.)
 pub fn tail_bound(tf: &Tf<Interval>, z: Interval) -> Option<f64> {
-    let delayed = tf.delay.hi > 0.0;
-    let delay_phase = if delayed {
-        None
-    } else {
+    let t = tf.delay;
+    let delay_phase = if z.lo > 0.0 {
+        Some(-(t / z))
+    } else if t.lo == 0.0 && t.hi == 0.0 {
         Some(Interval::point(0.0))
+    } else {
+        None
     };
     let mut acc = Accum::new(delay_phase);
     for f in &tf.factors {
@@ -127,4 +131,92 @@ pub fn tail_bound(tf: &Tf<Interval>, z: Interval) -> Option<f64> {
 
 fn reversed_box(p: &Poly<Interval>, z: Interval) -> PolyBox {
     PolyBox::of(p.reversed().eval_jw(z))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Soundness: a cell that contains a known crossing is never discarded, and its bound is at
+    //! least that crossing's magnitude (random cells around the crossings of random points).
+    use super::*;
+    use crate::freq::response::phase_crossovers;
+    use crate::freq::scalar::Scalar;
+
+    /// `k ω_n² (s + a) / ((s² + 2ζω_n s + ω_n²)(s + 1)(τ s + 1)) · e^{−sT}` over
+    /// `(ζ, ω_n, k, a, τ, T)`: several factors sharing ω, a zero, and a delay.
+    fn family<T: Scalar>(p: &[T]) -> Tf<T> {
+        let c = T::cst;
+        let w2 = p[1].sqr();
+        let res = Tf::from_descending(
+            &[p[2] * w2, p[2] * w2 * p[3]],
+            &[c(1.0), c(2.0) * p[0] * p[1], w2],
+        );
+        res.series(&Tf::from_descending(&[c(1.0)], &[c(1.0), c(1.0)]))
+            .series(&Tf::from_descending(&[c(1.0)], &[p[4], c(1.0)]))
+            .with_delay(p[5])
+    }
+
+    const LO: [f64; 6] = [0.05, 0.3, 0.5, 0.2, 0.01, 0.0];
+    const HI: [f64; 6] = [0.8, 5.0, 3.0, 4.0, 0.5, 0.5];
+
+    /// Deterministic uniform numbers in [0, 1) (xorshift), so a failure is reproducible.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn cells_around_crossings_are_kept_and_bound_them() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut checked = 0;
+        for _ in 0..300 {
+            let mut p: Vec<f64> = (0..6)
+                .map(|k| LO[k] + (HI[k] - LO[k]) * rng.next())
+                .collect();
+            // Half the points without delay: finitely many crossings, a different phase regime.
+            let delayed = rng.next() < 0.5;
+            if !delayed {
+                p[5] = 0.0;
+            }
+            let tf = family::<f64>(&p);
+            for c in phase_crossovers(&tf, 1e-2, 1e3, 100).unwrap() {
+                // A random cell containing (p, ω_c), of random relative size.
+                let h = 10f64.powf(-4.0 * rng.next());
+                let mut cell: Vec<Interval> = (0..6)
+                    .map(|k| {
+                        let w = h * (HI[k] - LO[k]);
+                        Interval::new(p[k] - w * rng.next(), p[k] + w * rng.next())
+                    })
+                    .collect();
+                if !delayed {
+                    cell[5] = Interval::point(0.0);
+                }
+                let (a, b) = (rng.next(), rng.next());
+                let band = Interval::new(c.w * (1.0 - h * a), c.w * (1.0 + h * b));
+                let tfi = family::<Interval>(&cell);
+                let ub = band_bound(&tfi, band);
+                assert!(
+                    ub.is_some_and(|u| u >= c.mag),
+                    "{p:?} {c:?} {cell:?} {band:?} {ub:?}"
+                );
+                // The tail form holds it too: in a narrow `z = 1/ω` band (where the phase rule
+                // bites) and in the whole tail from just below the crossing.
+                let zc = 1.0 / c.w;
+                let (a, b) = (rng.next(), rng.next());
+                for z in [
+                    Interval::new(zc * (1.0 - h * a), zc * (1.0 + h * b)),
+                    Interval::new(0.0, 1.0 / band.lo),
+                ] {
+                    let ut = tail_bound(&tfi, z);
+                    assert!(ut.is_some_and(|u| u >= c.mag), "{p:?} {c:?} {z:?} {ut:?}");
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 300, "{checked}");
+    }
 }

@@ -14,8 +14,9 @@
 //!   and by `−inf Re G` (the product's rectangular enclosure, whose `Im ∌ 0` or `Re ≥ 0` is a
 //!   second discard rule);
 //! - the tail `ω ≥ ω_hi`, with `z = 1/ω ∈ [0, 1/ω_hi]`: every factor is `z^{dD−dN} |Ñ(jz)|/|D̃(jz)|`
-//!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞; without a delay
-//!   the phase `(dN − dD)π/2 − arg Ñ(jz) + arg D̃(jz)` discards tails that cannot cross.
+//!   with reversed polynomials, bounding `|G|` (and so any crossing) up to ω = ∞; the phase
+//!   `Σ (dN − dD)π/2 − arg Ñ(jz) + arg D̃(jz) − T/z` discards tail cells that cannot cross (not
+//!   the one reaching z = 0 of a delayed family, where `T/z` is unbounded).
 //!
 //! Splitting: every processed cell tries bisecting each dimension and keeps the split whose children
 //! have the smallest total bound excess. The enclosures are first order, so the gap closes like
