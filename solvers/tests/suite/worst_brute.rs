@@ -172,3 +172,30 @@ fn delay_helper_matches_a_family_with_its_own_delay() {
             .is_err()
     );
 }
+
+/// The servo with an unmodelled sensor delay of 0…2 ms, through the helper: the Nyquist curve now
+/// spirals into the origin, the search still terminates (tail bound), the delay can only push the
+/// worst crossing left, and a grid over all six parameters stays below the certified bound.
+#[test]
+fn servo_with_sensor_delay_against_grid() {
+    let bx = servo_box();
+    let delay = Interval::new(0.0, 2e-3);
+    let range = (1e-1, 1e4);
+    let opts = WorstCaseOptions {
+        omega_range: range,
+        rel_tol: 2e-2,
+        max_cells: 400_000,
+        ..Default::default()
+    };
+    let w = worst_crossover_with_delay(&Servo, &bx, delay, &opts).unwrap();
+    assert_eq!(w.status, WorstCaseStatus::Converged, "{w:?}");
+    let plain = worst_crossover(&Servo, &bx, &opts).unwrap();
+    assert!(w.lower >= plain.lower, "{w:?} {plain:?}");
+    let fam = WithDelay { family: &Servo };
+    let mut full = bx.clone();
+    full.push(delay);
+    check_lower_is_a_crossing(&fam, &w, range);
+    let (m, at) = brute(&fam, &full, 5, range, 60);
+    eprintln!("servo + delay: brute force {m} at {at:?}; {w:?}");
+    check_bracket(&w, m, 1e-6);
+}
