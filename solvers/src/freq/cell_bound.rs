@@ -9,7 +9,8 @@
 //! - the magnitude is at most `Π sup|Nᵢ| / inf|Dᵢ|` (the delay has modulus 1).
 //!
 //! The product's `Re`/`Im` enclosure is kept as a second, independent discard rule and bound
-//! (`|G| = −Re G` at a crossing): it is cheap and occasionally tighter on a one-factor family.
+//! (`|G| = −Re G` at a crossing). On the servo it changes nothing (same bounds without it) and costs
+//! ≈10%; it is kept for one-factor families, where no product inflates the box.
 use super::complex::Complex;
 use super::phase::{arg_enclosure, may_be_odd_pi};
 use super::poly::Poly;
@@ -49,8 +50,8 @@ impl Accum {
         }
     }
 
-    /// Multiply by `n/d`; `n_shift`/`d_shift` are exact phase offsets (multiples of π/2, used by
-    /// the tail's reversed polynomials) and `kz` an extra modulus factor.
+    /// Multiply by `n/d`; `phase_offset` is added to the phase (multiples of π/2 for the tail's
+    /// reversed polynomials) and `kz` is an extra modulus factor (the tail's `z^{dD−dN}`).
     fn push(&mut self, n: PolyBox, d: PolyBox, phase_offset: Interval, kz: f64) {
         let q = Interval::point(n.modulus.hi) * Interval::point(kz) / Interval::point(d.modulus.lo);
         self.mag = (Interval::point(self.mag) * q).hi;

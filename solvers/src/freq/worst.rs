@@ -21,8 +21,12 @@
 //! Splitting: every processed cell tries bisecting each dimension and keeps the split whose children
 //! have the smallest total bound excess. The enclosures are first order, so the gap closes like
 //! the cell width, but the phase rule confines the surviving cells to a thin layer around the
-//! crossing surface: the chapter 9 servo (five parameters) closes to 2% in ≈145 000 bounds and to
-//! 0.1% in ≈560 000 (the product's Re/Im test alone left 0.054…0.10 after 40 000 bounds).
+//! crossing surface: the chapter 9 servo (five parameters) closes to 2% in ≈145 000 bounds
+//! (≈0.5 s) and to 0.1% in ≈560 000 (≈2 s); the product's Re/Im test alone left 0.054…0.10 after
+//! 40 000 bounds. Not done, measured: contracting `Ω'` inside a bound (sub-bands, or an interval
+//! Newton step on the phase with `d arg P(jω)/dω = Re(P'/P)`) halves the bounds but doubles their
+//! cost; a mean-value form would gain little, since in the servo each parameter occurs once per
+//! factor and the remaining excess is the true variation of `|G|` over the cell, not dependency.
 //!
 //! The union of cells covers all ω ≥ 0 and all of P, so `upper` (the largest bound of any cell not
 //! discarded, or the best value found) is a certified upper bound on γ; `lower` is the magnitude of
