@@ -10,7 +10,11 @@
 //! Conventions: polynomials are stored in ascending powers (`c[0] + c[1] s + …`); a transfer function
 //! is a product of rational factors times `e^{−sT}` (the delay is kept apart and evaluated exactly on
 //! the imaginary axis, it is never approximated by a Padé fraction). Phase is in degrees, unwrapped.
+mod cell_bound;
 mod complex;
+mod delayed;
+mod lower;
+mod phase;
 mod poly;
 mod response;
 mod scalar;
@@ -18,6 +22,7 @@ mod tf;
 mod worst;
 
 pub use complex::Complex;
+pub use delayed::{worst_crossover_with_delay, WithDelay};
 pub use poly::Poly;
 pub use response::{
     frequency_response, log_grid, nyquist, phase_crossovers, worst_crossover_point, Crossover,

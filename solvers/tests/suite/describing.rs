@@ -121,8 +121,9 @@ fn sign_limit_cycle_on_third_order_lag() {
         .is_empty());
 }
 
-/// The DC servo of §9.4: G D1 D2 with parameters (L_q, R, k_t, τ1, τ2), each ±20%.
-struct Servo;
+/// The DC servo of §9.4: G D1 D2 with parameters (L_q, R, k_t, τ1, τ2), each ±20% (also used by
+/// the brute-force checks in `worst_brute`).
+pub struct Servo;
 const C1: f64 = 6.0;
 impl ParamFamily for Servo {
     fn dim(&self) -> usize {
@@ -146,7 +147,7 @@ impl ParamFamily for Servo {
     }
 }
 
-fn servo_box() -> Vec<Interval> {
+pub fn servo_box() -> Vec<Interval> {
     [11.6e-3, 2.215, 1.0, 0.01, 0.008]
         .iter()
         .map(|&v| Interval::new(0.8 * v, 1.2 * v))
@@ -182,19 +183,21 @@ fn servo_chapter_9() {
         "{lo} {hi}"
     );
     // ... but all five varying jointly push the worst crossing much further left.
+    // The certified bound closes to 2% well within the budget (≈145 000 bounds, under a second).
     let opts = WorstCaseOptions {
         omega_range: (1e-1, 1e4),
-        rel_tol: 1e-2,
-        max_cells: 40_000,
+        rel_tol: 2e-2,
+        max_cells: 400_000,
         ..Default::default()
     };
     let w = worst_crossover(&Servo, &bx, &opts).unwrap();
     eprintln!("servo worst case: {w:?}");
+    assert_eq!(w.status, WorstCaseStatus::Converged, "{w:?}");
     assert!(
         w.lower >= w.vertex_value && w.lower > 0.0535 && w.lower < 0.0545,
         "{w:?}"
     );
-    assert!(w.upper >= w.lower && w.upper < 0.12, "{w:?}");
+    assert!(w.upper >= w.lower && w.upper <= 1.02 * w.lower, "{w:?}");
     let worst_p = w.best.clone().unwrap().params;
     // α = 0.08, δ = 1: the start −0.013 lies right of the nominal crossing: limit cycle predicted.
     let f1 = Fractional::new(5.3, 1.0, 0.08).unwrap();
