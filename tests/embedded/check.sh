@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Embedded checks for the generated f32 controllers (chapters 3, 4, 5, 6, 7) on thumbv7em-none-eabihf
+# Embedded checks for the generated f32 controllers (chapters 3, 4, 5, 6, 7, 9) on thumbv7em-none-eabihf
 # (Cortex-M4F):
 #  1. the no_std consumer links: the panic handler references an undefined symbol, so a surviving
 #     panic path in any step() is a link error (rust-lld: undefined symbol __smc_step_has_a_panic_path);

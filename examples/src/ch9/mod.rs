@@ -47,11 +47,11 @@ macro_rules! ch9 {
 
 /// A case-2 design: the stator lag, both sensor lags and the sampling delay (Remark 9.3).
 macro_rules! case2 {
-    ($(#[$doc:meta])* $name:ident, $sw:tt, $policy:ident, truth: { $($truth:tt)* }) => {
+    ($(#[$doc:meta])* $name:ident, $sw:tt, $policy:ident $(, margin: $m:literal)?, truth: { $($truth:tt)* }) => {
         ch9!($(#[$doc])* $name, switching: $sw,
             unmodelled: { actuator: tf([k_t], [L_q, R]),
                 sensors: { x1: lag { tau: tau1, gain: k1 }, x2: lag { tau: tau2, gain: k2 } },
-                delay: sampling, limit_cycles: $policy },
+                delay: sampling, limit_cycles: $policy $(, margin: $m)? },
             truth: { $($truth)* });
     };
 }
@@ -60,8 +60,8 @@ macro_rules! case2 {
 /// (+20 %, −20 %, +20 %, −20 %, +20 %): where the certified search puts the leftmost crossing
 /// (`limit_cycle.worst.*` of every case-2 report; a test keeps the two in step).
 macro_rules! case2_worst {
-    ($(#[$doc:meta])* $name:ident, $sw:tt, $policy:ident) => {
-        case2!($(#[$doc])* $name, $sw, $policy,
+    ($(#[$doc:meta])* $name:ident, $sw:tt, $policy:ident $(, margin: $m:literal)?) => {
+        case2!($(#[$doc])* $name, $sw, $policy $(, margin: $m)?,
             truth: { L_q: 0.01392, R: 1.772, k_t: 1.2, tau1: 0.008, tau2: 0.0096 });
     };
 }
@@ -79,6 +79,12 @@ case2_worst!(/// §9.4 case 2 at the worst vertex: α = 0.08, δ = 1.
     ServoNew008Worst, { new_fractional { delta: 1, alpha: 0.08 } }, report);
 case2_worst!(/// §9.4 case 2 at the worst vertex: the thesis' α = 0.3, δ = 1.5.
     ServoNew03Worst, { new_fractional { delta: 1.5, alpha: 0.3 } }, report);
+case2!(/// The design helper's pick for δ = 1.5: the smallest α that clears the certified joint worst
+    /// crossing (with the sampling delay) by 5 %, rounded up — Theorem 9.1 is a hard check here
+    /// (`limit_cycles: forbid`), so this compiles only because it holds.
+    ServoHelper, { new_fractional { delta: 1.5, alpha: 0.74 } }, forbid, margin: 0.05, truth: {});
+case2_worst!(/// The helper's pick at the worst vertex.
+    ServoHelperWorst, { new_fractional { delta: 1.5, alpha: 0.74 } }, forbid, margin: 0.05);
 
 /// Every chapter-9 controller: (name, description source).
 pub const SOURCES: &[(&str, &str)] = &[
@@ -88,6 +94,8 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("ServoNew03", ServoNew03::SOURCE),
     ("ServoNew008Worst", ServoNew008Worst::SOURCE),
     ("ServoNew03Worst", ServoNew03Worst::SOURCE),
+    ("ServoHelper", ServoHelper::SOURCE),
+    ("ServoHelperWorst", ServoHelperWorst::SOURCE),
 ];
 
 /// One simulated chapter-9 controller.
@@ -183,6 +191,12 @@ pub fn run_all() -> Vec<Ch9Run> {
         run_one!(
             ServoNew03Worst,
             "case 2, α = 0.3, δ = 1.5, worst vertex",
+            true
+        ),
+        run_one!(ServoHelper, "case 2, helper's α = 0.74, δ = 1.5", false),
+        run_one!(
+            ServoHelperWorst,
+            "case 2, helper's α = 0.74, δ = 1.5, worst vertex",
             true
         ),
     ]

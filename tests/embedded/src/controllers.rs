@@ -151,3 +151,26 @@ smc_macros::controller! {
     scheme: integral { H: [1, 2], alpha: 0.5, matched: eta, input_uncertainty: db,
                        boundary_layer: 0.02, surface: integral, r: 0.1, rho: 1.5 },
 }
+
+smc_macros::controller! {
+    /// §9.4 DC servo with its unmodelled dynamics, f32: the design helper's pick (δ = 1.5,
+    /// α = 0.74), Theorem 9.1 a hard check over the ±20 % box (`examples/src/ch9/mod.rs`); the
+    /// blocks shape the design checks only, the generated law is the pure switching law (9.10).
+    name: ServoHelper,
+    scalar: f32,
+    sample_time: 0.001,
+    states: [x1, x2],
+    input: u,
+    params: { J = 0.06, k_s = 0.255, b_s = 0.075,
+              L_q = 0.0116 +- 20%, R = 2.215 +- 20%, k_t = 1 +- 20%,
+              tau1 = 0.01 +- 20%, tau2 = 0.008 +- 20%, k1 = 1, k2 = 1 },
+    plant: { dot(x1) = x2, dot(x2) = (-k_s*x1 - b_s*x2 + u + eta)/J },
+    uncertainty: { |eta| <= 0.5 },
+    reference: { x1 = 2 },
+    surface: sigma = e2 + 6*e1,
+    domain: { x1 in [0, 4], x2 in [-10, 10] },
+    unmodelled: { actuator: tf([k_t], [L_q, R]),
+                  sensors: { x1: lag { tau: tau1, gain: k1 }, x2: lag { tau: tau2, gain: k2 } },
+                  delay: sampling, margin: 0.05 },
+    scheme: classic { k: 5.3, compensation: none, switching: new_fractional { delta: 1.5, alpha: 0.74 } },
+}

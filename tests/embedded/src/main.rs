@@ -16,7 +16,7 @@ mod controllers;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    HinfEx2, IsmcCase1, IsmcNonlinear, Nussbaum54,
+    HinfEx2, IsmcCase1, IsmcNonlinear, Nussbaum54, ServoHelper,
 };
 
 // RAM per controller: the generated state is only the fault counter (no filters in chapter 6).
@@ -36,6 +36,8 @@ const _: () = {
     assert!(core::mem::size_of::<ArmGainShaped>() == 36);
     // chapter 5: the adaptive gain k and the fault counter
     assert!(core::mem::size_of::<Nussbaum54>() == 8);
+    // chapter 9: the switching law is memoryless; the fault counter only
+    assert!(core::mem::size_of::<ServoHelper>() == 4);
 };
 
 extern "C" {
@@ -83,6 +85,7 @@ entry!(smc_case2b_new_step, Case2bNew);
 entry!(smc_case2b_sat_step, Case2bSat);
 entry!(smc_ismc_case1_step, IsmcCase1);
 entry!(smc_ismc_nonlinear_step, IsmcNonlinear);
+entry!(smc_servo_helper_step, ServoHelper);
 
 /// One sample of the chapter-3 controller: `x` the three measured states (x11, x12, x2), `out`
 /// receives `[u, sigma, u_c, u_s]`; returns 1 on a fault sample.

@@ -18,7 +18,7 @@ pub mod hand;
 
 use controllers::{
     ArmGainShaped, Case1New, Case1Sat, Case1Sign, Case1Zinober, Case2bNew, Case2bSat, HinfEx1,
-    HinfEx2, IsmcCase1, IsmcNonlinear, Nussbaum54,
+    HinfEx2, IsmcCase1, IsmcNonlinear, Nussbaum54, ServoHelper,
 };
 use core::fmt::Write;
 use core::hint::black_box;
@@ -158,6 +158,7 @@ pub fn run(sink: &mut impl Sink) {
     siso2!(sink, Case2bSat, "Case2bSat", 1e-3);
     siso2!(sink, IsmcCase1, "IsmcCase1", 1e-3);
     siso2!(sink, IsmcNonlinear, "IsmcNonlinear", 1e-3);
+    siso2!(sink, ServoHelper, "ServoHelper", 1e-3);
     {
         sink.group("HinfEx1");
         let mut c = HinfEx1::new();

@@ -5,7 +5,9 @@
 //! predicted by the describing function and shown by simulation of the fifth-order truth.
 
 use smc_dsl::limit_cycle::LoopFamily;
-use smc_examples::ch9::{self, ServoNew008, ServoNew03, ServoNew03Worst, ServoNewCase1, ServoSign};
+use smc_examples::ch9::{
+    self, ServoHelper, ServoNew008, ServoNew03, ServoNew03Worst, ServoNewCase1, ServoSign,
+};
 
 fn family(src: &str) -> LoopFamily {
     let mut c = smc_dsl::compile_str(src, Default::default()).expect("compiles");
@@ -165,7 +167,35 @@ fn simulation_shows_the_predicted_limit_cycles() {
         );
     }
     let _ = (pa, pw);
+    // the helper's pick (Theorem 9.1 holds over the box, a hard check): no oscillation at the
+    // nominal plant nor at the worst vertex
+    for n in ["ServoHelper", "ServoHelperWorst"] {
+        let r = get(n);
+        assert!(
+            r.predicted().is_none() && r.measured.amplitude < 1e-3,
+            "{n}: {:?}",
+            r.measured
+        );
+    }
     // case 1: the smoothing removes the sampling-delay cycle of sign switching
     assert!(get("ServoNewCase1").measured.amplitude < 1e-3);
     assert!(get("ServoSign").measured.half_peak_to_peak > 0.01);
+}
+
+#[test]
+fn the_helper_pick_is_the_helpers_answer() {
+    let r = &ServoHelper::REPORT;
+    let c = r.check("thm9.1").expect("thm9.1");
+    assert!(
+        c.pass && c.severity == smc_runtime::report::Severity::Hard,
+        "{c:?}"
+    );
+    // the declared α = 0.74 is the helper's smallest α for δ = 1.5 and a 5 % margin, rounded up
+    let a = r.derived("limit_cycle.helper.alpha").expect("helper");
+    assert!(a <= 0.74 && a > 0.73, "helper α = {a}");
+    // without the sampling delay the helper allows a smaller α (more precision)
+    let a0 = r
+        .derived("limit_cycle.helper.alpha_no_delay")
+        .expect("no delay");
+    assert!(a0 < a, "{a0} {a}");
 }

@@ -293,6 +293,7 @@ fn shipped_descriptions_work_with_every_command() {
         "vdp_filtering.smc",
         "ch6_case1_new.smc",
         "pendulum_super_twisting.smc",
+        "servo_unmodelled.smc",
     ] {
         let path = format!("{dir}/{f}");
         for cmd in ["check", "gen", "sim"] {
@@ -301,4 +302,38 @@ fn shipped_descriptions_work_with_every_command() {
             assert_eq!(code, 0, "smc {cmd} {f}: {}", String::from_utf8_lossy(&err));
         }
     }
+}
+
+/// Chapter 9 through the CLI: `smc check` prints the frequency-domain checks with their numbers,
+/// `smc sim` integrates the declared unmodelled dynamics (the fifth-order truth at the worst
+/// vertex) and stays inside the precision bound, with no oscillation left.
+#[test]
+fn unmodelled_dynamics_are_checked_and_simulated() {
+    let f = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/smc/servo_unmodelled.smc"
+    );
+    let r = smc(&["check", f]);
+    assert_eq!(r.code, 0, "{}", r.err);
+    for needle in [
+        "[pass] unmodelled.stable",
+        "[pass] thm9.1",
+        "limit_cycle.gamma_upper",
+        "limit_cycle.helper.alpha",
+        "D2(s) = (125*s^2 + 13100*s + 75000)",
+    ] {
+        assert!(r.out.contains(needle), "{needle}: {}", r.out);
+    }
+    let r = smc(&["sim", f]);
+    assert_eq!(r.code, 0, "{}", r.err);
+    assert!(r.out.contains("completed"), "{}", r.out);
+    // after reaching, |σ| stays inside α = 0.74 (a limit cycle would leave it: amplitude ≥ 0.4)
+    let after = r
+        .out
+        .lines()
+        .find(|l| l.contains("max |σ| after reaching"))
+        .and_then(|l| l.split_whitespace().last())
+        .and_then(|v| v.parse::<f64>().ok())
+        .expect("max |σ| after reaching");
+    assert!(after < 0.74, "{}", r.out);
 }

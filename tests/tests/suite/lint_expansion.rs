@@ -129,3 +129,38 @@ fn a_disturbed_robot_compiles_warning_free_and_takes_the_bound_per_sample() {
     let o = r.step(0.0, &[1.0], &[0.0]);
     assert!(!o.fault && (o.k[0] - 3.0).abs() < 1e-5, "{:?}", o.k);
 }
+
+// Chapter 9 (issue 14): unmodelled blocks with a simulation truth, f32 — the augmented
+// `sim_plant`, `sim_measure` and the chapter-9 report are generated warning-free too.
+smc_macros::controller! {
+    name: LintUnmodelled,
+    scalar: f32,
+    sample_time: 1e-3,
+    states: [Pos, Vel],
+    input: u,
+    params: { J = 0.06, L = 0.0116 +- 10%, R = 2.215, tau1 = 0.01 +- 10% },
+    plant: { dot(Pos) = Vel, dot(Vel) = (-0.255*Pos - 0.075*Vel + u + eta)/J },
+    uncertainty: { |eta| <= 0.5 },
+    reference: { Pos = 2 },
+    surface: sigma = e2 + 6*e1,
+    domain: { Pos in [0, 4], Vel in [-10, 10] },
+    unmodelled: { actuator: tf([1], [L, R]), sensors: { Pos: lag { tau: tau1 } },
+                  delay: sampling, limit_cycles: report },
+    scheme: classic { k: 5.3, compensation: none, switching: sat { alpha: 0.5 } },
+    simulate: { x0: [1, -1], eta: 0, t_end: 1, L: 0.012 },
+}
+
+#[test]
+#[allow(deprecated)] // the soft finding a `limit_cycles: report` design may carry
+fn an_unmodelled_truth_compiles_warning_free_and_measures_through_its_sensor() {
+    // truth: [Pos, Vel, actuator current, sensor state]; the controller reads the sensor's Pos
+    let x = [1.0, -1.0, 0.3, 0.7];
+    assert_eq!(LintUnmodelled::sim_measure(&x), [0.7, -1.0]);
+    let dx = LintUnmodelled::sim_plant(0.0, &x, 2.0);
+    // the torque is the actuator's output (k_t = 1): J·dVel = −0.255·1 + 0.075 + 0.3
+    assert!(
+        (dx[1] - (-0.255 + 0.075 + 0.3) / 0.06).abs() < 1e-12,
+        "{dx:?}"
+    );
+    assert!(LintUnmodelled::REPORT.check("df.no_limit_cycle").is_some());
+}

@@ -231,7 +231,7 @@ fn ch4_nonlinear_generated_code() {
 fn ch9_generated_code() {
     assert_eq!(
         smc_examples::ch9::SOURCES.len(),
-        6,
+        8,
         "every §9.4 controller is listed"
     );
     // the controllers differ in constants only; the two shapes are the delay-only loop (no

@@ -4,7 +4,7 @@ smc_macros::controller! {
     sample_time: 0.001,
     states: [x1, x2],
     input: u,
-    params: { J = 0.06, L = 0.0116 +- 20%, R = 2.215 +- 20%, tau1 = 0.01 +- 20% },
+    params: { J = 0.06, L = 0.0116 +- 20%, R = 2.215 +- 20%, tau1 = 0.01 +- 20%, tau2 = 0.008 +- 20% },
     plant: { dot(x1) = x2, dot(x2) = (-0.255*x1 - 0.075*x2 + u + eta)/J },
     uncertainty: { |eta| <= 0.5 },
     reference: { x1 = 2 },

@@ -94,7 +94,8 @@ fn poly_text(c: &[f64]) -> String {
             continue;
         }
         let p = n - i;
-        let v = crate::sym::format_num(v);
+        // 12 significant digits: 1.048/8e-5 prints as 13100, not 13099.999999999998
+        let v = crate::sym::format_num(format!("{v:.11e}").parse().unwrap_or(v));
         terms.push(match p {
             0 => v,
             1 => format!("{v}*s"),
@@ -207,6 +208,11 @@ fn no_cycle_check(m: &Model, lp: &SwitchingLoop, h0: f64, w: &WorstCase) -> Chec
         Check::at_least(h0, 0.0).statement(
             "G_d never crosses the negative real axis over the parameter box (certified): the describing function predicts no limit cycle for any switching function",
         )
+    } else if h0 == 0.0 {
+        Check::greater(h0, need).statement(&format!(
+            "sign switching: −1/N(A) = −πA/(4k) covers the whole negative real axis from the origin, so every crossing of G_d is a limit cycle; the leftmost over the box is γ ≤ {:.6} (certified; best point found {:.6}){budget}",
+            w.upper, w.lower
+        ))
     } else {
         Check::greater(h0, need).statement(&format!(
             "the start of −1/N(A), −1/(k·s′(0)) = −{h0:.6}, lies left of the leftmost crossing of G_d(jω) with the negative real axis over the whole parameter box, all parameters jointly: γ ≤ {:.6} (certified, interval branch and bound{budget}; best point found {:.6}, vertices alone {:.6}){}",

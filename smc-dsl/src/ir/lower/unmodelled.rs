@@ -80,7 +80,7 @@ impl Cx {
                 ),
             }
         }
-        if out.actuator.is_none() && out.sensors.is_empty() && out.delay == 0.0 {
+        if opts.is_empty() {
             self.diags.error(
                 span,
                 "`unmodelled` declares no block: give an `actuator`, `sensors` or a `delay`",
