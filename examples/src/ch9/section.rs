@@ -328,10 +328,16 @@ pub fn section(runs: &[Ch9Run]) -> Section<'_> {
             f(r03.map_or(f64::NAN, |r| r.measured.amplitude)),
         ),
         accuracy(runs),
-        "(9.15) as printed has the wrong second and third coefficients: the Fourier integrals of (9.13) give \
-         N(A) ≈ kδ1/δ² − 8Ak(2δ1−δ)/(3πδ³) + 3A²k(3δ1−2δ)/(4δ⁴), not 2/π and 1/4 (the quadrature of N(A) agrees with the corrected \
-         series to O(A³), `solvers` tests); only the constant term enters Theorem 9.1, so its conclusion is unaffected."
-            .into(),
+        format!(
+            "(9.15) as printed has the wrong second and third coefficients: the Fourier integrals of (9.13) give \
+             N(A) ≈ kδ1/δ² − 8Ak(2δ1−δ)/(3πδ³) + 3A²k(3δ1−2δ)/(4δ⁴), not 2/π and 1/4. For α = 0.3, δ = 1.5 at A = {}: \
+             quadrature N = {}, corrected series {}, printed series {}. Only the constant term enters Theorem 9.1, so its \
+             conclusion is unaffected.",
+            f(derived(r03, "limit_cycle.series.amplitude")),
+            f(derived(r03, "limit_cycle.series.quadrature")),
+            f(derived(r03, "limit_cycle.series.corrected")),
+            f(derived(r03, "limit_cycle.series.as_printed")),
+        ),
         "D2 of (9.16) prints the middle numerator coefficient as 12585; (9.7) with the stated τ1 = 0.01, τ2 = 0.008, c1 = 6, \
          k1 = k2 = 1 gives (k2 + c1k1τ2)/(τ1τ2) = 1.048/8·10⁻⁵ = 13100 (the toolkit derives D2 itself; see the G(s), D1(s), D2(s) \
          laws of each design report). G(s) = 16.67(s + 6)/(s² + 1.25s + 4.25) and D1 = 86.2/(s + 190.95) are reproduced."

@@ -46,6 +46,14 @@ pub struct Param {
     pub interval: Interval,
 }
 
+impl Param {
+    /// Whether the parameter carries a proper interval (the checks range over it); a point
+    /// interval is folded to its value everywhere.
+    pub fn varies(&self) -> bool {
+        self.interval.lo < self.interval.hi
+    }
+}
+
 /// A bounded uncertainty `|η| ≤ β`, `|η̇| ≤ β_d`.
 #[derive(Clone, Debug)]
 pub struct Uncertainty {

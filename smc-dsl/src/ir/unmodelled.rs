@@ -193,29 +193,15 @@ mod tests {
         let lag = block(&mut a, &[1.0], &[0.1, 1.0], 2);
         let (zd, y) = lag.realise(&mut a, input);
         let z0 = lag.states[0].id;
-        let v = a
-            .eval(zd[0], &|id| {
-                if id == input {
-                    Some(1.0)
-                } else if id == z0 {
-                    Some(0.5)
-                } else {
-                    None
-                }
-            })
-            .unwrap();
-        assert!((v - 5.0).abs() < 1e-12, "{v}");
-        let yv = a
-            .eval(y, &|id| {
-                if id == input {
-                    Some(1.0)
-                } else if id == z0 {
-                    Some(0.5)
-                } else {
-                    None
-                }
-            })
-            .unwrap();
+        let env = |id: Id| {
+            [(input, 1.0), (z0, 0.5)]
+                .iter()
+                .find(|p| p.0 == id)
+                .map(|p| p.1)
+        };
+        let v = a.eval_many(&[zd[0], y], &env).unwrap();
+        assert!((v[0] - 5.0).abs() < 1e-12, "{v:?}");
+        let yv = v[1];
         assert!((yv - 0.5).abs() < 1e-15);
     }
 }

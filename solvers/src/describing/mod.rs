@@ -157,17 +157,13 @@ impl Fractional {
     /// Note: the thesis' (9.15) prints the second and third coefficients as `2/π` and `1/4`; the
     /// Fourier integrals of the series (9.13), `(1/π)∫|sin θ|³ dθ = 8/(3π)` and
     /// `(1/π)∫sin⁴θ dθ = 3/4` over a period, give `8/(3π)` and `3/4` (the quadrature agrees; see
-    /// the tests). Only the constant term enters Theorem 9.1, so its conclusion is unaffected.
+    /// the tests; the design report shows the printed series beside it,
+    /// `smc_dsl::limit_cycle::series_as_printed`). Only the constant term enters Theorem 9.1, so
+    /// its conclusion is unaffected.
     pub fn series3(&self, a: f64) -> f64 {
         let (k, d, d1) = (self.k, self.delta, self.delta1());
         k * d1 / (d * d) - 8.0 * a * k * (2.0 * d1 - d) / (3.0 * PI * d.powi(3))
             + 3.0 * a * a * k * (3.0 * d1 - 2.0 * d) / (4.0 * d.powi(4))
-    }
-    /// The expansion exactly as printed in the thesis (9.15) (kept to document the discrepancy).
-    pub fn series3_thesis(&self, a: f64) -> f64 {
-        let (k, d, d1) = (self.k, self.delta, self.delta1());
-        k * d1 / (d * d) - 2.0 * a * k * (2.0 * d1 - d) / (PI * d.powi(3))
-            + a * a * k * (3.0 * d1 - 2.0 * d) / (4.0 * d.powi(4))
     }
 }
 

@@ -73,12 +73,6 @@ fn fractional_start_point_series_and_monotonicity() {
             let (d, d1) = (f.delta, f.delta1());
             let rem = 2.0 * f.k * (4.0 * d1 - 3.0 * d) * a.powi(3) / d.powi(5);
             assert!((v - s).abs() < rem, "A={a} {v} {s} {rem}");
-            // the coefficients printed in (9.15) miss by a first-order term
-            let t = f.series3_thesis(a);
-            assert!(
-                (v - t).abs() > 0.1 * f.k * (a / f.delta) / f.delta,
-                "A={a} {v} {t}"
-            );
         }
         // N decreasing in A, hence H(A) < H(0) for A > 0 (proof of Theorem 9.1)
         let mut prev = f.n0();

@@ -207,12 +207,7 @@ pub fn surface_dynamics(m: &mut Model, diags: &mut Diagnostics) -> Option<Surfac
         }
     }
     // the plant's truth: parameters with an interval stay symbolic, points are folded
-    let point: Vec<(Id, Id)> = m
-        .params
-        .iter()
-        .filter(|p| p.interval.lo >= p.interval.hi)
-        .map(|p| (p.sym.id, a.num(p.nominal)))
-        .collect();
+    let point = super::common::params::point_substitution(&m.params, a);
     let sdot_p = a.substitute(sdot, &point).ok()?;
     // the law: parameters at their nominal values
     let sdot = a.substitute(sdot, &psub).ok()?;

@@ -340,7 +340,7 @@ fn simp(a: &mut Arena, e: Id) -> Id {
 fn interval_params(m: &Model) -> Vec<Id> {
     m.params
         .iter()
-        .filter(|p| p.interval.lo < p.interval.hi)
+        .filter(|p| p.varies())
         .map(|p| p.sym.id)
         .collect()
 }

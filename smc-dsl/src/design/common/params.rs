@@ -30,7 +30,7 @@ pub fn refuse_intervals(
         .map(|(e, _)| e);
     let used: Vec<Id> = rhs.iter().copied().chain(bounds).collect();
     for p in &m.params {
-        let varies = p.interval.lo < p.interval.hi && !except.contains(&p.sym.id);
+        let varies = p.varies() && !except.contains(&p.sym.id);
         if varies && used.iter().any(|&r| m.arena.depends_on(r, p.sym.id)) {
             diags.error(
                 p.sym.span,
@@ -43,4 +43,14 @@ pub fn refuse_intervals(
         }
     }
     Some(())
+}
+
+/// `(symbol, value)` for every parameter with a point interval: what folds them to numbers in an
+/// expression whose interval parameters stay symbolic (the checks' view of the true plant).
+pub fn point_substitution(params: &[crate::ir::Param], a: &mut crate::sym::Arena) -> Vec<(Id, Id)> {
+    params
+        .iter()
+        .filter(|p| !p.varies())
+        .map(|p| (p.sym.id, a.num(p.nominal)))
+        .collect()
 }

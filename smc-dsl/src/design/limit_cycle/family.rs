@@ -203,12 +203,7 @@ impl LoopFamily {
         exact &= states.iter().all(|&x| !a.depends_on(rho_x, x));
         let rho = simp(a, rho);
         // parameters with a point interval are the nominal numbers
-        let point: Vec<(Id, Id)> = m
-            .params
-            .iter()
-            .filter(|p| p.interval.lo >= p.interval.hi)
-            .map(|p| (p.sym.id, a.num(p.nominal)))
-            .collect();
+        let point = crate::design::common::params::point_substitution(&m.params, a);
         let mut roots = vec![rho];
         roots.extend(&coef);
         let block_roots = |b: &Block| -> Vec<Id> {
@@ -233,7 +228,7 @@ impl LoopFamily {
         let varying: Vec<&crate::ir::Param> = m
             .params
             .iter()
-            .filter(|p| p.interval.lo < p.interval.hi)
+            .filter(|p| p.varies())
             .filter(|p| folded.iter().any(|&e| a.depends_on(e, p.sym.id)))
             .collect();
         let ids: Vec<Id> = varying.iter().map(|p| p.sym.id).collect();
@@ -424,6 +419,133 @@ impl ParamFamily for LoopFamily {
                 den: den.sub(&fb),
             }],
             delay,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use solvers::freq::Complex;
+
+    const SERVO: &str = "name: S, sample_time: 0.001, states: [x1, x2], input: u,
+        params: { J = 0.06, ks = 0.255, bs = 0.075, L = 0.0116 +- 20%, R = 2.215 +- 20%,
+                  kt = 1 +- 20%, t1 = 0.01 +- 20%, t2 = 0.008 +- 20%, k1 = 1, k2 = 1 },
+        plant: { dot(x1) = x2, dot(x2) = (-ks*x1 - bs*x2 + u + eta)/J },
+        uncertainty: { |eta| <= 0.5 }, reference: { x1 = 2 }, surface: sigma = e2 + 6*e1,
+        domain: { x1 in [0, 4], x2 in [-10, 10] },
+        unmodelled: { actuator: tf([kt], [L, R]),
+                      sensors: { x1: lag { tau: t1, gain: k1 }, x2: lag { tau: t2, gain: k2 } },
+                      limit_cycles: report },";
+
+    fn family(scheme: &str) -> LoopFamily {
+        let src = format!(
+            "{SERVO} scheme: classic {{ k: 5.3, {scheme} switching: sat {{ alpha: 1 }} }},"
+        );
+        let mut c = crate::compile_str(&src, Default::default()).expect("compiles");
+        let lp = match &c.design.detail {
+            crate::Design::Classic(d) => d.switching_loop.clone().expect("linear surface"),
+            _ => panic!("classic"),
+        };
+        LoopFamily::new(&mut c.model, &lp).expect("family")
+    }
+
+    /// Solve (A − jωI)... by Gaussian elimination over the complex numbers.
+    fn solve(mut a: Vec<Vec<Complex<f64>>>, mut b: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
+        let n = b.len();
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+                .unwrap();
+            a.swap(c, p);
+            b.swap(c, p);
+            for r in c + 1..n {
+                let f = a[r][c] / a[c][c];
+                for k in c..n {
+                    let v = a[c][k];
+                    a[r][k] = a[r][k] - f * v;
+                }
+                let v = b[c];
+                b[r] = b[r] - f * v;
+            }
+        }
+        let mut x = vec![Complex::new(0.0, 0.0); n];
+        for r in (0..n).rev() {
+            let mut s = b[r];
+            for k in r + 1..n {
+                s = s - a[r][k] * x[k];
+            }
+            x[r] = s / a[r][r];
+        }
+        x
+    }
+
+    /// σ̂(jω)/v(jω) of the servo's full linear loop written out by hand as a state space
+    /// [x1, x2, current, x̂1, x̂2] with u = K·x̂ + v, K the compensation's gains derived by hand
+    /// (u_c = −θ/ρ = k_s x1 + b_s x2 − c1·J·x2): independent of the family's polynomial formula.
+    fn by_hand(p: &[f64], w: f64, compensated: bool) -> Complex<f64> {
+        let (l, r, kt, t1, t2) = (p[0], p[1], p[2], p[3], p[4]);
+        let (j, ks, bs, c1) = (0.06, 0.255, 0.075, 6.0);
+        let (g1, g2) = if compensated {
+            (ks, bs - c1 * j)
+        } else {
+            (0.0, 0.0)
+        };
+        let mut a = vec![vec![0.0; 5]; 5];
+        a[0][1] = 1.0;
+        a[1][0] = -ks / j;
+        a[1][1] = -bs / j;
+        a[1][2] = kt / j;
+        a[2][2] = -r / l;
+        a[2][3] = g1 / l;
+        a[2][4] = g2 / l;
+        a[3][0] = 1.0 / t1;
+        a[3][3] = -1.0 / t1;
+        a[4][1] = 1.0 / t2;
+        a[4][4] = -1.0 / t2;
+        let b = [0.0, 0.0, 1.0 / l, 0.0, 0.0];
+        // (jωI − A) x = B
+        let m: Vec<Vec<Complex<f64>>> = (0..5)
+            .map(|i| {
+                (0..5)
+                    .map(|k| Complex::new(-a[i][k], if i == k { w } else { 0.0 }))
+                    .collect()
+            })
+            .collect();
+        let x = solve(m, b.iter().map(|&v| Complex::new(v, 0.0)).collect());
+        x[3].scale_by(c1) + x[4]
+    }
+
+    trait Scale {
+        fn scale_by(self, k: f64) -> Self;
+    }
+    impl Scale for Complex<f64> {
+        fn scale_by(self, k: f64) -> Self {
+            Complex::new(self.re * k, self.im * k)
+        }
+    }
+
+    #[test]
+    fn the_loop_formula_matches_the_loop_written_by_hand() {
+        for (scheme, compensated) in [("compensation: none,", false), ("", true)] {
+            let fam = family(scheme);
+            assert_eq!(fam.params.len(), 5);
+            let names: Vec<&str> = fam.params.iter().map(|p| p.0.as_str()).collect();
+            assert_eq!(names, ["L", "R", "kt", "t1", "t2"]);
+            let corners = [
+                fam.nominal.clone(),
+                fam.domain().iter().map(|i| i.lo).collect(),
+                fam.domain().iter().map(|i| i.hi).collect(),
+            ];
+            for p in &corners {
+                let tf = fam.build::<f64>(p);
+                for w in [0.3, 7.0, 110.0, 2500.0] {
+                    let g = tf.eval_jw(w);
+                    let h = by_hand(p, w, compensated);
+                    let err = (g - h).abs() / h.abs();
+                    assert!(err < 1e-10, "{scheme} p={p:?} ω={w}: {g:?} vs {h:?}");
+                }
+            }
         }
     }
 }

@@ -370,18 +370,51 @@ pub fn analyse(m: &mut Model, lp: &SwitchingLoop) -> Result<Analysis, String> {
             "describing function: G_d(jω) = −1/N(A) at the worst parameter point found",
         );
     }
-    if let Switching::NewFractional { delta, .. } = lp.switching {
-        helper(
-            d,
-            &fam,
-            lp.k,
-            delta,
-            &w,
-            m.unmodelled.as_ref().map_or(0.0, |u| u.margin),
-        );
+    if let Switching::NewFractional { delta, alpha, .. } = lp.switching {
+        let margin = m.unmodelled.as_ref().map_or(0.0, |u| u.margin);
+        helper(d, &fam, lp.k, delta, &w, margin);
+        if let Ok(f) = Fractional::new(lp.k, delta, alpha) {
+            series_derived(d, &f);
+        }
     }
     out.laws = laws(&fam, &nominal_tf);
     Ok(out)
+}
+
+/// The small-amplitude expansion of N(A) exactly as the thesis prints it in (9.15), with the
+/// coefficients 2/π and 1/4 where the Fourier integrals of (9.13) give 8/(3π) and 3/4
+/// ([`Fractional::series3`]): kept to show the discrepancy in the report.
+pub fn series_as_printed(f: &Fractional, a: f64) -> f64 {
+    let (k, d, d1) = (f.k, f.delta, f.delta1());
+    k * d1 / (d * d) - 2.0 * a * k * (2.0 * d1 - d) / (std::f64::consts::PI * d.powi(3))
+        + a * a * k * (3.0 * d1 - 2.0 * d) / (4.0 * d.powi(4))
+}
+
+/// (9.15) against the quadrature at A = δ/20: the corrected and the printed series.
+fn series_derived(d: &mut Vec<Derived>, f: &Fractional) {
+    let a = 0.05 * f.delta;
+    if let Ok(q) = solvers::describing::describing_function(f, a) {
+        d.push(derived(
+            "limit_cycle.series.amplitude",
+            a,
+            "(9.15) compared at A = δ/20",
+        ));
+        d.push(derived(
+            "limit_cycle.series.quadrature",
+            q.n,
+            "N(A) by adaptive Gauss–Kronrod quadrature of the Fourier integral",
+        ));
+        d.push(derived(
+            "limit_cycle.series.corrected",
+            f.series3(a),
+            "(9.15) with the coefficients 8/(3π) and 3/4 the integrals of (9.13) give",
+        ));
+        d.push(derived(
+            "limit_cycle.series.as_printed",
+            series_as_printed(f, a),
+            "(9.15) as printed (2/π and 1/4)",
+        ));
+    }
 }
 
 /// The design helper: the smallest α (best precision) that clears γ with the margin, for the
@@ -442,4 +475,28 @@ fn laws(fam: &LoopFamily, nominal: &Tf<f64>) -> Vec<(String, String)> {
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use solvers::describing::describing_function;
+
+    /// The corrected series matches the quadrature to O(A³); the printed one misses by a
+    /// first-order term (the test fails if the printed coefficients were right).
+    #[test]
+    fn the_printed_series_9_15_misses_by_a_first_order_term() {
+        for (delta, alpha) in [(1.0, 0.08), (1.5, 0.3)] {
+            let f = Fractional::new(5.3, delta, alpha).unwrap();
+            for a in [1e-3, 1e-2, 0.05] {
+                let a = a * delta;
+                let v = describing_function(&f, a).unwrap().n;
+                let (d, d1) = (f.delta, f.delta1());
+                let rem = 2.0 * f.k * (4.0 * d1 - 3.0 * d) * a.powi(3) / d.powi(5);
+                assert!((v - f.series3(a)).abs() < rem, "A={a}");
+                let t = series_as_printed(&f, a);
+                assert!((v - t).abs() > 0.1 * f.k * (a / d) / d, "A={a} {v} {t}");
+            }
+        }
+    }
 }

@@ -187,7 +187,7 @@ fn uncertainty_bound(
     if let Some(p) = m
         .params
         .iter()
-        .find(|p| p.interval.lo < p.interval.hi && m.arena.depends_on(b, p.sym.id))
+        .find(|p| p.varies() && m.arena.depends_on(b, p.sym.id))
     {
         diags.error(
             span,
