@@ -459,11 +459,11 @@ mod tests {
                 .unwrap();
             a.swap(c, p);
             b.swap(c, p);
+            let pivot = a[c].clone();
             for r in c + 1..n {
-                let f = a[r][c] / a[c][c];
-                for k in c..n {
-                    let v = a[c][k];
-                    a[r][k] = a[r][k] - f * v;
+                let f = a[r][c] / pivot[c];
+                for (x, &p) in a[r].iter_mut().zip(&pivot).skip(c) {
+                    *x = *x - f * p;
                 }
                 let v = b[c];
                 b[r] = b[r] - f * v;
