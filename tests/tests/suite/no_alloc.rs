@@ -134,6 +134,9 @@ fn step_never_allocates_and_outputs_stay_finite() {
                 smc_examples::ch4::general::IsmcTimeVarying,
                 smc_examples::ch4::general::IsmcStateB,
                 smc_examples::ch4::general::LinearStateB,
+                smc_examples::ch9::ServoSign,
+                smc_examples::ch9::ServoNew03,
+                smc_examples::ch9::ServoHelper,
             );
             run!(
                 tallies[1].1,
