@@ -193,11 +193,11 @@ fn main() {
     for r in &runs9 {
         let p = r.predicted();
         println!(
-            "ch9  {:<17} {:<38} σ oscillation A={:<8.4} ω={:<8.1} predicted A={:<8} ω={:<8} σ offset={:<8.4} hard checks: {}",
+            "ch9  {:<17} {:<38} σ oscillation A={:<8.4} ω={:<8} predicted A={:<8} ω={:<8} σ offset={:<8.4} hard checks: {}",
             r.name,
             r.label,
             r.measured.amplitude,
-            r.measured.omega,
+            if r.measured.amplitude > 1e-6 { format!("{:.1}", r.measured.omega) } else { "-".into() },
             p.map_or("none".into(), |p| format!("{:.4}", p.0)),
             p.map_or("-".into(), |p| format!("{:.1}", p.1)),
             r.measured.mean,

@@ -38,6 +38,7 @@ fn ui() {
         "scheme",
         "surface",
         "syntax",
+        "unmodelled",
         "values",
     ] {
         t.compile_fail(format!("ui/{category}/*.rs"));
