@@ -79,12 +79,12 @@ case2_worst!(/// §9.4 case 2 at the worst vertex: α = 0.08, δ = 1.
     ServoNew008Worst, { new_fractional { delta: 1, alpha: 0.08 } }, report);
 case2_worst!(/// §9.4 case 2 at the worst vertex: the thesis' α = 0.3, δ = 1.5.
     ServoNew03Worst, { new_fractional { delta: 1.5, alpha: 0.3 } }, report);
-case2!(/// The design helper's pick for δ = 1.5: the smallest α that clears the certified joint worst
-    /// crossing (with the sampling delay) by 5 %, rounded up — Theorem 9.1 is a hard check here
-    /// (`limit_cycles: forbid`), so this compiles only because it holds.
-    ServoHelper, { new_fractional { delta: 1.5, alpha: 0.74 } }, forbid, margin: 0.05, truth: {});
+case2!(/// The design helper's pick for δ = 1.5 (`alpha: auto`): the smallest α that clears the
+    /// certified joint worst crossing (with the sampling delay) by 5 %, rounded up to 4 digits —
+    /// Theorem 9.1 is a hard check here (`limit_cycles: forbid`), so it compiles only because it holds.
+    ServoHelper, { new_fractional { delta: 1.5, alpha: auto } }, forbid, margin: 0.05, truth: {});
 case2_worst!(/// The helper's pick at the worst vertex.
-    ServoHelperWorst, { new_fractional { delta: 1.5, alpha: 0.74 } }, forbid, margin: 0.05);
+    ServoHelperWorst, { new_fractional { delta: 1.5, alpha: auto } }, forbid, margin: 0.05);
 
 /// Every chapter-9 controller: (name, description source).
 pub const SOURCES: &[(&str, &str)] = &[
@@ -193,10 +193,10 @@ pub fn run_all() -> Vec<Ch9Run> {
             "case 2, α = 0.3, δ = 1.5, worst vertex",
             true
         ),
-        run_one!(ServoHelper, "case 2, helper's α = 0.74, δ = 1.5", false),
+        run_one!(ServoHelper, "case 2, helper's α (auto), δ = 1.5", false),
         run_one!(
             ServoHelperWorst,
-            "case 2, helper's α = 0.74, δ = 1.5, worst vertex",
+            "case 2, helper's α (auto), δ = 1.5, worst vertex",
             true
         ),
     ]

@@ -93,6 +93,40 @@ impl Switching {
     }
 }
 
+/// The span of `alpha: auto` in a switching function's options, if written so.
+fn auto_alpha(o: &Options<'_>) -> Option<SpanRange> {
+    let a = o.get("alpha")?;
+    matches!(&a.value, OptionValue::Name(n) if n == "auto").then_some(a.span)
+}
+
+impl Switching {
+    /// The new fractional interpolation with δ and α still to be chosen (`alpha: auto`).
+    pub fn auto_alpha(delta: f64) -> Switching {
+        Switching::NewFractional {
+            delta,
+            delta1: f64::NAN,
+            alpha: f64::NAN,
+        }
+    }
+
+    /// Whether α is still to be chosen (`alpha: auto`).
+    pub fn alpha_pending(&self) -> bool {
+        matches!(*self, Switching::NewFractional { alpha, .. } if alpha.is_nan())
+    }
+
+    /// This switching function with the precision bound α (δ1 from (6.9)).
+    pub fn with_alpha(self, alpha: f64) -> Switching {
+        match self {
+            Switching::NewFractional { delta, .. } => Switching::NewFractional {
+                delta,
+                delta1: 2.0 * delta + delta * delta / alpha,
+                alpha,
+            },
+            other => other,
+        }
+    }
+}
+
 /// The names `switching:` accepts.
 pub const SWITCHING_NAMES: &[&str] = &["sign", "sat", "zinober", "new_fractional"];
 
@@ -129,6 +163,18 @@ pub fn parse_switching(
         }
         "new_fractional" => {
             let delta = o.positive("delta", diags);
+            // `alpha: auto`: the limit-cycle design helper picks it (chapter 9); the caller
+            // resolves the placeholder before anything reads α
+            if let Some(at) = auto_alpha(&o) {
+                if o.optional_positive("delta1", diags).is_some() {
+                    diags.error(
+                        o.span_of("delta1"),
+                        "with `alpha: auto` δ1 follows from the chosen α by (6.9); remove `delta1`",
+                    );
+                }
+                o.finish(diags);
+                return delta.map(|delta| (Switching::auto_alpha(delta), at));
+            }
             let alpha = o.positive("alpha", diags);
             let given = o.optional_positive("delta1", diags);
             match (delta, alpha) {

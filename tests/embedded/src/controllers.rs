@@ -154,7 +154,7 @@ smc_macros::controller! {
 
 smc_macros::controller! {
     /// §9.4 DC servo with its unmodelled dynamics, f32: the design helper's pick (δ = 1.5,
-    /// α = 0.74), Theorem 9.1 a hard check over the ±20 % box (`examples/src/ch9/mod.rs`); the
+    /// `alpha: auto`), Theorem 9.1 a hard check over the ±20 % box (`examples/src/ch9/mod.rs`); the
     /// blocks shape the design checks only, the generated law is the pure switching law (9.10).
     name: ServoHelper,
     scalar: f32,
@@ -172,5 +172,5 @@ smc_macros::controller! {
     unmodelled: { actuator: tf([k_t], [L_q, R]),
                   sensors: { x1: lag { tau: tau1, gain: k1 }, x2: lag { tau: tau2, gain: k2 } },
                   delay: sampling, margin: 0.05 },
-    scheme: classic { k: 5.3, compensation: none, switching: new_fractional { delta: 1.5, alpha: 0.74 } },
+    scheme: classic { k: 5.3, compensation: none, switching: new_fractional { delta: 1.5, alpha: auto } },
 }

@@ -190,9 +190,14 @@ fn the_helper_pick_is_the_helpers_answer() {
         c.pass && c.severity == smc_runtime::report::Severity::Hard,
         "{c:?}"
     );
-    // the declared α = 0.74 is the helper's smallest α for δ = 1.5 and a 5 % margin, rounded up
+    // `alpha: auto` is the helper's smallest α for δ = 1.5 and a 5 % margin, rounded up to 4 digits
     let a = r.derived("limit_cycle.helper.alpha").expect("helper");
-    assert!(a <= 0.74 && a > 0.73, "helper α = {a}");
+    let chosen = r.derived("alpha").expect("alpha: auto");
+    assert!(
+        chosen >= a && chosen - a < 1e-3 && (chosen * 1e4).fract() == 0.0,
+        "{a} {chosen}"
+    );
+    assert_eq!(r.derived("precision_bound"), Some(chosen));
     // without the sampling delay the helper allows a smaller α (more precision)
     let a0 = r
         .derived("limit_cycle.helper.alpha_no_delay")

@@ -327,7 +327,8 @@ fn unmodelled_dynamics_are_checked_and_simulated() {
     let r = smc(&["sim", f]);
     assert_eq!(r.code, 0, "{}", r.err);
     assert!(r.out.contains("completed"), "{}", r.out);
-    // after reaching, |σ| stays inside α = 0.74 (a limit cycle would leave it: amplitude ≥ 0.4)
+    // after reaching, |σ| stays inside the helper's α ≈ 0.73 (a limit cycle would leave it:
+    // amplitude ≥ 0.4 on top of the reaching transient)
     let after = r
         .out
         .lines()
@@ -335,5 +336,5 @@ fn unmodelled_dynamics_are_checked_and_simulated() {
         .and_then(|l| l.split_whitespace().last())
         .and_then(|v| v.parse::<f64>().ok())
         .expect("max |σ| after reaching");
-    assert!(after < 0.74, "{}", r.out);
+    assert!(after < 0.7327, "{}", r.out);
 }

@@ -356,13 +356,44 @@ pub fn design_classic(
     diags: &mut Diagnostics,
 ) -> Option<Designed> {
     let scheme_span = m.scheme.span;
-    let (switching, sw_span) = (opts.switching, opts.switching_span);
+    let (mut switching, sw_span) = (opts.switching, opts.switching_span);
     let dynamics = surface_dynamics(m, diags)?;
     let u_c = if opts.compensation {
         compensation(m, &dynamics)
     } else {
         m.arena.num(0.0)
     };
+    let mut derived = Vec::new();
+    if switching.alpha_pending() {
+        let k = match opts.gain {
+            Gain::K(k) => k,
+            Gain::Eps(_) => {
+                diags.error(sw_span, "`alpha: auto` needs the switching gain as `k: value` (the helper's α depends on k, and k = β + ε on the α it picks)");
+                return None;
+            }
+        };
+        let lp = SwitchingLoop {
+            sigma: dynamics.linear_coeffs.clone().unwrap_or_default(),
+            compensation: u_c,
+            k,
+            switching,
+            span: sw_span,
+        };
+        match super::limit_cycle::helper_alpha(m, &lp) {
+            Ok(alpha) => {
+                switching = switching.with_alpha(alpha);
+                derived.push(Derived {
+                    name: "alpha".into(),
+                    value: alpha,
+                    reference: "`alpha: auto`: the limit-cycle design helper's smallest α for δ against the certified γ (rounded up to 4 digits)".into(),
+                });
+            }
+            Err(e) => {
+                diags.error(sw_span, format!("`alpha: auto`: {e}"));
+                return None;
+            }
+        }
+    }
     let rho = match bounds::rho_range(m, &dynamics.boxed) {
         Ok(r) => r,
         Err(msg) => {
@@ -398,7 +429,6 @@ pub fn design_classic(
     if let Some(c) = super::common::reference::scheme_check(m) {
         checks.push(c);
     }
-    let mut derived = Vec::new();
     checks.push(surface_check(m, &dynamics));
     checks.push(rho_check(&rho, m.plant_span));
     checks.push(

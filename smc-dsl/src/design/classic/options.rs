@@ -49,6 +49,13 @@ pub fn parse(o: &Options<'_>, m: &Model, diags: &mut Diagnostics) -> Option<Clas
         }
     };
     let (switching, switching_span) = switching?;
+    if switching.alpha_pending() && m.unmodelled.is_none() {
+        diags.error(
+            switching_span,
+            "`alpha: auto` is chosen by the limit-cycle design helper (chapter 9) against the declared unmodelled dynamics; declare them in `unmodelled: { … }` or give `alpha` a value",
+        );
+        return None;
+    }
     let (gain, gain_span) = match (k, eps) {
         (Some(k), None) => (Gain::K(k), o.span_of("k")),
         (None, Some(eps)) => (Gain::Eps(eps), o.span_of("eps")),

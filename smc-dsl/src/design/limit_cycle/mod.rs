@@ -417,6 +417,36 @@ fn series_derived(d: &mut Vec<Derived>, f: &Fractional) {
     }
 }
 
+/// `alpha: auto`: the helper's smallest α for the loop's δ and the declared margin against the
+/// certified γ, rounded up to four significant digits (so the generated constant reads well and
+/// the margin is kept). An error says why no α works (δ ≤ 2kγ(1 + margin)) and which δ would.
+pub fn helper_alpha(m: &mut Model, lp: &SwitchingLoop) -> Result<f64, String> {
+    let Switching::NewFractional { delta, .. } = lp.switching else {
+        return Err(
+            "only the new fractional interpolation has a precision bound α to choose".into(),
+        );
+    };
+    if lp.sigma.is_empty() {
+        return Err("the limit-cycle analysis needs σ linear in the errors".into());
+    }
+    let margin = m.unmodelled.as_ref().map_or(0.0, |u| u.margin);
+    let fam = LoopFamily::new(m, lp)?;
+    let w = worst_crossover(&fam, &fam.domain(), &search_options(fam.delay))
+        .map_err(|e| e.to_string())?;
+    let need = (1.0 + margin) * w.upper;
+    match design_alpha(lp.k, delta, need.max(f64::MIN_POSITIVE), 0.0) {
+        Ok(a) => {
+            let scale = 10f64.powi(3 - a.log10().floor() as i32);
+            Ok((a * scale).ceil() / scale)
+        }
+        Err(_) => Err(format!(
+            "no α clears γ ≤ {:.6} (with the margin {margin}) at delta = {delta}: δα/(k(2α+δ)) < δ/(2k) for every α; raise `delta` above 2k(1 + margin)γ = {:.6}",
+            w.upper,
+            2.0 * lp.k * need
+        )),
+    }
+}
+
 /// The design helper: the smallest α (best precision) that clears γ with the margin, for the
 /// declared δ, with and without the delay; and the limit k(1 + margin)γ as δ → ∞.
 fn helper(d: &mut Vec<Derived>, fam: &LoopFamily, k: f64, delta: f64, w: &WorstCase, margin: f64) {
