@@ -526,6 +526,32 @@ mod tests {
     }
 
     #[test]
+    fn the_declared_delay_enters_the_loop() {
+        for (delay, want) in [
+            ("sampling", 1e-3),
+            ("zoh", 5e-4),
+            ("none", 0.0),
+            ("0.0025", 2.5e-3),
+        ] {
+            let src = format!(
+                "{} scheme: classic {{ k: 5.3, compensation: none, switching: sign }},",
+                SERVO.replace(
+                    "limit_cycles: report",
+                    &format!("limit_cycles: report, delay: {delay}")
+                )
+            );
+            let c = crate::compile_str(&src, Default::default()).expect("compiles");
+            let d = c
+                .design
+                .report
+                .derived
+                .iter()
+                .find(|d| d.name == "limit_cycle.delay");
+            assert_eq!(d.map(|d| d.value), Some(want), "{delay}");
+        }
+    }
+
+    #[test]
     fn the_loop_formula_matches_the_loop_written_by_hand() {
         for (scheme, compensated) in [("compensation: none,", false), ("", true)] {
             let fam = family(scheme);

@@ -276,6 +276,11 @@ impl Cx {
             if is_name(e, "sampling") {
                 return Some(sample_time);
             }
+            // a zero-order hold is e^{−sT_s/2}·sin(ωT_s/2)/(ωT_s/2): its phase exactly, its gain
+            // (≤ 1 below the Nyquist rate) dropped, which can only enlarge |G_d|
+            if is_name(e, "zoh") {
+                return Some(0.5 * sample_time);
+            }
             if is_name(e, "none") {
                 return Some(0.0);
             }
@@ -286,7 +291,7 @@ impl Cx {
         } else {
             self.diags.error(
                 span,
-                format!("`delay` is `sampling` (one sample time, Remark 9.3), `none`, or a number of seconds >= 0; found {d}"),
+                format!("`delay` is `sampling` (one sample time, Remark 9.3), `zoh` (half a sample: the hold's phase lag), `none`, or a number of seconds >= 0; found {d}"),
             );
             None
         }
