@@ -364,6 +364,7 @@ pub fn design_classic(
         m.arena.num(0.0)
     };
     let mut derived = Vec::new();
+    let mut searched = None;
     if switching.alpha_pending() {
         let k = match opts.gain {
             Gain::K(k) => k,
@@ -378,9 +379,11 @@ pub fn design_classic(
             k,
             switching,
             span: sw_span,
+            worst: None,
         };
         match super::limit_cycle::helper_alpha(m, &lp) {
-            Ok(alpha) => {
+            Ok((alpha, w)) => {
+                searched = Some(w);
                 switching = switching.with_alpha(alpha);
                 derived.push(Derived {
                     name: "alpha".into(),
@@ -515,6 +518,7 @@ pub fn design_classic(
                 k,
                 switching,
                 span: sw_span,
+                worst: searched,
             }),
         }),
     })

@@ -36,6 +36,9 @@ pub struct SwitchingLoop {
     pub switching: crate::design::smoothing::Switching,
     /// Where the switching function was written (for the checks).
     pub span: crate::diag::SpanRange,
+    /// γ when a step before the analysis already searched for it (`alpha: auto`): the loop's
+    /// linear part does not depend on the switching function, so the search is not repeated.
+    pub worst: Option<solvers::freq::WorstCase>,
 }
 
 /// Slots of one block's coefficients in the tape, ascending powers.

@@ -257,8 +257,10 @@ pub fn analyse(m: &mut Model, lp: &SwitchingLoop) -> Result<Analysis, String> {
         ..Analysis::default()
     };
     let opts = search_options(fam.delay);
-    let bx = fam.domain();
-    let w = worst_crossover(&fam, &bx, &opts).map_err(|e| e.to_string())?;
+    let w = match &lp.worst {
+        Some(w) => w.clone(),
+        None => worst_crossover(&fam, &fam.domain(), &opts).map_err(|e| e.to_string())?,
+    };
     let (f, n0) = nonlinearity(&lp.switching, lp.k)?;
     let h0 = if n0.is_finite() { 1.0 / n0 } else { 0.0 };
     out.checks.push(no_cycle_check(m, lp, h0, &w));
@@ -420,7 +422,7 @@ fn series_derived(d: &mut Vec<Derived>, f: &Fractional) {
 /// `alpha: auto`: the helper's smallest α for the loop's δ and the declared margin against the
 /// certified γ, rounded up to four significant digits (so the generated constant reads well and
 /// the margin is kept). An error says why no α works (δ ≤ 2kγ(1 + margin)) and which δ would.
-pub fn helper_alpha(m: &mut Model, lp: &SwitchingLoop) -> Result<f64, String> {
+pub fn helper_alpha(m: &mut Model, lp: &SwitchingLoop) -> Result<(f64, WorstCase), String> {
     let Switching::NewFractional { delta, .. } = lp.switching else {
         return Err(
             "only the new fractional interpolation has a precision bound α to choose".into(),
@@ -437,7 +439,7 @@ pub fn helper_alpha(m: &mut Model, lp: &SwitchingLoop) -> Result<f64, String> {
     match design_alpha(lp.k, delta, need.max(f64::MIN_POSITIVE), 0.0) {
         Ok(a) => {
             let scale = 10f64.powi(3 - a.log10().floor() as i32);
-            Ok((a * scale).ceil() / scale)
+            Ok(((a * scale).ceil() / scale, w))
         }
         Err(_) => Err(format!(
             "no α clears γ ≤ {:.6} (with the margin {margin}) at delta = {delta}: δα/(k(2α+δ)) < δ/(2k) for every α; raise `delta` above 2k(1 + margin)γ = {:.6}",
