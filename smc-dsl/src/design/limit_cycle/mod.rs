@@ -47,15 +47,18 @@ pub struct Analysis {
 }
 
 /// The search options: the band scanned in detail covers the sampling rate (a delay adds
-/// crossings up to every frequency; the tail bound covers the rest soundly).
+/// crossings up to every frequency; the tail bound covers the rest soundly). The point scans step
+/// at most 0.25 rad of delay phase, so the band is capped at 500/T: a long delay (a hostile or a
+/// thermal one) costs at most ~2000 points per scan, never a hang, and `upper` stays sound (the
+/// crossings above the band, of a proper loop the smaller ones, are bounded by the tail).
 fn search_options(delay: f64) -> WorstCaseOptions {
     let hi = if delay > 0.0 {
-        (20.0 / delay).max(1e4)
+        (20.0 / delay).max(1e4).min(500.0 / delay)
     } else {
         1e4
     };
     WorstCaseOptions {
-        omega_range: (1e-2, hi),
+        omega_range: (1e-2f64.min(1e-2 * hi), hi),
         rel_tol: 1e-2,
         ..WorstCaseOptions::default()
     }

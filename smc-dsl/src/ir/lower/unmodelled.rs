@@ -8,6 +8,9 @@ use super::items::names_of;
 use super::*;
 use crate::ir::unmodelled::{Block, LimitCyclePolicy, Sensor, Unmodelled};
 
+/// The longest `delay` analysed, in seconds.
+const MAX_DELAY: f64 = 1000.0;
+
 /// The keys of the `unmodelled:` block.
 const KEYS: &[&str] = &["actuator", "sensors", "delay", "limit_cycles", "margin"];
 
@@ -286,6 +289,15 @@ impl Cx {
             }
         }
         let d = self.option_number(v, span, "`delay`")?;
+        // the analysis' phase scans grow with the delay (≈ 2 s at 10⁴ s): a bound keeps a
+        // description from stalling the compiler
+        if d > MAX_DELAY {
+            self.diags.error(
+                span,
+                format!("`delay` of {d} s is beyond the {MAX_DELAY} s the limit-cycle analysis takes; a transport delay that long belongs in the plant model"),
+            );
+            return None;
+        }
         if d >= 0.0 {
             Some(d)
         } else {
