@@ -223,6 +223,11 @@ fn main() {
                 index.display(),
                 started.elapsed().as_secs_f64()
             );
+            let n = smc_examples::report::claims::counts(&sections);
+            println!(
+                "claims: {} reproduced, {} differ (explained), {} toolkit findings beyond the thesis",
+                n[0], n[1], n[2]
+            );
         }
         Err(e) => {
             eprintln!("error: cannot write the report to {}: {e}", dir.display());

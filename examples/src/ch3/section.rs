@@ -4,7 +4,7 @@
 use super::run::{p_of, Ch3Run};
 use super::{HinfEx1Rho18, HinfEx1Rho3};
 use crate::report::svg::{line_chart, Series};
-use crate::report::{DesignEntry, Section};
+use crate::report::{Claim, DesignEntry, Section, Verdict};
 use smc_runtime::report::DesignReport;
 
 const THESIS_P: [(&str, [[f64; 2]; 2]); 2] = [
@@ -18,6 +18,55 @@ fn report_of(name: &str) -> &'static DesignReport {
     } else {
         &HinfEx1Rho3::REPORT
     }
+}
+
+fn matrix(p: &[[f64; 2]; 2]) -> String {
+    format!("[[{:.5}, {:.5}], [·, {:.5}]]", p[0][0], p[0][1], p[1][1])
+}
+
+/// Example 1's claims: P of (3.25) per ρ1 against the printed one, and the H∞ performance (3.6)
+/// along each run.
+fn claims(runs: &[Ch3Run]) -> Vec<Claim> {
+    let mut out = Vec::new();
+    for (name, thesis) in THESIS_P {
+        let p = p_of(report_of(name));
+        let rel = (0..2)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .map(|(i, j)| ((p[i][j] - thesis[i][j]) / thesis[i][j]).abs())
+            .fold(0.0f64, f64::max);
+        let rho = if name == "HinfEx1Rho18" { "1.8" } else { "3" };
+        out.push(Claim::new(
+            3,
+            &format!("p-rho{}", rho.replace('.', "")),
+            format!("Example 1, ρ1 = {rho}: P solving (3.25)"),
+            matrix(&thesis),
+            format!(
+                "{} (max relative difference {:.2} %: sound bound of λmax(C1C1ᵀ) instead of 2)",
+                matrix(&p),
+                100.0 * rel
+            ),
+            Verdict::DiffersExplained,
+        ));
+    }
+    for r in runs {
+        let margin = r.l2_margin_rho1();
+        out.push(Claim::new(
+            3,
+            &format!("hinf-{}", r.name.to_lowercase()),
+            format!(
+                "Example 1, ρ1 = {}: the H∞ performance (3.6) holds along the run (Fig. 3.2)",
+                r.rho1
+            ),
+            "∫‖e1‖² ≤ β1 + ρ1²∫‖η1‖²",
+            format!("max of ∫‖e1‖² − (β1 + ρ1²∫‖η1‖²) = {margin:.3}"),
+            if margin <= 0.0 {
+                Verdict::Reproduced
+            } else {
+                Verdict::DiffersExplained
+            },
+        ));
+    }
+    out
 }
 
 /// Build the section.
@@ -106,9 +155,11 @@ pub fn section(runs: &[Ch3Run]) -> Section<'_> {
          ψ = ε_b2‖u_c‖ + (1 + ε_b2)φ2 + δ = 0.2|u_c| + 1.7 with δ = 0.5 — generated per the theorem."
             .into(),
     );
-    let (p2, f2, entry2) = super::section_ex2::parts(&super::section_ex2::run());
-    plots.extend(p2);
-    findings.extend(f2);
+    let ex2 = super::section_ex2::parts(&super::section_ex2::run());
+    plots.extend(ex2.plots);
+    findings.extend(ex2.findings);
+    let mut claims = claims(runs);
+    claims.extend(ex2.claims);
     let mut designs: Vec<DesignEntry> = runs
         .iter()
         .map(|r| {
@@ -123,7 +174,7 @@ pub fn section(runs: &[Ch3Run]) -> Section<'_> {
             }
         })
         .collect();
-    designs.push(entry2);
+    designs.push(ex2.entry);
     Section {
         chapter: 3,
         title: "Nonlinear H∞ sliding surface for cascaded systems".into(),
@@ -134,6 +185,7 @@ pub fn section(runs: &[Ch3Run]) -> Section<'_> {
             .into(),
         designs,
         plots,
+        claims,
         findings,
     }
 }

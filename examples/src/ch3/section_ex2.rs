@@ -5,7 +5,7 @@
 use super::ex2::{self, ProposedRun, VscRun};
 use super::HinfEx2;
 use crate::report::svg::{line_chart, Series};
-use crate::report::DesignEntry;
+use crate::report::{Claim, DesignEntry, Verdict};
 
 /// Both Example-2 runs over the thesis' horizon.
 pub struct Ex2Runs {
@@ -27,8 +27,84 @@ fn col(e: &[[f64; 2]], k: usize) -> Vec<f64> {
     e.iter().map(|v| v[k]).collect()
 }
 
-/// Plots, findings and the design entry.
-pub fn parts(r: &Ex2Runs) -> (Vec<(String, String)>, Vec<String>, DesignEntry<'static>) {
+/// Example 2's share of the chapter-3 section.
+pub struct Ex2Parts {
+    /// Plots with captions.
+    pub plots: Vec<(String, String)>,
+    /// Prose findings (HTML).
+    pub findings: Vec<String>,
+    /// Structured claims.
+    pub claims: Vec<Claim>,
+    /// The design entry.
+    pub entry: DesignEntry<'static>,
+}
+
+/// Example 2's claims: the P̂ table against the closed form, Ṗ, and Figs. 3.3–3.4.
+fn claims(r: &Ex2Runs, lo: f64, hi: f64) -> Vec<Claim> {
+    let d = |n: &str| HinfEx2::REPORT.derived(n).unwrap_or(f64::NAN);
+    let ours = &r.ours;
+    vec![
+        Claim::new(
+            3,
+            "ex2-p-closed-form",
+            "Example 2: the closed form of P(x11) (p0, p11, p22) solves (3.25)",
+            "closed form",
+            format!(
+                "scheduled P̂ {:+.2} … {:+.2} % above it (the κ = {} margin)",
+                100.0 * lo,
+                100.0 * hi,
+                d("kappa")
+            ),
+            Verdict::Reproduced,
+        ),
+        Claim::new(
+            3,
+            "ex2-pdot",
+            "Example 2: the ½Ṗ term of (3.25)",
+            "Ṗ = 0 taken",
+            format!(
+                "(3.25) holds while |ẋ11| ≤ {:.2e}; the domain allows {:.1}, the run reaches {:.2}",
+                d("rate_tolerance"),
+                d("rate_bound"),
+                ours.max_rate
+            ),
+            Verdict::ToolkitFinding,
+        ),
+        Claim::new(
+            3,
+            "ex2-fig33",
+            "Example 2: the proposed controller keeps the state bounded and e1 → 0 (Fig. 3.3)",
+            "no escape, e1 → 0",
+            format!(
+                "max |x| = {:.2}; max ‖e1‖ after 20 s = {:.4}",
+                ours.max_state,
+                ours.max_e_after(20.0)
+            ),
+            if ours.max_state.is_finite() && ours.faults == 0 {
+                Verdict::Reproduced
+            } else {
+                Verdict::DiffersExplained
+            },
+        ),
+        Claim::new(
+            3,
+            "ex2-fig34",
+            "Example 2: the suboptimal VSC of Xu and Zhang escapes (Fig. 3.4)",
+            "escapes",
+            r.vsc.escape.map_or("no escape within 30 s".into(), |t| {
+                format!("escape at t = {t:.3} s")
+            }),
+            if r.vsc.escape.is_some() {
+                Verdict::Reproduced
+            } else {
+                Verdict::DiffersExplained
+            },
+        ),
+    ]
+}
+
+/// Plots, findings, claims and the design entry.
+pub fn parts(r: &Ex2Runs) -> Ex2Parts {
     let mut plots = Vec::new();
     let (e11, e12) = (col(&r.ours.e, 0), col(&r.ours.e, 1));
     plots.push((
@@ -142,5 +218,10 @@ pub fn parts(r: &Ex2Runs) -> (Vec<(String, String)>, Vec<String>, DesignEntry<'s
         )],
         measured: Vec::new(),
     };
-    (plots, findings, entry)
+    Ex2Parts {
+        plots,
+        findings,
+        claims: claims(r, lo, hi),
+        entry,
+    }
 }

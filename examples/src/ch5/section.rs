@@ -3,7 +3,7 @@
 
 use super::Ch5Run;
 use crate::report::svg::{line_chart, Series};
-use crate::report::{DesignEntry, Section};
+use crate::report::{Claim, DesignEntry, Section, Verdict};
 
 /// The §5.4 runs (the first-order example; the second-order runs only add findings).
 fn thesis_runs(runs: &[Ch5Run]) -> impl Iterator<Item = &Ch5Run> {
@@ -19,6 +19,48 @@ fn chart(runs: &[Ch5Run], title: &str, y: &str, pick: impl Fn(&Ch5Run) -> &[f64]
         })
         .collect();
     line_chart(title, "t [s]", y, &series, None)
+}
+
+/// Per run: σ → 0 (Fig. 5.1) and k bounded (Fig. 5.2); the thesis' b = +1 is its claim, the
+/// other runs are the toolkit's.
+fn claims(runs: &[Ch5Run]) -> Vec<Claim> {
+    let mut out = Vec::new();
+    for r in runs {
+        let t_end = r.run.trace.t.last().copied().unwrap_or(0.0);
+        let sigma = r.max_abs_sigma(t_end - 2.0, t_end);
+        let thesis = r.label == "b = +1";
+        let slug: String = r
+            .label
+            .chars()
+            .filter_map(|c| match c {
+                '+' => Some('p'),
+                '−' | '-' => Some('m'),
+                c if c.is_ascii_alphanumeric() => Some(c),
+                _ => None,
+            })
+            .collect();
+        out.push(Claim::new(
+            5,
+            &format!("sigma-k-{slug}"),
+            format!("{}: σ → 0 (Fig. 5.1) with k(t) bounded (Fig. 5.2)", r.label),
+            if thesis {
+                "σ → 0, k bounded"
+            } else {
+                "(not in the thesis)"
+            },
+            format!(
+                "max |σ| over the last 2 s = {sigma:.2e}; max |k| = {:.3}, final k = {:.3}",
+                r.max_abs_k(),
+                r.final_k()
+            ),
+            match (thesis, sigma < 0.01 && r.max_abs_k().is_finite()) {
+                (false, _) => Verdict::ToolkitFinding,
+                (true, true) => Verdict::Reproduced,
+                (true, false) => Verdict::DiffersExplained,
+            },
+        ));
+    }
+    out
 }
 
 /// Build the section from the §5.4 runs ([`super::run_all`]) and, optionally, the second-order
@@ -97,6 +139,7 @@ pub fn section(runs: &[Ch5Run]) -> Section<'_> {
             })
             .collect(),
         plots,
+        claims: claims(runs),
         findings,
     }
 }

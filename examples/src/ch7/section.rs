@@ -8,7 +8,7 @@ use super::oscillation::{Oscillation, SAMPLE_TIMES, WINDOW};
 use super::sim::RobotRun;
 use super::{Arm3GainShaped, ArmConventional, ArmGainShaped, ArmSat005, ArmSat05, Ch7Runs};
 use crate::report::svg::{line_chart, Series};
-use crate::report::{DesignEntry, Section};
+use crate::report::{Claim, DesignEntry, Section, Verdict};
 
 fn col<const N: usize>(
     r: &RobotRun<N>,
@@ -33,6 +33,164 @@ fn chart<const N: usize>(
         })
         .collect();
     line_chart(title, "t [s]", y, &series, clip)
+}
+
+fn pair(v: [f64; 2], digits: usize) -> String {
+    format!("[{:.digits$}, {:.digits$}]", v[0], v[1])
+}
+
+/// Reaching of §7.5: t_r and K_l(t_r) per joint against the printed values.
+fn reaching_claims(r: &Ch7Runs) -> Vec<Claim> {
+    let g = &r.gain_shaped;
+    let k = g.k_at_tr.unwrap_or([f64::NAN; 2]);
+    let close = |ours: f64, thesis: f64| {
+        if (ours - thesis).abs() <= 0.05 * thesis {
+            Verdict::Reproduced
+        } else {
+            Verdict::DiffersExplained
+        }
+    };
+    let tr = g.t_r.unwrap_or(f64::NAN);
+    vec![
+        Claim::new(
+            7,
+            "t-r",
+            "reaching time t_r of the gain-shaped SMC",
+            "0.475 s",
+            format!("{tr:.3} s"),
+            close(tr, 0.475),
+        ),
+        Claim::new(
+            7,
+            "k-l-joint1",
+            "K_l(t_r), joint 1",
+            "27.8",
+            format!("{:.2}", k[0]),
+            close(k[0], 27.8),
+        ),
+        Claim::new(
+            7,
+            "k-l-joint2",
+            "K_l(t_r), joint 2",
+            "25.9",
+            format!("{:.2}", k[1]),
+            close(k[1], 25.9),
+        ),
+    ]
+}
+
+/// The chapter's claims: reaching, the printed C21, gain shaping and tracking, the surge, and
+/// the toolkit's own (M ≻ 0 proved, the three-link arm).
+fn claims(r: &Ch7Runs) -> Vec<Claim> {
+    let g = &r.gain_shaped;
+    let w = (2.0, 2.5);
+    let mut out = reaching_claims(r);
+    let skew = ArmGainShaped::REPORT.check("robot.skew");
+    out.push(Claim::new(
+        7,
+        "c21",
+        "Coriolis matrix of §7.5: C21 = −h q̇1",
+        "C21 = −h q̇1",
+        format!(
+            "Ṁ − 2C skew only with +h q̇1 (Christoffel; check robot.skew {} with it)",
+            skew.map_or("absent", |c| if c.pass { "passes" } else { "fails" })
+        ),
+        Verdict::DiffersExplained,
+    ));
+    let (gk, gt, ct) = (
+        g.mean_k(w.0, w.1),
+        g.chattering(w.0, w.1),
+        r.conventional.chattering(w.0, w.1),
+    );
+    let kl = g.k_at_tr.unwrap_or([f64::NAN; 2]);
+    let shaped = (0..2).all(|j| gk[j] < 0.01 * kl[j] && gt[j] < ct[j]);
+    out.push(Claim::new(
+        7,
+        "gain-shaping",
+        "LPF2 shapes K down after reaching; the torque is smooth",
+        "K falls, smooth torque",
+        format!(
+            "mean K over [2, 2.5) = {} (K_l(t_r) = {}); TV(u)/s {} vs conventional {}",
+            pair(gk, 3),
+            pair(kl, 2),
+            pair(gt, 1),
+            pair(ct, 1)
+        ),
+        if shaped {
+            Verdict::Reproduced
+        } else {
+            Verdict::DiffersExplained
+        },
+    ));
+    let (ge, ce) = (g.max_abs_e(w.0, w.1), r.conventional.max_abs_e(w.0, w.1));
+    let ratio = [ge[0] / ce[0], ge[1] / ce[1]];
+    out.push(Claim::new(
+        7,
+        "tracking",
+        "tracking error of the gain-shaped SMC against conventional SMC",
+        "about one tenth",
+        format!(
+            "max|e| ratio over [2, 2.5) = {} (sampled LPF1 relay cycle)",
+            pair(ratio, 2)
+        ),
+        if ratio.iter().all(|x| *x <= 0.2) {
+            Verdict::Reproduced
+        } else {
+            Verdict::DiffersExplained
+        },
+    ));
+    if let Some(s) = r.surges.iter().find(|s| s.ts < 1e-3 && s.dev_after > 0.0) {
+        let rec = s.recovery();
+        out.push(Claim::new(
+            7,
+            "surge",
+            "sliding recovered after the surge at 2.5 s (40 % → 25 %)",
+            "≈ 0.5 s",
+            format!(
+                "{} at T_s = {} ms (Theorem 7.3 bound {:.3} s; not observable at 1 ms)",
+                rec.map_or("never left the band".into(), |t| format!("{t:.3} s")),
+                s.ts * 1e3,
+                s.theorem_bound()
+            ),
+            if rec.unwrap_or(0.0) <= 0.6 {
+                Verdict::Reproduced
+            } else {
+                Verdict::DiffersExplained
+            },
+        ));
+    }
+    let posdef = |rep: &smc_runtime::report::DesignReport| {
+        rep.check("robot.M.posdef").map_or(f64::NAN, |c| c.lhs)
+    };
+    out.push(Claim::new(
+        7,
+        "m-posdef",
+        "M(q) ≻ 0 over q ∈ [−π, π]² and the parameter box",
+        "(assumed)",
+        format!(
+            "proved by interval Cholesky, smallest pivot bound {:.2e}",
+            posdef(&ArmGainShaped::REPORT)
+        ),
+        Verdict::ToolkitFinding,
+    ));
+    let x = &r.three_link;
+    let xe = x.max_abs_e(w.0, w.1);
+    out.push(Claim::new(
+        7,
+        "three-link",
+        "gain-shaped SMC of a three-link planar arm (planar_revolute, m3, I3 ± 50 %)",
+        "(not in the thesis)",
+        format!(
+            "t_r = {:.3} s, max|e| over [2, 2.5) = [{:.2e}, {:.2e}, {:.2e}], M ≻ 0 proved (pivot {:.1e})",
+            x.t_r.unwrap_or(f64::NAN),
+            xe[0],
+            xe[1],
+            xe[2],
+            posdef(&Arm3GainShaped::REPORT)
+        ),
+        Verdict::ToolkitFinding,
+    ));
+    out
 }
 
 /// Build the section.
@@ -225,6 +383,7 @@ pub fn section(r: &Ch7Runs) -> Section<'_> {
             d("three-link gain-shaped", &Arm3GainShaped::REPORT),
         ],
         plots,
+        claims: claims(r),
         findings,
     }
 }

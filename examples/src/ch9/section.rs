@@ -5,7 +5,7 @@
 
 use super::Ch9Run;
 use crate::report::svg::{line_chart, Series};
-use crate::report::{DesignEntry, Section};
+use crate::report::{Claim, DesignEntry, Section, Verdict};
 use smc_dsl::limit_cycle::LoopFamily;
 use solvers::freq::{log_grid, nyquist, worst_crossover_point, ParamFamily};
 
@@ -133,78 +133,163 @@ fn f(v: f64) -> String {
     }
 }
 
-/// The thesis' printed numbers beside the toolkit's.
-fn thesis_table(runs: &[Ch9Run]) -> String {
+/// The thesis' printed numbers beside the toolkit's, as claims, each with the table's note on
+/// how it compares.
+fn thesis_rows(runs: &[Ch9Run]) -> Vec<(Claim, &'static str)> {
     let r03 = find(runs, "ServoNew03");
     let r008 = find(runs, "ServoNew008");
-    let rows = [
+    let c = |id, q: &str, t: &str, o: String, v| Claim::new(9, id, q, t, o, v);
+    vec![
         (
-            "n: smallest crossing, one parameter at a time (Fig. 9.8)",
-            "−0.0176".to_string(),
-            format!(
-                "−{}",
-                f(derived(r03, "limit_cycle.one_at_a_time_min_no_delay"))
+            c(
+                "n",
+                "n: smallest crossing, one parameter at a time (Fig. 9.8)",
+                "−0.0176",
+                format!(
+                    "−{}",
+                    f(derived(r03, "limit_cycle.one_at_a_time_min_no_delay"))
+                ),
+                Verdict::Reproduced,
             ),
             "reproduced within 6 % (the thesis reads it off a plot)",
         ),
         (
-            "m: largest crossing, one parameter at a time (Fig. 9.8)",
-            "−0.034".into(),
-            format!(
-                "−{}",
-                f(derived(r03, "limit_cycle.one_at_a_time_max_no_delay"))
+            c(
+                "m",
+                "m: largest crossing, one parameter at a time (Fig. 9.8)",
+                "−0.034",
+                format!(
+                    "−{}",
+                    f(derived(r03, "limit_cycle.one_at_a_time_max_no_delay"))
+                ),
+                Verdict::Reproduced,
             ),
             "reproduced within 6 %",
         ),
         (
-            "γ: leftmost crossing, all parameters jointly",
-            "(not computed)".into(),
-            format!(
-                "−{} (found) … −{} (certified bound), with the 1 ms delay",
-                f(derived(r03, "limit_cycle.gamma_lower")),
-                f(derived(r03, "limit_cycle.gamma_upper"))
+            c(
+                "gamma",
+                "γ: leftmost crossing, all parameters jointly",
+                "(not computed)",
+                format!(
+                    "−{} (found) … −{} (certified bound), with the 1 ms delay",
+                    f(derived(r03, "limit_cycle.gamma_lower")),
+                    f(derived(r03, "limit_cycle.gamma_upper"))
+                ),
+                Verdict::ToolkitFinding,
             ),
             "toolkit finding: further left than m",
         ),
         (
-            "H(0) = −δα/(k(2α+δ)), α = 0.08, δ = 1",
-            "−0.013".into(),
-            format!("−{}", f(derived(r008, "limit_cycle.h0"))),
+            c(
+                "h0-008",
+                "H(0) = −δα/(k(2α+δ)), α = 0.08, δ = 1",
+                "−0.013",
+                format!("−{}", f(derived(r008, "limit_cycle.h0"))),
+                Verdict::Reproduced,
+            ),
             "reproduced",
         ),
         (
-            "H(0), α = 0.3, δ = 1.5",
-            "−0.04".into(),
-            format!("−{}", f(derived(r03, "limit_cycle.h0"))),
+            c(
+                "h0-03",
+                "H(0), α = 0.3, δ = 1.5",
+                "−0.04",
+                format!("−{}", f(derived(r03, "limit_cycle.h0"))),
+                Verdict::Reproduced,
+            ),
             "reproduced; left of m but right of γ",
         ),
         (
-            "limit cycle of σ, α = 0.08 (Fig. 9.7)",
-            "σ ≈ 0.8".into(),
-            format!(
-                "amplitude {} (predicted {}), nominal plant",
-                f(r008.map_or(f64::NAN, |r| r.measured.amplitude)),
-                f(derived(r008, "limit_cycle.nominal.1.amplitude"))
+            c(
+                "cycle-008",
+                "limit cycle of σ, α = 0.08 (Fig. 9.7)",
+                "σ ≈ 0.8",
+                format!(
+                    "amplitude {} (predicted {}), nominal plant",
+                    f(r008.map_or(f64::NAN, |r| r.measured.amplitude)),
+                    f(derived(r008, "limit_cycle.nominal.1.amplitude"))
+                ),
+                Verdict::Reproduced,
             ),
             "reproduced",
         ),
         (
-            "steady error, α = 0.3 (Fig. 9.9)",
-            "0.049".into(),
-            format!(
-                "σ offset {} (no oscillation: amplitude {})",
-                f(r03.map_or(f64::NAN, |r| r.measured.mean.abs())),
-                f(r03.map_or(f64::NAN, |r| r.measured.amplitude))
+            c(
+                "offset-03",
+                "steady error, α = 0.3 (Fig. 9.9)",
+                "0.049",
+                format!(
+                    "σ offset {} (no oscillation: amplitude {})",
+                    f(r03.map_or(f64::NAN, |r| r.measured.mean.abs())),
+                    f(r03.map_or(f64::NAN, |r| r.measured.amplitude))
+                ),
+                Verdict::Reproduced,
             ),
             "reproduced: it is the σ offset that holds k_s·θ_d",
         ),
-    ];
+    ]
+}
+
+/// The joint worst case over the ±20 % box: Theorem 9.1 does not hold for the thesis' fix.
+fn joint_worst_claim(runs: &[Ch9Run]) -> Claim {
+    let r03 = find(runs, "ServoNew03");
+    let w03 = find(runs, "ServoNew03Worst");
+    Claim::new(
+        9,
+        "joint-worst",
+        "α = 0.3, δ = 1.5 avoids the limit cycle over the ±20 % box (Theorem 9.1)",
+        "holds (m = −0.034, one parameter at a time)",
+        format!(
+            "H(0) = −{} lies right of γ ∈ −{} … −{}: fails at the worst vertex; predicted A = {} at {} rad/s, simulated A = {} at {} rad/s",
+            f(derived(r03, "limit_cycle.h0")),
+            f(derived(r03, "limit_cycle.gamma_lower")),
+            f(derived(r03, "limit_cycle.gamma_upper")),
+            f(derived(r03, "limit_cycle.worst.1.amplitude")),
+            f(derived(r03, "limit_cycle.worst.1.omega")),
+            f(w03.map_or(f64::NAN, |r| r.measured.amplitude)),
+            f(w03.map_or(f64::NAN, |r| r.measured.omega)),
+        ),
+        Verdict::ToolkitFinding,
+    )
+}
+
+/// The (9.15) series as printed against the quadrature.
+fn series_claim(runs: &[Ch9Run]) -> Claim {
+    let r03 = find(runs, "ServoNew03");
+    Claim::new(
+        9,
+        "series-9-15",
+        "(9.15): the series of N(A)",
+        "coefficients 2/π and 1/4",
+        format!(
+            "at A = {}: quadrature {}, corrected series {}, printed series {}",
+            f(derived(r03, "limit_cycle.series.amplitude")),
+            f(derived(r03, "limit_cycle.series.quadrature")),
+            f(derived(r03, "limit_cycle.series.corrected")),
+            f(derived(r03, "limit_cycle.series.as_printed")),
+        ),
+        Verdict::DiffersExplained,
+    )
+}
+
+/// The chapter's claims: the rows of the thesis table, then the toolkit's own.
+fn claims(runs: &[Ch9Run]) -> Vec<Claim> {
+    let mut v: Vec<Claim> = thesis_rows(runs).into_iter().map(|r| r.0).collect();
+    v.push(joint_worst_claim(runs));
+    v.push(series_claim(runs));
+    v
+}
+
+/// The thesis' printed numbers beside the toolkit's.
+fn thesis_table(runs: &[Ch9Run]) -> String {
     let mut s = String::from(
         "<table><tr><th>quantity</th><th>thesis</th><th>toolkit</th><th>status</th></tr>",
     );
-    for (q, t, o, st) in rows {
+    for (c, st) in thesis_rows(runs) {
         s.push_str(&format!(
-            "<tr><td>{q}</td><td>{t}</td><td>{o}</td><td>{st}</td></tr>"
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{st}</td></tr>",
+            c.claim, c.thesis, c.toolkit
         ));
     }
     s.push_str("</table>");
@@ -375,6 +460,7 @@ pub fn section(runs: &[Ch9Run]) -> Section<'_> {
             })
             .collect(),
         plots,
+        claims: claims(runs),
         findings,
     }
 }
