@@ -51,6 +51,28 @@ fn report_json_and_html_are_complete() {
     }
     let html = smc_examples::report::report_html(&sections);
     assert!(html.starts_with("<!doctype html>") && html.ends_with("</html>"));
+    // the verdict table opens the page, and every claim links to its row in the chapter
+    let table = html.find("<h2 id=claims>").expect("the verdict table");
+    assert!(table < html.find("<p>Every controller").unwrap());
+    for c in &sections[0].claims {
+        assert!(
+            html.contains(&format!("href=\"#{}\"", c.anchor)),
+            "{}",
+            c.id
+        );
+        assert!(
+            html.contains(&format!("<tr id=\"{}\">", c.anchor)),
+            "{}",
+            c.id
+        );
+    }
+    // per design the counts, not a blanket "all hard conditions hold"
+    assert!(!html.contains("all hard conditions hold"));
+    assert_eq!(
+        html.matches(" hard checks pass, ").count()
+            + html.matches("HARD CONDITION FAILS: ").count(),
+        runs.len()
+    );
     assert!(html.contains("id=\"ch6\"") && html.matches("<svg").count() >= 6);
     assert!(
         !html.contains("http://")
@@ -155,4 +177,175 @@ fn an_unbounded_bound_names_the_division_that_loses_it() {
         e.contains("`1/x1` is unbounded although its operands are bounded"),
         "{e}"
     );
+}
+
+/// A validator for the JSON Schema keywords `examples/report.schema.json` uses (`type`,
+/// `required`, `properties`, `additionalProperties`, `items`, `enum`, and local `$ref`s into
+/// `$defs`): enough to hold report.json to its documented shape without a schema crate. Errors
+/// are collected with the instance path.
+mod schema {
+    use serde_json::Value;
+
+    fn type_ok(t: &str, v: &Value) -> bool {
+        match t {
+            "object" => v.is_object(),
+            "array" => v.is_array(),
+            "string" => v.is_string(),
+            "boolean" => v.is_boolean(),
+            "null" => v.is_null(),
+            "number" => v.is_number(),
+            "integer" => v.is_i64() || v.is_u64(),
+            other => panic!("schema type {other} not supported"),
+        }
+    }
+
+    fn resolve<'a>(root: &'a Value, r: &str) -> &'a Value {
+        let path = r.strip_prefix("#/").expect("a local $ref");
+        let s = path.split('/').fold(root, |s, k| &s[k]);
+        assert!(s.is_object(), "unresolved $ref {r}");
+        s
+    }
+
+    /// Validate `v` against `s` (a sub-schema of `root`), pushing "path: what" per violation.
+    pub fn validate(root: &Value, s: &Value, v: &Value, path: &str, errors: &mut Vec<String>) {
+        if let Some(r) = s.get("$ref").and_then(Value::as_str) {
+            return validate(root, resolve(root, r), v, path, errors);
+        }
+        let known = [
+            "$schema",
+            "$id",
+            "title",
+            "description",
+            "type",
+            "required",
+            "properties",
+            "additionalProperties",
+            "items",
+            "enum",
+            "$ref",
+            "$defs",
+        ];
+        for k in s.as_object().expect("a schema object").keys() {
+            assert!(
+                known.contains(&k.as_str()),
+                "schema keyword {k} not supported"
+            );
+        }
+        if let Some(t) = s.get("type") {
+            let ok = match t {
+                Value::String(t) => type_ok(t, v),
+                Value::Array(ts) => ts.iter().any(|t| type_ok(t.as_str().unwrap(), v)),
+                _ => panic!("bad type"),
+            };
+            if !ok {
+                errors.push(format!("{path}: {v:.60} is not of type {t}"));
+                return;
+            }
+        }
+        if let Some(e) = s.get("enum").and_then(Value::as_array) {
+            if !e.contains(v) {
+                errors.push(format!("{path}: {v} not in {e:?}"));
+            }
+        }
+        if let Some(o) = v.as_object() {
+            for k in s
+                .get("required")
+                .and_then(Value::as_array)
+                .into_iter()
+                .flatten()
+            {
+                if !o.contains_key(k.as_str().unwrap()) {
+                    errors.push(format!("{path}: required {k} missing"));
+                }
+            }
+            let props = s.get("properties").and_then(Value::as_object);
+            for (k, x) in o {
+                let p = format!("{path}.{k}");
+                match (props.and_then(|p| p.get(k)), s.get("additionalProperties")) {
+                    (Some(sub), _) => validate(root, sub, x, &p, errors),
+                    (None, Some(Value::Bool(false))) => {
+                        errors.push(format!("{path}: property {k} not allowed"))
+                    }
+                    (None, Some(sub @ Value::Object(_))) => validate(root, sub, x, &p, errors),
+                    _ => {}
+                }
+            }
+        }
+        if let (Some(a), Some(items)) = (v.as_array(), s.get("items")) {
+            for (i, x) in a.iter().enumerate() {
+                validate(root, items, x, &format!("{path}[{i}]"), errors);
+            }
+        }
+    }
+
+    /// The violations of `v` against the whole schema.
+    pub fn errors(schema: &Value, v: &Value) -> Vec<String> {
+        let mut e = Vec::new();
+        validate(schema, schema, v, "$", &mut e);
+        e
+    }
+}
+
+fn report_schema() -> serde_json::Value {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/report.schema.json"
+    );
+    let text = std::fs::read_to_string(path).expect("examples/report.schema.json");
+    serde_json::from_str(&text).expect("the schema is JSON")
+}
+
+/// report.json of chapters 6 and 9 follows `examples/report.schema.json`, with unique design ids,
+/// structured claims, and a copy broken the ways a consumer would trip on is rejected (the
+/// validator can fail).
+#[test]
+fn report_json_follows_its_schema() {
+    let runs6 = smc_examples::ch6::run_all();
+    let runs9 = smc_examples::ch9::run_all();
+    let sections = vec![
+        smc_examples::ch6::section::section(&runs6),
+        smc_examples::ch9::section::section(&runs9),
+    ];
+    let schema = report_schema();
+    let json = smc_examples::report::report_json(&sections);
+    let errors = schema::errors(&schema, &json);
+    assert!(errors.is_empty(), "{errors:#?}");
+    assert_eq!(
+        json["schema_version"],
+        smc_examples::report::json::SCHEMA_VERSION
+    );
+
+    let designs = json["designs"].as_array().unwrap();
+    let ids: std::collections::BTreeSet<&str> =
+        designs.iter().map(|d| d["id"].as_str().unwrap()).collect();
+    assert_eq!(ids.len(), designs.len(), "design ids are unique");
+    assert!(designs.iter().all(|d| d["settings"]["ts"].is_number()));
+    let claims = json["claims"].as_array().unwrap();
+    for ch in [6, 9] {
+        assert!(
+            claims.iter().filter(|c| c["chapter"] == ch).count() >= 5,
+            "chapter {ch}"
+        );
+    }
+    let claim_ids: std::collections::BTreeSet<&str> =
+        claims.iter().map(|c| c["id"].as_str().unwrap()).collect();
+    assert_eq!(claim_ids.len(), claims.len(), "claim ids are unique");
+    assert!(claims
+        .iter()
+        .any(|c| c["id"] == "ch9/joint-worst" && c["verdict"] == "toolkit_finding"));
+
+    let mut no_id = json.clone();
+    no_id["designs"][0].as_object_mut().unwrap().remove("id");
+    assert!(schema::errors(&schema, &no_id)
+        .iter()
+        .any(|e| e.contains("required \"id\" missing")));
+    let mut bad_verdict = json.clone();
+    bad_verdict["claims"][0]["verdict"] = "probably".into();
+    assert!(!schema::errors(&schema, &bad_verdict).is_empty());
+    let mut extra = json.clone();
+    extra["designs"][1]["metrics"]["reaching_time_ms"] = 1.0.into();
+    assert!(!schema::errors(&schema, &extra).is_empty());
+    let mut wrong_type = json;
+    wrong_type["designs"][0]["checks"][0]["pass"] = "yes".into();
+    assert!(!schema::errors(&schema, &wrong_type).is_empty());
 }
