@@ -1,5 +1,7 @@
 //! `index.html`: the verdict table of all claims, then one section per chapter.
 
+use super::ids::design_ids;
+use super::json::data_path;
 use super::json::kind;
 use super::{claims, DesignEntry, Section};
 use smc_runtime::report::{DesignReport, Severity};
@@ -158,6 +160,7 @@ pub fn report_html(sections: &[Section]) -> String {
         );
     }
     s.push_str("</ul>");
+    let mut ids = design_ids(sections).into_iter();
     for sec in sections {
         let _ = write!(
             s,
@@ -186,10 +189,14 @@ pub fn report_html(sections: &[Section]) -> String {
             );
         }
         s.push_str("<h3>Design reports</h3>");
-        for d in &sec.designs {
+        for (d, id) in sec.designs.iter().zip(ids.next().unwrap_or_default()) {
+            let data = match d.run {
+                Some(_) => format!(" — <a href=\"{}\">trace (CSV)</a>", data_path(&id)),
+                None => String::new(),
+            };
             let _ = write!(
                 s,
-                "<details><summary><b>{}</b> — {} — scheme <code>{}</code> — {}</summary>{}</details>",
+                "<details><summary><b>{}</b> — {} — scheme <code>{}</code> — {}{data}</summary>{}</details>",
                 esc(d.report.name),
                 esc(&d.label),
                 esc(d.report.scheme),

@@ -1,7 +1,9 @@
 //! The thesis report: `target/smc-report/index.html` (one section per chapter: design-report
-//! tables, metrics, inline SVG plots, thesis-vs-toolkit findings) and `report.json`.
+//! tables, metrics, inline SVG plots, thesis-vs-toolkit findings), `report.json` (shape:
+//! `examples/report.schema.json`) and `data/<design id>.csv` (every simulated run's trace).
 
 pub mod claims;
+pub mod csv;
 pub mod html;
 pub mod ids;
 pub mod json;
@@ -49,11 +51,27 @@ pub struct Section<'a> {
     pub findings: Vec<String>,
 }
 
-/// Write `index.html` and `report.json` into `dir`.
+/// Write `index.html`, `report.json` and every run's trace as `data/<design id>.csv` into `dir`.
 pub fn write(dir: &Path, sections: &[Section]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     std::fs::write(dir.join("index.html"), report_html(sections))?;
     let json =
         serde_json::to_string_pretty(&report_json(sections)).map_err(std::io::Error::other)?;
-    std::fs::write(dir.join("report.json"), json)
+    std::fs::write(dir.join("report.json"), json)?;
+    write_data(dir, sections)
+}
+
+/// The traces, one CSV per simulated design, under the paths `report.json` and the HTML link.
+fn write_data(dir: &Path, sections: &[Section]) -> std::io::Result<()> {
+    for (sec, ids) in sections.iter().zip(ids::design_ids(sections)) {
+        for (d, id) in sec.designs.iter().zip(ids) {
+            let Some(run) = d.run else { continue };
+            let path = dir.join(json::data_path(&id));
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent)?;
+            }
+            std::fs::write(path, csv::trace_csv(&run.trace))?;
+        }
+    }
+    Ok(())
 }

@@ -83,6 +83,20 @@ fn report_json_and_html_are_complete() {
     let dir = std::env::temp_dir().join(format!("smc-report-test-{}", std::process::id()));
     smc_examples::report::write(&dir, &sections).unwrap();
     assert!(dir.join("index.html").exists() && dir.join("report.json").exists());
+    // every run's trace as CSV at the path report.json names, linked from the HTML
+    for (d, r) in designs.iter().zip(&runs) {
+        let data = d["data"]
+            .as_str()
+            .expect("a simulated design names its CSV");
+        assert!(
+            html.contains(&format!("href=\"{data}\"")),
+            "{data} not linked"
+        );
+        let csv = std::fs::read_to_string(dir.join(data)).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some(smc_examples::report::csv::HEADER));
+        assert_eq!(lines.count(), r.run.trace.t.len(), "{data}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
