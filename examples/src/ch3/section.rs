@@ -20,8 +20,14 @@ fn report_of(name: &str) -> &'static DesignReport {
     }
 }
 
+/// The toolkit's matrix, to the thesis' digits and one more.
 fn matrix(p: &[[f64; 2]; 2]) -> String {
     format!("[[{:.5}, {:.5}], [·, {:.5}]]", p[0][0], p[0][1], p[1][1])
+}
+
+/// The thesis' matrix as printed (shortest digits).
+fn printed(p: &[[f64; 2]; 2]) -> String {
+    format!("[[{}, {}], [·, {}]]", p[0][0], p[0][1], p[1][1])
 }
 
 /// Example 1's claims: P of (3.25) per ρ1 against the printed one, and the H∞ performance (3.6)
@@ -39,9 +45,9 @@ fn claims(runs: &[Ch3Run]) -> Vec<Claim> {
             3,
             &format!("p-rho{}", rho.replace('.', "")),
             format!("Example 1, ρ1 = {rho}: P solving (3.25)"),
-            matrix(&thesis),
+            printed(&thesis),
             format!(
-                "{} (max relative difference {:.2} %: sound bound of λmax(C1C1ᵀ) instead of 2)",
+                "{} (max relative difference {:.3} %: sound bound of λmax(C1C1ᵀ) instead of 2)",
                 matrix(&p),
                 100.0 * rel
             ),
@@ -52,7 +58,7 @@ fn claims(runs: &[Ch3Run]) -> Vec<Claim> {
         let margin = r.l2_margin_rho1();
         out.push(Claim::new(
             3,
-            &format!("hinf-{}", r.name.to_lowercase()),
+            &format!("hinf-rho{}", r.rho1.to_string().replace('.', "")),
             format!(
                 "Example 1, ρ1 = {}: the H∞ performance (3.6) holds along the run (Fig. 3.2)",
                 r.rho1

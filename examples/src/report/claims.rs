@@ -2,7 +2,7 @@
 //! The prose findings explain; the claims are what a reader scans first (the verdict table at the
 //! top of the report) and what a program reads from `report.json`.
 
-use super::html::esc;
+use super::html::{count, esc};
 use super::Section;
 use serde_json::{json, Value};
 use std::fmt::Write;
@@ -133,9 +133,11 @@ fn row(s: &mut String, c: &Claim, link: &str) {
 pub fn overview_table(sections: &[Section]) -> String {
     let n = counts(sections);
     let mut s = format!(
-        "<h2 id=claims>Thesis claims: {} reproduced, {} differ (explained), {} toolkit findings beyond the thesis</h2>\
+        "<h2 id=claims>Thesis claims: {} reproduced, {} differ (explained), {} beyond the thesis</h2>\
          <table class=claims><tr><th>claim</th><th>thesis</th><th>toolkit</th><th>status</th><th>where</th></tr>",
-        n[0], n[1], n[2]
+        n[0],
+        n[1],
+        count(n[2], "toolkit finding")
     );
     for sec in sections {
         for c in &sec.claims {

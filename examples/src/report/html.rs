@@ -7,6 +7,15 @@ use super::{claims, DesignEntry, Section};
 use smc_runtime::report::{DesignReport, Severity};
 use std::fmt::Write;
 
+/// `n` and the noun, plural unless one: "1 soft warning", "2 soft warnings".
+pub(super) fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// HTML-escape text.
 pub(super) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -67,6 +76,14 @@ fn checks_table(r: &DesignReport) -> String {
     s
 }
 
+fn passing(hard: usize) -> String {
+    if hard == 1 {
+        "1 hard check passes".into()
+    } else {
+        format!("{hard} hard checks pass")
+    }
+}
+
 /// The verdict of a design's checks in one line, with counts and the ids that fail, so a soft
 /// warning is visible without opening the table.
 pub fn check_summary(r: &DesignReport) -> String {
@@ -90,11 +107,12 @@ pub fn check_summary(r: &DesignReport) -> String {
         .filter(|c| c.severity == Severity::Hard)
         .count();
     if warned.is_empty() {
-        format!("{hard} hard checks pass, 0 soft warnings")
+        format!("{}, 0 soft warnings", passing(hard))
     } else {
         format!(
-            "{hard} hard checks pass, <span class=warn>{} soft warnings ({})</span>",
-            warned.len(),
+            "{}, <span class=warn>{} ({})</span>",
+            passing(hard),
+            count(warned.len(), "soft warning"),
             esc(&warned.join(", "))
         )
     }
@@ -149,14 +167,14 @@ pub fn report_html(sections: &[Section]) -> String {
         let n = claims::counts(std::slice::from_ref(sec));
         let _ = write!(
             s,
-            "<li><a href=\"#ch{}\">Chapter {}: {}</a> — {} claims: {} reproduced, {} differ (explained), {} toolkit findings</li>",
+            "<li><a href=\"#ch{}\">Chapter {}: {}</a> — {}: {} reproduced, {} differ (explained), {}</li>",
             sec.chapter,
             sec.chapter,
             esc(&sec.title),
-            sec.claims.len(),
+            count(sec.claims.len(), "claim"),
             n[0],
             n[1],
-            n[2]
+            count(n[2], "toolkit finding")
         );
     }
     s.push_str("</ul>");

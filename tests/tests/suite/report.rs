@@ -70,6 +70,7 @@ fn report_json_and_html_are_complete() {
     assert!(!html.contains("all hard conditions hold"));
     assert_eq!(
         html.matches(" hard checks pass, ").count()
+            + html.matches(" hard check passes, ").count()
             + html.matches("HARD CONDITION FAILS: ").count(),
         runs.len()
     );
