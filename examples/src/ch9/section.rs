@@ -273,11 +273,33 @@ fn series_claim(runs: &[Ch9Run]) -> Claim {
     )
 }
 
+/// k = 5.3, whose derivation the thesis does not state, against the β the toolkit bounds over
+/// the declared domain and load torque (check `reaching.gain`).
+fn gain_claim(runs: &[Ch9Run]) -> Claim {
+    let check = find(runs, "ServoNew03").and_then(|r| r.report.check("reaching.gain"));
+    Claim::new(
+        9,
+        "gain-k",
+        "the switching gain k = 5.3 dominates θ/ρ + η over the operating domain",
+        "k = 5.3 (derivation not stated)",
+        check.map_or("no reaching.gain check".into(), |c| {
+            format!(
+                "k = {} > β = {} (interval branch and bound, |η| ≤ 0.5 N·m declared): {}",
+                f(c.lhs),
+                f(c.rhs),
+                if c.pass { "holds" } else { "fails" }
+            )
+        }),
+        Verdict::ToolkitFinding,
+    )
+}
+
 /// The chapter's claims: the rows of the thesis table, then the toolkit's own.
 fn claims(runs: &[Ch9Run]) -> Vec<Claim> {
     let mut v: Vec<Claim> = thesis_rows(runs).into_iter().map(|r| r.0).collect();
     v.push(joint_worst_claim(runs));
     v.push(series_claim(runs));
+    v.push(gain_claim(runs));
     v
 }
 
