@@ -77,6 +77,10 @@ fn nyquist_chart(runs: &[Ch9Run]) -> String {
     };
     let (nx, ny) = curve(&fam.nominal);
     let (wx, wy) = curve(&worst);
+    // the thesis' points m and n: one parameter at a bound, the others nominal
+    let (m_point, n_point) = one_at_a_time_extremes(&fam);
+    let (mx, my) = curve(&m_point);
+    let (ex, ey) = curve(&n_point);
     let tick = |x: f64| (vec![x, x], vec![-0.006, 0.006]);
     let h008 = find(runs, "ServoNew008");
     let joint = worst_crossover_point(&fam.build::<f64>(&worst), 1e-2, 1e4, 200)
@@ -108,6 +112,16 @@ fn nyquist_chart(runs: &[Ch9Run]) -> String {
             x: &wx,
             y: &wy,
         },
+        Series {
+            label: "G_d at m (one at a time)",
+            x: &mx,
+            y: &my,
+        },
+        Series {
+            label: "G_d at n (one at a time)",
+            x: &ex,
+            y: &ey,
+        },
     ];
     for (m, t) in marks.iter().zip(&ticks) {
         series.push(Series {
@@ -123,6 +137,25 @@ fn nyquist_chart(runs: &[Ch9Run]) -> String {
         &series,
         None,
     )
+}
+
+/// The parameter points of the thesis' m and n: each parameter at each bound with the others
+/// nominal, the largest and the smallest leftmost crossing.
+fn one_at_a_time_extremes(fam: &LoopFamily) -> (Vec<f64>, Vec<f64>) {
+    let mut pts: Vec<(f64, Vec<f64>)> = Vec::new();
+    for (k, (_, iv)) in fam.params.iter().enumerate() {
+        for v in [iv.lo, iv.hi] {
+            let mut p = fam.nominal.clone();
+            p[k] = v;
+            if let Ok(Some(c)) = worst_crossover_point(&fam.build::<f64>(&p), 1e-2, 1e4, 200) {
+                pts.push((c.mag, p));
+            }
+        }
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let first = pts.first().map_or(fam.nominal.clone(), |p| p.1.clone());
+    let last = pts.last().map_or(fam.nominal.clone(), |p| p.1.clone());
+    (last, first)
 }
 
 fn f(v: f64) -> String {
@@ -390,7 +423,7 @@ fn accuracy(runs: &[Ch9Run]) -> String {
 pub fn section(runs: &[Ch9Run]) -> Section<'_> {
     let plots = vec![
         (
-            "Fig. 9.8: Nyquist of G_d (no delay) at the nominal parameters and at the joint worst point, with the crossings n, m (one parameter at a time), the joint worst crossing, and the starts of −1/N(A) of the two thesis designs (zoom Re ∈ (−0.08, 0.03))".to_string(),
+            "Fig. 9.8: Nyquist of G_d (no delay) at the nominal parameters, at the points of m and n (one parameter at a time, as the thesis) and at the joint worst point, with ticks at the crossings n, m, the joint worst crossing, and the starts of −1/N(A) of the two thesis designs (zoom Re ∈ (−0.08, 0.03))".to_string(),
             nyquist_chart(runs),
         ),
         (

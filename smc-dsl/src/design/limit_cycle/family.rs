@@ -528,6 +528,46 @@ mod tests {
         }
     }
 
+    /// A nonlinear plant is linearised at the reference at t = 0 with the holding input, and the
+    /// family says it is a linearisation: pendulum ẍ = −g·sin x1 − b·x2 + u at x1 = 1 gives
+    /// den(s) = s² + b s + g·cos 1, and u_eq = g·sin 1 does not enter (f is affine in u).
+    #[test]
+    fn a_nonlinear_plant_is_linearised_at_the_set_point() {
+        let src = "name: P, sample_time: 0.001, states: [x1, x2], input: u,
+            params: { g = 9.8 +- 10%, b = 0.5, L = 0.01 +- 10% },
+            plant: { dot(x1) = x2, dot(x2) = -g*sin(x1) - b*x2 + u + eta },
+            uncertainty: { |eta| <= 0.5 }, reference: { x1 = 1 }, surface: sigma = e2 + 4*e1,
+            domain: { x1 in [0, 2], x2 in [-10, 10] },
+            unmodelled: { actuator: tf([1], [L, 1]), limit_cycles: report },
+            scheme: classic { k: 30, switching: sat { alpha: 0.5 } },";
+        let mut c = crate::compile_str(src, Default::default()).expect("compiles");
+        let lp = match &c.design.detail {
+            crate::Design::Classic(d) => d.switching_loop.clone().expect("linear surface"),
+            _ => panic!("classic"),
+        };
+        let fam = LoopFamily::new(&mut c.model, &lp).expect("family");
+        assert!(!fam.exact);
+        assert_eq!(fam.set_point, vec![1.0, 0.0]);
+        for p in [
+            fam.nominal.clone(),
+            fam.domain().iter().map(|i| i.hi).collect::<Vec<_>>(),
+        ] {
+            let parts = fam.printed_parts(&p);
+            let g = &parts[0];
+            let gv = p[fam.params.iter().position(|q| q.0 == "g").unwrap()];
+            assert!(
+                (g.2[2] - gv * 1f64.cos()).abs() < 1e-12 && (g.2[1] - 0.5).abs() < 1e-15,
+                "{g:?}"
+            );
+        }
+        let laws = &c.design.report.laws;
+        assert!(
+            laws.iter()
+                .any(|l| l.0 == "linearisation" && l.1.contains("nonlinear")),
+            "{laws:?}"
+        );
+    }
+
     #[test]
     fn the_declared_delay_enters_the_loop() {
         for (delay, want) in [
