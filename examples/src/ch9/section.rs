@@ -139,19 +139,10 @@ fn nyquist_chart(runs: &[Ch9Run]) -> String {
     )
 }
 
-/// The parameter points of the thesis' m and n: each parameter at each bound with the others
-/// nominal, the largest and the smallest leftmost crossing.
+/// The parameter points of the thesis' m and n: the largest and the smallest crossing with one
+/// parameter at a bound and the others nominal.
 fn one_at_a_time_extremes(fam: &LoopFamily) -> (Vec<f64>, Vec<f64>) {
-    let mut pts: Vec<(f64, Vec<f64>)> = Vec::new();
-    for (k, (_, iv)) in fam.params.iter().enumerate() {
-        for v in [iv.lo, iv.hi] {
-            let mut p = fam.nominal.clone();
-            p[k] = v;
-            if let Ok(Some(c)) = worst_crossover_point(&fam.build::<f64>(&p), 1e-2, 1e4, 200) {
-                pts.push((c.mag, p));
-            }
-        }
-    }
+    let mut pts = smc_dsl::limit_cycle::one_at_a_time_points(fam, 1e-2, 1e4);
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let first = pts.first().map_or(fam.nominal.clone(), |p| p.1.clone());
     let last = pts.last().map_or(fam.nominal.clone(), |p| p.1.clone());

@@ -22,7 +22,7 @@ mod tape;
 pub use family::{LoopFamily, SwitchingLoop};
 
 use super::checks::{Check, CheckKind, Derived};
-use super::smoothing::Switching;
+use super::smoothing::{max_slope, Switching};
 use crate::ir::unmodelled::LimitCyclePolicy;
 use crate::ir::Model;
 use solvers::describing::{
@@ -64,21 +64,19 @@ fn search_options(delay: f64) -> WorstCaseOptions {
     }
 }
 
-/// The switching function times k as an odd nonlinearity, and N(0⁺) = k·s′(0) (∞ for sign).
+/// The switching function times k as an odd nonlinearity, and N(0⁺) = k·s′(0), the slope at
+/// the origin the chapter-6 checks already use ([`max_slope`]; ∞ for sign).
 fn nonlinearity(sw: &Switching, k: f64) -> Result<(Box<dyn OddNonlinearity>, f64), String> {
     let e = |e: solvers::describing::DescribingError| e.to_string();
-    Ok(match *sw {
-        Switching::Sign => (Box::new(Sign::new(k).map_err(e)?), f64::INFINITY),
-        Switching::Sat { alpha } => (Box::new(Saturation::new(k, alpha).map_err(e)?), k / alpha),
-        Switching::Zinober { delta, .. } => {
-            (Box::new(Zinober::new(k, delta).map_err(e)?), k / delta)
-        }
+    let f: Box<dyn OddNonlinearity> = match *sw {
+        Switching::Sign => Box::new(Sign::new(k).map_err(e)?),
+        Switching::Sat { alpha } => Box::new(Saturation::new(k, alpha).map_err(e)?),
+        Switching::Zinober { delta, .. } => Box::new(Zinober::new(k, delta).map_err(e)?),
         Switching::NewFractional { delta, alpha, .. } => {
-            let f = Fractional::new(k, delta, alpha).map_err(e)?;
-            let n0 = f.n0();
-            (Box::new(f), n0)
+            Box::new(Fractional::new(k, delta, alpha).map_err(e)?)
         }
-    })
+    };
+    Ok((f, max_slope(sw).map_or(f64::INFINITY, |s| k * s)))
 }
 
 fn derived(name: &str, value: f64, reference: &str) -> Derived {
@@ -122,19 +120,31 @@ fn crossing_at(fam: &LoopFamily, p: &[f64], opts: &WorstCaseOptions) -> Option<(
         .map(|c| (c.mag, c.w))
 }
 
-/// The thesis' way: one parameter at its bounds, the others nominal; (smallest, largest) magnitude.
-fn one_at_a_time(fam: &LoopFamily, opts: &WorstCaseOptions) -> Option<(f64, f64)> {
-    let mut out: Option<(f64, f64)> = None;
+/// The thesis' way: each parameter at each of its bounds with the others nominal; the leftmost
+/// crossing of each such point that has one, `(magnitude, parameters)`. Its smallest and largest
+/// are the thesis' n and m of Fig. 9.8 (the report draws G_d at those points too).
+pub fn one_at_a_time_points(fam: &LoopFamily, lo: f64, hi: f64) -> Vec<(f64, Vec<f64>)> {
+    let mut out = Vec::new();
     for (k, (_, iv)) in fam.params.iter().enumerate() {
         for v in [iv.lo, iv.hi] {
             let mut p = fam.nominal.clone();
             p[k] = v;
-            if let Some((mag, _)) = crossing_at(fam, &p, opts) {
-                out = Some(out.map_or((mag, mag), |(a, b)| (a.min(mag), b.max(mag))));
+            let scan = WorstCaseOptions::default().per_decade;
+            if let Ok(Some(c)) = worst_crossover_point(&fam.build::<f64>(&p), lo, hi, scan) {
+                out.push((c.mag, p));
             }
         }
     }
     out
+}
+
+/// (n, m): the smallest and largest of [`one_at_a_time_points`].
+fn one_at_a_time(fam: &LoopFamily, opts: &WorstCaseOptions) -> Option<(f64, f64)> {
+    let (lo, hi) = opts.omega_range;
+    let mags = one_at_a_time_points(fam, lo, hi).into_iter().map(|p| p.0);
+    mags.fold(None, |acc, m| {
+        Some(acc.map_or((m, m), |(a, b): (f64, f64)| (a.min(m), b.max(m))))
+    })
 }
 
 fn cycles_derived(out: &mut Vec<Derived>, tag: &str, cycles: &[LimitCycle], reference: &str) {
